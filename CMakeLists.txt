@@ -1,0 +1,44 @@
+# Rendezvous planner: firmware library, HAL, SIL host and tests. See docs/building.md.
+cmake_minimum_required(VERSION 3.25)
+project(rdv VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+
+if(NOT DEFINED RDV_BAREMETAL)
+  set(RDV_BAREMETAL OFF)
+endif()
+
+option(RDV_BUILD_TESTS "Build the CppUTest suites (not for bare metal)" ON)
+if(RDV_BAREMETAL)
+  set(RDV_BUILD_TESTS OFF)
+endif()
+if(NOT RDV_BAREMETAL AND NOT CMAKE_CROSSCOMPILING)
+  set(_rdv_sil_default ON)
+else()
+  set(_rdv_sil_default OFF)
+endif()
+option(RDV_BUILD_SIL "Build the SIL host, its tools and benchmarks (host only)" ${_rdv_sil_default})
+
+include(Determinism)   # -ffp-contract=off everywhere, refuses fast-math
+include(Warnings)      # rdv_strict_warnings(): warnings as errors for firmware/ and hal/
+include(Eigen)         # rdv::eigen: fixed-size Eigen with EIGEN_NO_MALLOC
+
+enable_testing()
+
+add_subdirectory(hal)
+add_subdirectory(firmware)
+
+if(RDV_BAREMETAL)
+  add_subdirectory(firmware/port/cortex_m7)
+endif()
+if(RDV_BUILD_SIL)
+  add_subdirectory(sil)
+endif()
+if(RDV_BUILD_TESTS)
+  include(CppUTest)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,51 @@
+// core/capacity.hpp — every compile-time capacity of the firmware, each with its reason.
+// Owns: the numbers that size static storage. Never: run-time configuration (that comes from
+// MissionData); a value here is the largest the firmware can hold, the mission may use less.
+#pragma once
+#include <cstddef>
+
+#include "hal/limits.hpp"
+
+namespace rdv::cap {
+
+// --- scheduler -------------------------------------------------------------------------------
+// The vehicle app has ~10 periodic tasks (navigation ... telemetry); 16 leaves room to grow.
+inline constexpr std::size_t kMaxTasks = 16;
+
+// --- world: map ------------------------------------------------------------------------------
+// The paper's raster: 350 x 350 cells (3.5 km at 10 m, or 35 km at 100 m per cell).
+inline constexpr std::size_t kMapMaxCells = 350 * 350;
+// Longest raster side accepted (a narrow corridor map may be long and thin).
+inline constexpr std::size_t kMapMaxSide = 1024;
+
+// --- world: currents -------------------------------------------------------------------------
+// Horizontal nodes per axis of the current estimate: 100 m spacing over 3.5 km plus one.
+inline constexpr std::size_t kCurrentMaxNodesXY = 36;
+// Depth nodes: the paper's 10 layers over 1000 m, i.e. 11 node planes.
+inline constexpr std::size_t kCurrentMaxLayers = 11;
+
+// --- world: obstacles ------------------------------------------------------------------------
+// Tracks held at once: scenario 4 has ~20 obstacles; false contacts need spare tracks.
+inline constexpr std::size_t kMaxTracks = 32;
+// Sonar contacts per ping, as the driver contract allows.
+inline constexpr std::size_t kMaxContactsPerScan = hal::kSonarMaxContacts;
+
+// --- planner ---------------------------------------------------------------------------------
+// B-spline control points: the paper uses 7 (start, 5 free, rendezvous); 10 allows experiments.
+inline constexpr std::size_t kMaxControlPoints = 10;
+// Decision variables: three coordinates of each free (interior) control point.
+inline constexpr std::size_t kMaxDims = 3 * (kMaxControlPoints - 2);
+// Path samples: default 64; the benchmark also runs 128.
+inline constexpr std::size_t kMaxSamples = 128;
+// Population: the paper's 100 particles / habitats / fireflies / vectors.
+inline constexpr std::size_t kMaxPopulation = 100;
+// Per-iteration convergence records kept per plan (paper: 100 iterations; Fig. 10/12/14/17).
+inline constexpr std::size_t kMaxIterationRecords = 256;
+
+// --- comms -----------------------------------------------------------------------------------
+inline constexpr std::size_t kModemFrameBytes = hal::kModemFrameBytes;
+// Frames waiting in the link layer: one request in flight plus replies and acknowledgements.
+inline constexpr std::size_t kModemRxQueue = 8;
+inline constexpr std::size_t kModemTxQueue = 4;
+
+}  // namespace rdv::cap

@@ -1,0 +1,19 @@
+// rdv-sim — the SIL host's command line.
+#include <CLI/CLI.hpp>
+
+#include "sil/src/sched_demo.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"rdv-sim: software-in-the-loop host for the AUV rendezvous planner"};
+  app.require_subcommand(1);
+
+  rdv::sil::SchedDemoOptions demo;
+  auto* sd = app.add_subcommand("sched-demo", "run the scheduler on the SIL clock with a synthetic workload");
+  sd->add_option("--seconds", demo.seconds, "simulated seconds")->check(CLI::Range(0.1, 36000.0));
+  sd->add_option("--seed", demo.seed, "workload seed");
+  sd->add_option("--load", demo.load, "workload scale factor")->check(CLI::Range(0.01, 100.0));
+
+  CLI11_PARSE(app, argc, argv);
+  if (sd->parsed()) return rdv::sil::run_sched_demo(demo);
+  return 2;
+}

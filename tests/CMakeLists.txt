@@ -1,0 +1,17 @@
+# tests/: CppUTest suites, one executable per test file and one CTest entry per TEST_GROUP.
+# Standard and Eigen headers come before CppUTest's in every test file (CppUTest's `new` macro
+# breaks placement new otherwise).
+add_library(rdv_test_support INTERFACE)
+target_include_directories(rdv_test_support INTERFACE ${PROJECT_SOURCE_DIR})
+target_link_libraries(rdv_test_support INTERFACE rdv_firmware)
+
+foreach(_suite core sched heap world plan comms mission app sil)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_suite}/CMakeLists.txt)
+    add_subdirectory(${_suite})
+  endif()
+endforeach()
+
+# The dependency rule, checked on every build: firmware/ and hal/ never include sil/, hal/
+# includes nothing of ours.
+add_test(NAME layering.dependency_rule
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayering.cmake)

@@ -1,0 +1,1 @@
+rdv_add_cpputest(test_scheduler SOURCES test_scheduler.cpp LABELS sched)
