@@ -17,6 +17,9 @@ inline constexpr std::size_t kMaxTasks = 16;
 inline constexpr std::size_t kMapMaxCells = 350 * 350;
 // Longest raster side accepted (a narrow corridor map may be long and thin).
 inline constexpr std::size_t kMapMaxSide = 1024;
+// Distance-field nodes: the raster plus a one-cell land ring around it (outside is land), so
+// (rows+2)*(cols+2) = rows*cols + 2*(rows+cols) + 4 <= kMapMaxCells + 4*kMapMaxSide + 4.
+inline constexpr std::size_t kMapMaxFieldNodes = kMapMaxCells + 4 * kMapMaxSide + 4;
 
 // --- world: currents -------------------------------------------------------------------------
 // Horizontal nodes per axis of the current estimate: 100 m spacing over 3.5 km plus one.
@@ -47,5 +50,10 @@ inline constexpr std::size_t kModemFrameBytes = hal::kModemFrameBytes;
 // Frames waiting in the link layer: one request in flight plus replies and acknowledgements.
 inline constexpr std::size_t kModemRxQueue = 8;
 inline constexpr std::size_t kModemTxQueue = 4;
+// Acknowledgements wait apart from data, so a data queue full of unacknowledged frames can never
+// block the ack that would let the peer drain its own queue (two-sided deadlock).
+inline constexpr std::size_t kModemAckQueue = 4;
+// Peers whose counters the link tracks (leader, follower, a spare vehicle, a topside gateway).
+inline constexpr std::size_t kMaxLinkPeers = 4;
 
 }  // namespace rdv::cap

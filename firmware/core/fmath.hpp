@@ -227,6 +227,61 @@ inline double wrap_pi(double a) {
   return a;
 }
 
+// Fast float atan2 for hot loops (the cost function's yaw rates): Abramowitz & Stegun 4.4.49,
+// |error| <= 2e-8 rad for the polynomial on [0, 1] (plus float rounding, ~1e-7 rad in all).
+// Basic operations only, so it is as deterministic as the double version.
+inline float atan2_fast(float y, float x) {
+  const float ax = x < 0.0f ? -x : x;
+  const float ay = y < 0.0f ? -y : y;
+  const bool yneg = __builtin_signbit(y);
+  if (ax == 0.0f && ay == 0.0f) {
+    const float a = __builtin_signbit(x) ? 3.14159265359f : 0.0f;
+    return yneg ? -a : a;
+  }
+  const bool swap = ay > ax;
+  const float z = swap ? ax / ay : ay / ax;  // in [0, 1]
+  const float z2 = z * z;
+  float p = 0.0028662257f;
+  p = p * z2 - 0.0161657367f;
+  p = p * z2 + 0.0429096138f;
+  p = p * z2 - 0.0752896400f;
+  p = p * z2 + 0.1065626393f;
+  p = p * z2 - 0.1420889944f;
+  p = p * z2 + 0.1999355085f;
+  p = p * z2 - 0.3333314528f;
+  float a = z + z * z2 * p;
+  if (swap) a = 1.57079632679f - a;
+  if (__builtin_signbit(x)) a = 3.14159265359f - a;
+  return yneg ? -a : a;
+}
+
+// Fast float exp for hot loops (the firefly attraction of Eq. 31, ~N^2 D calls per generation):
+// x = k ln2 + r with |r| <= ln2/2, Taylor series to r^7 in float (truncation < 6e-9 relative),
+// relative error a few float ulp in all. Basic operations only: deterministic on every target.
+inline float expf_fast(float x) {
+  if (x != x) return x;
+  if (x > 88.3762626647949f) return __builtin_inff();
+  if (x < -87.3365447505531f) return 0.0f;  // below the normal range: flush to zero (documented)
+  constexpr float kInvLn2 = 1.44269504088896341f;
+  constexpr float kLn2Hi = 0.693145751953125f;  // 16 significant bits: k * kLn2Hi exact
+  constexpr float kLn2Lo = 1.42860682030941723e-6f;
+  const float kf = static_cast<float>(detail::round_nearest(static_cast<double>(x * kInvLn2)));
+  const float r = (x - kf * kLn2Hi) - kf * kLn2Lo;
+  float p = 1.0f / 5040.0f;
+  p = p * r + 1.0f / 720.0f;
+  p = p * r + 1.0f / 120.0f;
+  p = p * r + 1.0f / 24.0f;
+  p = p * r + 1.0f / 6.0f;
+  p = p * r + 0.5f;
+  p = p * r + 1.0f;
+  p = p * r + 1.0f;
+  const int k = static_cast<int>(kf);
+  std::uint32_t bits_out = static_cast<std::uint32_t>(k + 127) << 23;
+  float scale;
+  std::memcpy(&scale, &bits_out, sizeof scale);
+  return p * scale;
+}
+
 // float interface: computed in double, rounded once, so float results match on every target.
 inline float sqrtf(float x) { return __builtin_sqrtf(x); }
 inline float expf(float x) { return static_cast<float>(exp(static_cast<double>(x))); }

@@ -1,11 +1,28 @@
 // world/coast_map.hpp — the static no-go zone: the land/water raster and its signed distance
-// field (paper Sec. 4.1; MODEL.md "Ocean").
+// field (paper Sec. 4.1; MODEL.md "Ocean"; docs/ocean-map.md).
 // Owns: a copy of the occupancy raster and the exact Euclidean signed distance field, computed
-// once at init into member storage sized by cap::kMapMaxCells. Never: allocates, reads files
+// once at init into member storage sized by cap::kMapMaxFieldNodes. Never: allocates, reads files
 // (the raster arrives through hal::MissionData), or changes after init.
 //
-// Frame: local NED, metres. The raster's south-west corner is the local origin unless the
-// MapView says otherwise; north = x, east = y.
+// Frame: local NED, metres, north = x, east = y. hal::MapView gives the local north of the
+// raster's top edge and the local east of its left edge (a local map has its south-west corner
+// at the origin).
+//
+// The field (docs/ocean-map.md, "Signed distance field"). Nodes sit at cell centres, plus one
+// ring of nodes just outside the raster which count as land (leaving the area is a violation).
+// For a node p, let D(p) be the Euclidean distance from p's centre to the nearest node centre of
+// the other class (exact, Felzenszwalb-Huttenlocher EDT). Then
+//     s(p) = +(D(p) - cell/2)  for water,     s(p) = -(D(p) - cell/2)  for land,
+// so a water cell next to land along an axis has +cell/2, its land neighbour -cell/2, and the
+// zero crossing lies on their shared pixel edge. Axis neighbours differ by at most one cell.
+//
+// Lipschitz contract (what the planner's segment test may rely on): the lookup is bilinear
+// between nodes, so each partial derivative is a convex combination of axis differences and
+//     |clearance_m(a) - clearance_m(b)| <= |dn| + |de| = lipschitz_length_m(dn, de)
+// (1-Lipschitz in the L1 norm; hence <= sqrt(2) |a - b| in the Euclidean norm). No bilinear
+// interpolant exact at cell centres can be Euclidean 1-Lipschitz in general: around a one-cell
+// islet the corner gradient is (1, 1). A segment a-b is therefore clear when
+//     clearance_m(a) + clearance_m(b) >= lipschitz_length_m(b - a).
 #pragma once
 #include <cstdint>
 
@@ -17,16 +34,33 @@ namespace rdv::world {
 
 class CoastMap {
  public:
-  // Validates the view (sizes within capacity, finite positive cell size, non-null data) and
-  // builds the distance field. On failure the map stays not-ready and the status says why.
+  // What clearance_m() returns for a query it cannot answer (map not ready, NaN coordinate):
+  // deep land, so that a caller which forgets to check counts it as a collision.
+  static constexpr float kNoClearance_m = -1.0e9f;
+
+  // Validates the view (non-null data; rows, cols in 1..cap::kMapMaxSide and rows*cols <=
+  // cap::kMapMaxCells; finite positive cell size; finite origin) and builds the distance field.
+  // On failure the map stays not-ready and the status says why:
+  //   InvalidArgument: null data, zero rows/cols, cell size <= 0;
+  //   OutOfRange: a side or the cell count above capacity, cell size or origin beyond float
+  //   resolution (cell > 1e5 m, |origin| > 1e7 m);  NotFinite: NaN or infinite cell size/origin.
+  // Does not allocate; takes O(rows*cols) time (median figure in docs/performance-map.md).
   Status init(const hal::MapView& view);
   bool ready() const { return ready_; }
 
   // Signed clearance to the coast in metres at a local position: positive in water, negative
-  // on land, bilinear between cell centres. Outside the raster the map counts as land
-  // (leaving the operating area is a violation), with the clearance decreasing away from it.
-  // The field is 1-Lipschitz, which the planner relies on for segment checks (MODEL.md).
+  // on land, bilinear between node centres, continuous, exact at cell centres, 1-Lipschitz in
+  // the L1 norm (contract above). Outside the ring of land nodes around the raster the value is
+  // min(field at the nearest ring point, -distance to the raster): it keeps decreasing away
+  // from the area (floored at kNoClearance_m, so it stays finite). NaN input or a map not
+  // ready: kNoClearance_m, counted.
   float clearance_m(float north_m, float east_m) const;
+  // The length the segment test must compare against (see the Lipschitz contract).
+  static float lipschitz_length_m(float d_north_m, float d_east_m) {
+    return (d_north_m < 0.0f ? -d_north_m : d_north_m) + (d_east_m < 0.0f ? -d_east_m : d_east_m);
+  }
+  // clearance_m(north, east) > 0: the planner's notion of water (differs from the raw raster
+  // only within a fraction of a cell of the coast, where bilinear rounds pixel corners).
   bool is_water(float north_m, float east_m) const;
 
   std::uint16_t rows() const { return rows_; }
@@ -37,18 +71,43 @@ class CoastMap {
   float north_m() const { return south_m_ + static_cast<float>(rows_) * cell_m_; }
   float west_m() const { return west_m_; }
   float east_m() const { return west_m_ + static_cast<float>(cols_) * cell_m_; }
-  // Raw field at cell centre (row r from the north, column c from the west), for tests/plots.
+  // UTM of the local origin and zone, as handed over (for exports and plots).
+  double utm_easting0_m() const { return utm_easting0_m_; }
+  double utm_northing0_m() const { return utm_northing0_m_; }
+  std::int16_t utm_zone() const { return utm_zone_; }
+  std::uint32_t water_cells() const { return water_cells_; }
+
+  // Field s(p) at the centre of cell (r from the north, c from the west); out-of-range indices
+  // or not ready: kNoClearance_m.
   float cell_clearance_m(std::uint16_t r, std::uint16_t c) const;
   bool cell_is_water(std::uint16_t r, std::uint16_t c) const;
+  // Centre of cell (r, c) in the local frame.
+  float cell_north_m(std::uint16_t r) const { return north_m() - (static_cast<float>(r) + 0.5f) * cell_m_; }
+  float cell_east_m(std::uint16_t c) const { return west_m_ + (static_cast<float>(c) + 0.5f) * cell_m_; }
+
+  // Queries answered with kNoClearance_m (NaN coordinate or not ready).
+  std::uint32_t rejected_queries() const { return rejected_queries_; }
 
  private:
-  float sdf_m_[cap::kMapMaxCells] = {};
+  float node(std::uint32_t R, std::uint32_t C) const { return field_[R * stride_ + C]; }
+  float bilinear(float u, float v) const;
+  void compute_edt();
+
+  // Padded node grid: (rows+2) x (cols+2), row-major, ring = land. Node (R, C) is cell
+  // (R-1, C-1).
+  float field_[cap::kMapMaxFieldNodes] = {};
   std::uint8_t water_[cap::kMapMaxCells] = {};
+  std::uint32_t stride_ = 0;
+  std::uint32_t water_cells_ = 0;
+  mutable std::uint32_t rejected_queries_ = 0;
   std::uint16_t rows_ = 0;
   std::uint16_t cols_ = 0;
   float cell_m_ = 0.0f;
   float south_m_ = 0.0f;
   float west_m_ = 0.0f;
+  double utm_easting0_m_ = 0.0;
+  double utm_northing0_m_ = 0.0;
+  std::int16_t utm_zone_ = 0;
   bool ready_ = false;
 };
 

@@ -19,14 +19,26 @@ struct ObstacleForecast {
   float radius_m = 0.0f;               // physical radius estimate
   float sigma0_m = 0.0f;               // 1-sigma position uncertainty at t0_s
   float sigma_growth_m2_per_s = 0.0f;  // variance growth while unobserved (random walk)
+  // Refinements from the tracker's constant-velocity filter (both zero = the plain random walk
+  // above): 1-sigma velocity uncertainty at t0_s, and white-acceleration spectral density.
+  float sigma_v_mps = 0.0f;
+  float accel_psd_m2_per_s3 = 0.0f;
 
   // Predicted centre at mission time t_s (constant-velocity model).
   Vec3f centre_at(float t_s) const { return position_m + velocity_mps * (t_s - t0_s); }
-  // 2-sigma collision boundary at t_s: radius + 2 sqrt(sigma0^2 + q (t - t0)).
-  float boundary_at(float t_s) const {
+  // 1-sigma position uncertainty at t_s, dt = t - t0 (clamped at 0):
+  //   sigma(dt)^2 = (sigma0 + sigma_v dt)^2 + q dt + a dt^3 / 3.
+  // For a constant-velocity Kalman filter whose position and velocity covariances have largest
+  // eigenvalues <= sigma0^2 and sigma_v^2, this bounds the predicted variance in every
+  // direction (Cauchy-Schwarz on the cross term), so the boundary is conservative.
+  float sigma_at(float t_s) const {
     const float dt = t_s > t0_s ? t_s - t0_s : 0.0f;
-    return radius_m + 2.0f * fm::sqrtf(sigma0_m * sigma0_m + sigma_growth_m2_per_s * dt);
+    const float s = sigma0_m + sigma_v_mps * dt;
+    return fm::sqrtf(s * s + sigma_growth_m2_per_s * dt + accel_psd_m2_per_s3 * dt * dt * dt / 3.0f);
   }
+  // 2-sigma collision boundary at t_s (MODEL.md): radius + 2 sigma(t); with sigma_v and the
+  // acceleration term zero this is radius + 2 sqrt(sigma0^2 + q (t - t0)).
+  float boundary_at(float t_s) const { return radius_m + 2.0f * sigma_at(t_s); }
 };
 
 }  // namespace rdv::world

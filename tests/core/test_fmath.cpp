@@ -2,6 +2,7 @@
 // and a golden hash of 120,000 results that must be identical on every target.
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <string>
@@ -53,6 +54,42 @@ TEST(FmathAccuracy, Atan2WithinFourUlpOfPiEverywhere) {
     const double x = r.uniform(-1e3, 1e3);
     DOUBLES_EQUAL(std::atan2(y, x), fm::atan2(y, x), 4.5e-16 * 4);
   }
+}
+
+TEST(FmathAccuracy, FastFloatAtan2WithinTwoFloatUlpAtPi) {
+  rdv::Pcg32 r(9u, 10u);
+  float worst = 0.0f;
+  for (int i = 0; i < 100000; ++i) {
+    const float y = r.uniformf(-1e3f, 1e3f) * (i % 5 == 0 ? 1e-4f : 1.0f);
+    const float x = r.uniformf(-1e3f, 1e3f);
+    const double err = std::fabs(std::atan2(static_cast<double>(y), static_cast<double>(x)) -
+                                 static_cast<double>(fm::atan2_fast(y, x)));
+    worst = std::fmax(worst, static_cast<float>(err));
+  }
+  char msg[64];
+  std::snprintf(msg, sizeof msg, "atan2_fast worst error %.3g rad", static_cast<double>(worst));
+  CHECK_TEXT(worst < 4e-7f, msg);  // float ulp at pi is 2.4e-7: output rounding dominates
+  CHECK(fm::atan2_fast(0.0f, -1.0f) == 3.14159265359f);
+  CHECK(fm::atan2_fast(-0.0f, -1.0f) == -3.14159265359f);
+  CHECK(fm::atan2_fast(0.0f, 0.0f) == 0.0f);
+  DOUBLES_EQUAL(1.5707963, fm::atan2_fast(5.0f, 0.0f), 1e-6);
+}
+
+TEST(FmathAccuracy, FastFloatExpWithinFourFloatUlp) {
+  rdv::Pcg32 r(11u, 12u);
+  double worst = 0.0;
+  for (int i = 0; i < 100000; ++i) {
+    const float x = r.uniformf(-87.0f, 88.0f);
+    const double want = std::exp(static_cast<double>(x));
+    const double got = static_cast<double>(fm::expf_fast(x));
+    worst = std::fmax(worst, std::fabs(got - want) / want);
+  }
+  char msg[64];
+  std::snprintf(msg, sizeof msg, "expf_fast worst relative error %.3g", worst);
+  CHECK_TEXT(worst < 4.0 * 5.97e-8, msg);  // 4 float ulp (2^-24 relative each)
+  CHECK(fm::expf_fast(0.0f) == 1.0f);
+  CHECK(fm::expf_fast(-100.0f) == 0.0f);
+  CHECK(std::isinf(fm::expf_fast(100.0f)));
 }
 
 TEST(FmathAccuracy, SqrtIsCorrectlyRounded) {

@@ -1,2 +1,6 @@
 # The proof of no heap on the host: zero allocations after firmware init across many frames.
-rdv_add_cpputest(test_no_heap SOURCES test_no_heap.cpp alloc_counter.cpp LABELS heap)
+# rdv_test_alloc_counter (an object library: its malloc interposition must always be linked) is
+# shared by every suite that proves a component heap-free.
+add_library(rdv_test_alloc_counter OBJECT alloc_counter.cpp)
+target_include_directories(rdv_test_alloc_counter PUBLIC ${PROJECT_SOURCE_DIR})
+rdv_add_cpputest(test_no_heap SOURCES test_no_heap.cpp LIBS rdv_test_alloc_counter LABELS heap)

@@ -1,0 +1,110 @@
+// app/vehicle_app.hpp — the follower's firmware as one object: every component in static
+// member storage, wired to the HAL by the task table (the vehicle's timing contract).
+// Owns: the components, the task table and the scheduler, and moving plain structs between
+// them in table order. Never: allocates after init, blocks, or knows which HAL backend (SIL or
+// vehicle) it runs on. It is large (the map's distance field): make it static.
+#pragma once
+#include <array>
+#include <cstdint>
+
+#include "firmware/comms/link.hpp"
+#include "firmware/core/capacity.hpp"
+#include "firmware/core/status.hpp"
+#include "firmware/mission/guidance.hpp"
+#include "firmware/mission/mission.hpp"
+#include "firmware/plan/planner.hpp"
+#include "firmware/sched/scheduler.hpp"
+#include "firmware/world/coast_map.hpp"
+#include "firmware/world/current_field.hpp"
+#include "firmware/world/obstacle_tracker.hpp"
+#include "hal/interfaces.hpp"
+
+namespace rdv::app {
+
+struct VehicleHal {
+  const hal::Clock& clock;
+  hal::Navigation& navigation;
+  hal::Sonar& sonar;
+  hal::Hadcp& hadcp;
+  hal::Modem& modem;
+  hal::Autopilot& autopilot;
+  hal::LogSink& log;
+  hal::MissionData& data;
+};
+
+struct AppConfig {
+  plan::PlannerConfig planner{};
+  mission::MissionConfig mission{};
+  mission::GuidanceConfig guidance{};
+  comms::LinkConfig link{};
+  world::ObstacleTrackerConfig tracker{};
+  float current_significance_mps = 0.05f;  // current change that counts as a re-plan trigger
+  std::uint8_t leader_id = 2;
+};
+
+// Non-volatile record keys in hal::MissionData.
+inline constexpr std::uint16_t kRecordLinkCounter = 1;
+
+class VehicleApp {
+ public:
+  static constexpr std::uint32_t kLoopHz = 20;  // 50 ms frames
+
+  explicit VehicleApp(const VehicleHal& hal);
+  VehicleApp(const VehicleApp&) = delete;
+  VehicleApp& operator=(const VehicleApp&) = delete;
+
+  // Init from what MissionData hands over (map, forecast) and the configuration. On failure the
+  // status says why and a log line names the component; the vehicle must not run the frame loop.
+  Status init(const AppConfig& config);
+  // One scheduler frame (the SIL calls this once per simulated frame).
+  void run_frame();
+
+  // Read-only views for telemetry, tests and the SIL's reports.
+  const mission::Mission& mission() const { return mission_; }
+  const plan::Planner& planner() const { return planner_; }
+  const mission::Guidance& guidance() const { return guidance_; }
+  const world::CoastMap& coast() const { return coast_; }
+  const world::CurrentField& current() const { return current_; }
+  const world::ObstacleTracker& tracker() const { return tracker_; }
+  const comms::Link& link() const { return link_; }
+  const hal::NavEstimate& nav() const { return nav_; }
+  const hal::AutopilotSetpoint& setpoint() const { return setpoint_; }
+  std::size_t task_count() const;
+  const sched::Task<VehicleApp>& task(std::size_t i) const;
+  const sched::TaskStats& task_stats(std::size_t i) const;
+  std::uint32_t frame_overruns() const { return scheduler_.frame_overruns(); }
+  std::uint32_t sensor_rejections() const { return sensor_rejections_; }
+
+  // The tasks of the table (static so the table can be constexpr).
+  static void task_navigation(VehicleApp& a);
+  static void task_sonar(VehicleApp& a);
+  static void task_hadcp(VehicleApp& a);
+  static void task_modem(VehicleApp& a);
+  static void task_mission(VehicleApp& a);
+  static void task_planner(VehicleApp& a);
+  static void task_guidance(VehicleApp& a);
+  static void task_telemetry(VehicleApp& a);
+
+ private:
+  float now_s() const { return static_cast<float>(static_cast<double>(hal_.clock.now_us()) * 1e-6); }
+  void log_event(const mission::MissionEvent& e);
+  void log(hal::LogLevel level, const char* component, const char* text) { hal_.log.write(level, component, text); }
+
+  VehicleHal hal_;
+  AppConfig config_{};
+  world::CoastMap coast_{};
+  world::CurrentField current_{};
+  world::ObstacleTracker tracker_{};
+  plan::Planner planner_{};
+  mission::Guidance guidance_{};
+  mission::Mission mission_;
+  comms::Link link_;
+  hal::NavEstimate nav_{};
+  hal::AutopilotSetpoint setpoint_{};
+  std::uint32_t sensor_rejections_ = 0;
+  std::uint32_t persisted_counter_ = 0;
+  bool ready_ = false;
+  sched::Scheduler<VehicleApp, 8> scheduler_;
+};
+
+}  // namespace rdv::app

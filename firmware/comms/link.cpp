@@ -1,0 +1,282 @@
+#include "firmware/comms/link.hpp"
+
+namespace rdv::comms {
+
+Status Link::configure(const LinkConfig& config) {
+  if (config.own_id == kBroadcastId || config.retry_interval_us == 0 ||
+      config.first_counter == 0) {
+    return Status::InvalidArgument;
+  }
+  config_ = config;
+  next_counter_ = config.first_counter;
+  counter_exhausted_ = false;
+  for (TxSlot& s : tx_) s = TxSlot{};
+  for (Peer& p : peers_) p = Peer{};
+  acks_.clear();
+  rx_.clear();
+  outcomes_.clear();
+  counters_ = LinkCounters{};
+  configured_ = true;
+  return Status::Ok;
+}
+
+std::size_t Link::frames_pending() const {
+  std::size_t n = 0;
+  for (const TxSlot& s : tx_) n += s.used ? 1u : 0u;
+  return n;
+}
+
+Status Link::encode_sealed(const Message& m, std::uint8_t destination_id, hal::ModemFrame& out,
+                           std::uint32_t& counter) {
+  if (counter_exhausted_) {
+    ++counters_.counter_exhausted;
+    return Status::Full;
+  }
+  const Status s = encode_frame(m, config_.own_id, destination_id, next_counter_, out);
+  if (s != Status::Ok) return s;  // no counter consumed by a frame that was never built
+  if (config_.authenticator != nullptr) {
+    write_tag(out, config_.authenticator->tag(out.bytes, kMacCoveredBytes));
+  }
+  counter = next_counter_;
+  // Never reuse a counter: after 2^32 - 1 frames (400 years at one frame per 3 s) the link stops.
+  if (next_counter_ == 0xFFFFFFFFu) {
+    counter_exhausted_ = true;
+  } else {
+    ++next_counter_;
+  }
+  return Status::Ok;
+}
+
+Result<std::uint32_t> Link::send(const Message& message, std::uint8_t destination_id,
+                                 hal::TimeUs now_us) {
+  if (!configured_) return Status::NotReady;
+  if (message.type == MessageType::Ack || destination_id == config_.own_id) {
+    return Status::InvalidArgument;
+  }
+  TxSlot* slot = nullptr;
+  for (TxSlot& s : tx_) {
+    if (!s.used) {
+      slot = &s;
+      break;
+    }
+  }
+  if (slot == nullptr) {
+    ++counters_.tx_queue_full;
+    return Status::Full;
+  }
+  hal::ModemFrame frame{};
+  std::uint32_t counter = 0;
+  const Status s = encode_sealed(message, destination_id, frame, counter);
+  if (s != Status::Ok) return s;
+  frame.time_us = now_us;
+  slot->used = true;
+  slot->reliable = needs_ack(message.type) && destination_id != kBroadcastId;
+  slot->transmissions = 0;
+  slot->destination_id = destination_id;
+  slot->type = message.type;
+  slot->counter = counter;
+  slot->due_us = now_us;
+  slot->frame = frame;
+  return counter;
+}
+
+void Link::poll(hal::TimeUs now_us) {
+  if (!configured_) return;
+  hal::ModemFrame frame{};
+  for (std::size_t i = 0; i < cap::kModemRxQueue && modem_.receive(frame); ++i) {
+    handle_frame(frame);
+  }
+  for (TxSlot& s : tx_) {
+    if (s.used && s.reliable && s.transmissions > config_.max_retries && now_us >= s.due_us) {
+      ++counters_.given_up;
+      finish(s, false);
+    }
+  }
+  transmit_one(now_us);
+}
+
+void Link::transmit_one(hal::TimeUs now_us) {
+  // Acks first: they are what lets the peer stop resending, and they are sent only once.
+  if (!acks_.empty()) {
+    hal::ModemFrame f = acks_.peek(0).value().frame;
+    f.time_us = now_us;
+    if (!modem_.transmit(f)) {
+      ++counters_.busy;  // half duplex: keep it, try on the next poll
+      return;
+    }
+    PendingAck done{};
+    (void)acks_.pop(done);
+    ++counters_.sent;
+    ++counters_.acks_sent;
+    return;
+  }
+  // Then the oldest due data frame (lowest counter: first queued, first sent).
+  TxSlot* next = nullptr;
+  for (TxSlot& s : tx_) {
+    if (s.used && now_us >= s.due_us && (next == nullptr || s.counter < next->counter)) next = &s;
+  }
+  if (next == nullptr) return;
+  next->frame.time_us = now_us;
+  if (!modem_.transmit(next->frame)) {
+    ++counters_.busy;
+    return;
+  }
+  if (next->transmissions == 0) {
+    ++counters_.sent;
+  } else {
+    ++counters_.retried;
+  }
+  ++next->transmissions;
+  if (!next->reliable) {
+    next->used = false;  // best effort: handed over once, done
+    return;
+  }
+  // The retry clock starts when the modem takes the frame, not when it was queued.
+  next->due_us = now_us + config_.retry_interval_us;
+}
+
+void Link::finish(TxSlot& slot, bool delivered) {
+  SendOutcome o;
+  o.counter = slot.counter;
+  o.type = slot.type;
+  o.destination_id = slot.destination_id;
+  o.delivered = delivered;
+  o.transmissions = slot.transmissions;
+  outcomes_.push_overwrite(o);  // the mission reads these; if it does not, the oldest go (counted)
+  slot = TxSlot{};
+}
+
+bool Link::tag_ok(const hal::ModemFrame& frame, std::uint64_t tag) {
+  if (config_.authenticator == nullptr) return tag == 0;
+  const std::uint64_t expected = config_.authenticator->tag(frame.bytes, kMacCoveredBytes);
+  // Compare without an early exit, so the time taken does not reveal the matching prefix.
+  std::uint64_t diff = expected ^ tag;
+  diff |= diff >> 32;
+  return static_cast<std::uint32_t>(diff) == 0;
+}
+
+Link::Peer* Link::peer_for(std::uint8_t id) {
+  Peer* free_slot = nullptr;
+  for (Peer& p : peers_) {
+    if (p.used && p.id == id) return &p;
+    if (!p.used && free_slot == nullptr) free_slot = &p;
+  }
+  if (free_slot != nullptr) {
+    *free_slot = Peer{};
+    free_slot->id = id;
+  }
+  return free_slot;  // not marked used until a frame from it is accepted
+}
+
+Link::Freshness Link::freshness(const Peer& p, std::uint32_t counter) {
+  if (!p.used || counter > p.highest) return Freshness::New;
+  const std::uint32_t behind = p.highest - counter;
+  if (behind >= kReplayWindow) return Freshness::Stale;
+  return ((p.seen >> behind) & 1u) ? Freshness::Duplicate : Freshness::New;
+}
+
+void Link::mark_seen(Peer& p, std::uint32_t counter) {
+  if (!p.used) {
+    p.used = true;
+    p.highest = counter;
+    p.seen = 1;
+    return;
+  }
+  if (counter > p.highest) {
+    const std::uint32_t shift = counter - p.highest;
+    p.seen = shift >= kReplayWindow ? 1u : ((p.seen << shift) | 1u);
+    p.highest = counter;
+  } else {
+    p.seen |= 1u << (p.highest - counter);
+  }
+}
+
+void Link::queue_ack(std::uint8_t destination_id, std::uint32_t acked_counter) {
+  for (std::size_t i = 0; i < acks_.size(); ++i) {
+    const PendingAck a = acks_.peek(i).value();
+    if (a.destination_id == destination_id && a.acked_counter == acked_counter) return;
+  }
+  if (acks_.full()) {
+    ++counters_.ack_queue_full;
+    return;
+  }
+  PendingAck a;
+  a.destination_id = destination_id;
+  a.acked_counter = acked_counter;
+  Ack ack;
+  ack.acked_counter = acked_counter;
+  std::uint32_t counter = 0;
+  if (encode_sealed(Message::of(ack), destination_id, a.frame, counter) != Status::Ok) return;
+  (void)acks_.push(a);
+}
+
+void Link::handle_ack(std::uint8_t source_id, std::uint32_t acked_counter) {
+  for (TxSlot& s : tx_) {
+    if (s.used && s.reliable && s.transmissions > 0 && s.counter == acked_counter &&
+        s.destination_id == source_id) {
+      ++counters_.acked;
+      finish(s, true);
+      return;
+    }
+  }
+  ++counters_.unmatched_acks;
+}
+
+void Link::handle_frame(const hal::ModemFrame& frame) {
+  DecodedFrame d;
+  const FrameError e = decode_frame(frame, d);
+  if (e != FrameError::None) {
+    ++counters_.rejected[static_cast<std::size_t>(e)];
+    return;
+  }
+  if (!tag_ok(frame, d.header.tag)) {
+    ++counters_.rejected[static_cast<std::size_t>(FrameError::BadTag)];
+    return;
+  }
+  const FrameHeader& h = d.header;
+  const bool to_us = h.destination_id == config_.own_id;
+  if ((!to_us && h.destination_id != kBroadcastId) || h.source_id == config_.own_id) {
+    ++counters_.not_for_us;
+    return;
+  }
+  Peer* peer = peer_for(h.source_id);
+  if (peer == nullptr) {
+    ++counters_.peer_table_full;
+    return;
+  }
+  const bool wants_ack = to_us && needs_ack(h.type);
+  switch (freshness(*peer, h.counter)) {
+    case Freshness::Duplicate:
+      ++counters_.duplicates;
+      // The sender is still resending: our ack was lost. Ack again, deliver nothing.
+      if (wants_ack) queue_ack(h.source_id, h.counter);
+      return;
+    case Freshness::Stale:
+      ++counters_.stale;
+      // "Stop sending this frame: I hold it or something newer from you."
+      if (wants_ack) queue_ack(h.source_id, h.counter);
+      return;
+    case Freshness::New:
+      break;
+  }
+  if (h.type == MessageType::Ack) {
+    mark_seen(*peer, h.counter);
+    ++counters_.received;
+    handle_ack(h.source_id, d.message.ack.acked_counter);
+    return;
+  }
+  ReceivedMessage r;
+  r.header = h;
+  r.message = d.message;
+  r.time_us = frame.time_us;
+  if (rx_.push(r) != Status::Ok) {
+    // Not marked seen and not acked: the sender's retry gets another chance once we drain.
+    ++counters_.rx_queue_full;
+    return;
+  }
+  mark_seen(*peer, h.counter);
+  ++counters_.received;
+  if (wants_ack) queue_ack(h.source_id, h.counter);
+}
+
+}  // namespace rdv::comms

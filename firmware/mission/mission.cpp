@@ -1,0 +1,311 @@
+#include "firmware/mission/mission.hpp"
+
+#include <cmath>
+
+namespace rdv::mission {
+
+const char* to_string(MissionState s) {
+  switch (s) {
+    case MissionState::Loiter: return "loiter";
+    case MissionState::Planning: return "planning";
+    case MissionState::Transit: return "transit";
+    case MissionState::Waiting: return "waiting";
+    case MissionState::Met: return "met";
+    case MissionState::Failsafe: return "failsafe";
+  }
+  return "?";
+}
+
+const char* to_string(MissionEventType t) {
+  switch (t) {
+    case MissionEventType::RequestReceived: return "request_received";
+    case MissionEventType::RequestRejected: return "request_rejected";
+    case MissionEventType::PlanAccepted: return "plan_accepted";
+    case MissionEventType::PlanFailed: return "plan_failed";
+    case MissionEventType::ProceedSent: return "proceed_sent";
+    case MissionEventType::CancelSent: return "cancel_sent";
+    case MissionEventType::ReplanStarted: return "replan_started";
+    case MissionEventType::ReplanAccepted: return "replan_accepted";
+    case MissionEventType::ReplanRejected: return "replan_rejected";
+    case MissionEventType::Arrived: return "arrived";
+    case MissionEventType::Met: return "rendezvous";
+    case MissionEventType::ModemSilence: return "modem_silence";
+    case MissionEventType::Failsafe: return "failsafe";
+  }
+  return "?";
+}
+
+namespace {
+bool same_rendezvous(const comms::RendezvousRequest& a, const comms::RendezvousRequest& b) {
+  return a.request_id == b.request_id && a.north_m == b.north_m && a.east_m == b.east_m && a.depth_m == b.depth_m &&
+         a.rendezvous_time_s == b.rendezvous_time_s && a.tolerance_s == b.tolerance_s;
+}
+Vec3f point_of(const comms::RendezvousRequest& r) {
+  return Vec3f(static_cast<float>(r.north_m), static_cast<float>(r.east_m), static_cast<float>(r.depth_m));
+}
+}  // namespace
+
+Status Mission::configure(const MissionConfig& config) {
+  for (int a = 0; a < 3; ++a)
+    if (!(config.volume_max_m[a] > config.volume_min_m[a])) return Status::InvalidArgument;
+  if (!(config.arrive_radius_m > 0.0f) || !(config.loiter_radius_m > 0.0f) || !(config.modem_silence_s > 0.0f) ||
+      config.plan_iterations == 0 || config.replan_iterations == 0)
+    return Status::InvalidArgument;
+  config_ = config;
+  state_ = MissionState::Loiter;
+  guidance_.loiter(config.loiter_centre_m, config.loiter_radius_m);
+  configured_ = true;
+  return Status::Ok;
+}
+
+void Mission::emit(MissionEventType type, float now_s, float a, float b, std::uint8_t code, std::uint32_t evals) {
+  MissionEvent e;
+  e.type = type;
+  e.time_s = now_s;
+  e.value_a = a;
+  e.value_b = b;
+  e.code = code;
+  e.request_id = request_.request_id;
+  e.evaluations = evals;
+  events_.push_overwrite(e);  // keeps the newest; drops are counted (events_dropped)
+}
+
+void Mission::send_cancel(comms::CancelReason reason, const Vec3f& pos, float now_s) {
+  comms::Cancel c;
+  c.request_id = request_.request_id;
+  c.reason = reason;
+  c.follower_north_m = pos.x();
+  c.follower_east_m = pos.y();
+  c.follower_depth_m = pos.z();
+  outbox_.push_overwrite(comms::Message::of(c));
+  emit(MissionEventType::CancelSent, now_s, 0.0f, 0.0f, static_cast<std::uint8_t>(reason));
+}
+
+void Mission::send_proceed(const Vec3f& pos, float now_s) {
+  const plan::Plan& p = planner_.current();
+  comms::Proceed m;
+  m.request_id = request_.request_id;
+  m.planned_tf_s = p.breakdown.tf_s;
+  m.eta_s = static_cast<double>(p.t0_s) + static_cast<double>(p.breakdown.tf_s);
+  m.follower_north_m = pos.x();
+  m.follower_east_m = pos.y();
+  m.follower_depth_m = pos.z();
+  outbox_.push_overwrite(comms::Message::of(m));
+  emit(MissionEventType::ProceedSent, now_s, static_cast<float>(m.eta_s));
+}
+
+bool Mission::validate(const comms::RendezvousRequest& r, float now_s, comms::CancelReason& why) const {
+  const Vec3f xf = point_of(r);
+  if (!std::isfinite(xf.x()) || !std::isfinite(xf.y()) || !std::isfinite(xf.z()) ||
+      !std::isfinite(r.rendezvous_time_s) || !std::isfinite(r.tolerance_s)) {
+    why = comms::CancelReason::Other;
+    return false;
+  }
+  for (int a = 0; a < 3; ++a) {
+    if (xf[a] < config_.volume_min_m[a] || xf[a] > config_.volume_max_m[a]) {
+      why = comms::CancelReason::PointOutsideVolume;
+      return false;
+    }
+  }
+  if (coast_.ready() && coast_.clearance_m(xf.x(), xf.y()) < config_.point_clearance_m) {
+    why = comms::CancelReason::PointOnLand;
+    return false;
+  }
+  if (r.rendezvous_time_s <= static_cast<double>(now_s) || r.tolerance_s <= 0.0) {
+    why = comms::CancelReason::RendezvousTimePast;
+    return false;
+  }
+  return true;
+}
+
+void Mission::on_request(const comms::RendezvousRequest& request, float now_s) {
+  last_heard_s_ = now_s;
+  pending_ = request;
+  has_pending_ = true;
+}
+
+plan::PlanProblem Mission::problem_from(const Vec3f& pos, float now_s) const {
+  plan::PlanProblem p;
+  p.start_m = pos;
+  p.goal_m = point_of(request_);
+  p.t0_s = now_s;
+  p.time_to_go_s = static_cast<float>(request_.rendezvous_time_s - static_cast<double>(now_s));
+  if (p.time_to_go_s < 1.0f) p.time_to_go_s = 1.0f;
+  p.eps_s = static_cast<float>(request_.tolerance_s);
+  p.volume_min_m = config_.volume_min_m;
+  p.volume_max_m = config_.volume_max_m;
+  return p;
+}
+
+plan::WorldView Mission::world_view() {
+  obstacle_count_ = tracker_.ready() ? tracker_.forecasts(obstacles_, cap::kMaxTracks) : 0;
+  plan::WorldView w;
+  w.coast = coast_.ready() ? &coast_ : nullptr;
+  w.current = current_.ready() ? &current_ : nullptr;
+  w.obstacles = obstacles_;
+  w.obstacle_count = obstacle_count_;
+  return w;
+}
+
+plan::ReplanInputs Mission::inputs(float cross_track_m, bool feasible) const {
+  plan::ReplanInputs in;
+  in.current_version = current_.version();
+  in.obstacle_version = tracker_.version();
+  in.rendezvous_version = rendezvous_version_;
+  in.cross_track_m = cross_track_m;
+  in.path_feasible = feasible;
+  return in;
+}
+
+void Mission::start_plan(const Vec3f& pos, float now_s, bool warm, std::uint16_t iterations) {
+  const plan::WorldView w = world_view();  // the obstacle snapshot stays fixed for the episode
+  (void)planner_.begin(problem_from(pos, now_s), w, warm, iterations);
+  monitor_.planned_with(inputs(0.0f, true));
+}
+
+void Mission::follow_current_path() {
+  if (planner_.sample_current(world_view(), path_samples_).ok()) guidance_.follow(path_samples_);
+}
+
+void Mission::go_loiter(const Vec3f& pos) {
+  state_ = MissionState::Loiter;
+  replanning_ = false;
+  planner_.clear_current();
+  guidance_.loiter(Vec3f(pos.x(), pos.y(), config_.loiter_centre_m.z()), config_.loiter_radius_m);
+}
+
+void Mission::tick(const hal::NavEstimate& nav, float now_s) {
+  if (!configured_ || !nav.valid) return;
+  const Vec3f pos(static_cast<float>(nav.north_m), static_cast<float>(nav.east_m), static_cast<float>(nav.depth_m));
+
+  // A request that arrived since the last tick.
+  if (has_pending_) {
+    has_pending_ = false;
+    const comms::RendezvousRequest r = pending_;
+    const bool idle = state_ == MissionState::Loiter || state_ == MissionState::Failsafe || state_ == MissionState::Met;
+    const bool repeat = has_request_ && same_rendezvous(r, request_);
+    if (!(repeat && !idle) && !(idle && r.request_id == refused_request_id_ && repeat)) {
+      comms::CancelReason why = comms::CancelReason::Other;
+      const comms::RendezvousRequest previous = request_;
+      request_ = r;
+      emit(MissionEventType::RequestReceived, now_s, static_cast<float>(r.rendezvous_time_s));
+      if (!validate(r, now_s, why)) {
+        emit(MissionEventType::RequestRejected, now_s, 0.0f, 0.0f, static_cast<std::uint8_t>(why));
+        send_cancel(why, pos, now_s);
+        refused_request_id_ = r.request_id;
+        has_request_ = true;
+        if (!idle) go_loiter(pos);
+      } else if (idle) {
+        has_request_ = true;
+        state_ = MissionState::Planning;
+        start_plan(pos, now_s, false, config_.plan_iterations);
+      } else {
+        // A new rendezvous during transit: re-plan towards it (Fig. 3: X_f <- X_nf).
+        (void)previous;
+        ++rendezvous_version_;
+      }
+    }
+  }
+
+  const float tr = static_cast<float>(request_.rendezvous_time_s);
+  const float eps = static_cast<float>(request_.tolerance_s);
+  const bool engaged = state_ == MissionState::Planning || state_ == MissionState::Transit ||
+                       state_ == MissionState::Waiting;
+  // Modem silence: keep going to the point already known (its place and time do not need the
+  // link), but say so; if the silence outlasts the rendezvous window, give up safely.
+  if (engaged && now_s - last_heard_s_ > config_.modem_silence_s) {
+    emit(MissionEventType::ModemSilence, now_s, now_s - last_heard_s_);
+    last_heard_s_ = now_s;  // one event per silence period
+  }
+
+  switch (state_) {
+    case MissionState::Loiter:
+    case MissionState::Met:
+    case MissionState::Failsafe:
+      break;
+    case MissionState::Planning:
+      if (!planner_.planning()) {
+        if (planner_.outcome() == plan::PlanOutcome::Feasible) {
+          const plan::Plan& p = planner_.current();
+          emit(MissionEventType::PlanAccepted, now_s, p.breakdown.tf_s, p.breakdown.total, 0,
+               p.first_feasible_evaluation);
+          follow_current_path();
+          send_proceed(pos, now_s);
+          state_ = MissionState::Transit;
+          last_replan_s_ = now_s;
+        } else {
+          emit(MissionEventType::PlanFailed, now_s, planner_.last_candidate().breakdown.tf_s,
+               planner_.last_candidate().breakdown.total);
+          send_cancel(comms::CancelReason::NoFeasiblePath, pos, now_s);
+          refused_request_id_ = request_.request_id;
+          go_loiter(pos);
+        }
+      }
+      break;
+    case MissionState::Transit: {
+      if (replanning_ && !planner_.planning()) {
+        replanning_ = false;
+        if (planner_.outcome() == plan::PlanOutcome::Feasible) {
+          const plan::Plan& p = planner_.current();
+          emit(MissionEventType::ReplanAccepted, now_s, p.breakdown.tf_s, p.breakdown.total,
+               static_cast<std::uint8_t>(last_reason_), p.first_feasible_evaluation);
+          follow_current_path();
+          path_feasible_ = true;
+          if (last_reason_ == plan::ReplanReason::NewRendezvous) send_proceed(pos, now_s);
+        } else {
+          emit(MissionEventType::ReplanRejected, now_s, planner_.last_candidate().breakdown.tf_s,
+               planner_.last_candidate().breakdown.total, static_cast<std::uint8_t>(last_reason_));
+          if (last_reason_ == plan::ReplanReason::NewRendezvous) {
+            // The path being flown leads to the old point: it no longer serves the request.
+            send_cancel(comms::CancelReason::NoFeasiblePath, pos, now_s);
+            refused_request_id_ = request_.request_id;
+            go_loiter(pos);
+            break;
+          }
+        }
+      }
+      if ((pos - point_of(request_)).norm() < config_.arrive_radius_m) {
+        emit(MissionEventType::Arrived, now_s, now_s - tr);
+        state_ = MissionState::Waiting;
+        guidance_.hold(point_of(request_));
+        break;
+      }
+      if (now_s > tr + eps) {
+        emit(MissionEventType::Failsafe, now_s, now_s - tr);
+        send_cancel(comms::CancelReason::Other, pos, now_s);
+        state_ = MissionState::Failsafe;
+        guidance_.hold(pos);
+        break;
+      }
+      if (!replanning_ && !planner_.planning()) {
+        if (now_s - last_check_s_ >= config_.check_interval_s) {
+          last_check_s_ = now_s;
+          const Result<plan::CostBreakdown> r = planner_.check_current(now_s, world_view());
+          path_feasible_ = !r.ok() || r.value().collision <= 0.0f;
+        }
+        const plan::ReplanReason reason = monitor_.check(inputs(guidance_.cross_track_m(), path_feasible_));
+        const bool urgent = reason == plan::ReplanReason::NewRendezvous || reason == plan::ReplanReason::PredictedViolation;
+        if (reason != plan::ReplanReason::None && (urgent || now_s - last_replan_s_ >= config_.replan_min_interval_s)) {
+          last_reason_ = reason;
+          last_replan_s_ = now_s;
+          ++replans_;
+          emit(MissionEventType::ReplanStarted, now_s, 0.0f, 0.0f, static_cast<std::uint8_t>(reason));
+          start_plan(pos, now_s, true, config_.replan_iterations);
+          replanning_ = true;
+        }
+      }
+      break;
+    }
+    case MissionState::Waiting:
+      if (now_s >= tr - eps) {
+        emit(MissionEventType::Met, now_s, now_s - tr);
+        state_ = MissionState::Met;
+      } else if (now_s > tr + eps) {
+        emit(MissionEventType::Failsafe, now_s, now_s - tr);
+        state_ = MissionState::Failsafe;
+      }
+      break;
+  }
+}
+
+}  // namespace rdv::mission

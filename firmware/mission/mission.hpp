@@ -1,0 +1,145 @@
+// mission/mission.hpp — the follower's rendezvous state machine (paper Sec. 2, MODEL.md
+// "Rendezvous"): loiter until a request; validate it; plan; proceed and fly, or cancel and keep
+// loitering; re-plan on the triggers during transit; arrive, wait, meet — with failsafes for
+// modem silence and for requests that cannot be met.
+// Owns: the mission state, the request being served, what to send, and the mission events.
+// Never: allocates, reads the clock (time is an argument), talks to the modem directly (the app
+// moves messages between the mission and comms::Link), or flies without an accepted path.
+#pragma once
+#include <cstdint>
+
+#include "firmware/comms/messages.hpp"
+#include "firmware/core/capacity.hpp"
+#include "firmware/core/math.hpp"
+#include "firmware/core/ring_buffer.hpp"
+#include "firmware/core/status.hpp"
+#include "firmware/mission/guidance.hpp"
+#include "firmware/plan/planner.hpp"
+#include "firmware/world/coast_map.hpp"
+#include "firmware/world/current_field.hpp"
+#include "firmware/world/obstacle_tracker.hpp"
+
+namespace rdv::mission {
+
+enum class MissionState : std::uint8_t {
+  Loiter,    // circling, waiting for a request
+  Planning,  // first plan for a request
+  Transit,   // flying the accepted path (re-planning on triggers)
+  Waiting,   // at the rendezvous point, early: holding
+  Met,       // rendezvous achieved (at the point within Tr +- eps)
+  Failsafe,  // gave the rendezvous up (modem silence, missed time): holding at a safe point
+};
+const char* to_string(MissionState s);
+
+enum class MissionEventType : std::uint8_t {
+  RequestReceived,
+  RequestRejected,  // validated and refused: cancel with reason
+  PlanAccepted,     // first plan: value_a = tf, value_b = cost
+  PlanFailed,       // no feasible path within the budget
+  ProceedSent,
+  CancelSent,       // code = comms::CancelReason
+  ReplanStarted,    // code = plan::ReplanReason
+  ReplanAccepted,   // value_a = tf, value_b = cost
+  ReplanRejected,   // kept the path being flown
+  Arrived,
+  Met,
+  ModemSilence,
+  Failsafe,
+};
+const char* to_string(MissionEventType t);
+
+struct MissionEvent {
+  MissionEventType type = MissionEventType::RequestReceived;
+  float time_s = 0.0f;
+  float value_a = 0.0f;
+  float value_b = 0.0f;
+  std::uint8_t code = 0;
+  std::uint16_t request_id = 0;
+  std::uint32_t evaluations = 0;  // planner evaluations (plans) / first feasible evaluation
+};
+
+struct MissionConfig {
+  Vec3f loiter_centre_m = Vec3f(500.0f, 500.0f, 30.0f);
+  float loiter_radius_m = 150.0f;
+  Vec3f volume_min_m = Vec3f(0.0f, 0.0f, 0.0f);
+  Vec3f volume_max_m = Vec3f(3500.0f, 3500.0f, 1000.0f);
+  float point_clearance_m = 20.0f;   // a rendezvous point closer than this to land is refused
+  float arrive_radius_m = 30.0f;     // at the point
+  float modem_silence_s = 900.0f;    // no valid frame from the leader for this long: failsafe
+  float replan_min_interval_s = 20.0f;   // between non-urgent re-plans
+  float check_interval_s = 5.0f;     // how often the flown path is re-checked in the latest world
+  std::uint16_t plan_iterations = 100;   // first plan: population x this evaluations
+  std::uint16_t replan_iterations = 30;  // warm re-plans: population x this evaluations
+};
+
+class Mission {
+ public:
+  Mission(plan::Planner& planner, Guidance& guidance, const world::CoastMap& coast,
+          const world::CurrentField& current, const world::ObstacleTracker& tracker)
+      : planner_(planner), guidance_(guidance), coast_(coast), current_(current), tracker_(tracker) {}
+  Mission(const Mission&) = delete;
+  Mission& operator=(const Mission&) = delete;
+
+  Status configure(const MissionConfig& config);
+
+  // A rendezvous request from the leader (already authenticated and de-duplicated by the link).
+  void on_request(const comms::RendezvousRequest& request, float now_s);
+  // Any valid frame from the leader: the link is alive.
+  void on_leader_heard(float now_s) { last_heard_s_ = now_s; }
+
+  // One mission step. `nav` must be a valid estimate; an invalid one keeps the current mode.
+  void tick(const hal::NavEstimate& nav, float now_s);
+
+  bool pop_outgoing(comms::Message& out) { return outbox_.pop(out) == Status::Ok; }
+  bool pop_event(MissionEvent& out) { return events_.pop(out) == Status::Ok; }
+
+  MissionState state() const { return state_; }
+  bool has_request() const { return has_request_; }
+  const comms::RendezvousRequest& request() const { return request_; }
+  std::uint32_t replans() const { return replans_; }
+  std::uint32_t events_dropped() const { return events_.dropped(); }
+  plan::ReplanReason last_replan_reason() const { return last_reason_; }
+
+ private:
+  void emit(MissionEventType type, float now_s, float a = 0.0f, float b = 0.0f, std::uint8_t code = 0,
+            std::uint32_t evals = 0);
+  void send_cancel(comms::CancelReason reason, const Vec3f& pos, float now_s);
+  void send_proceed(const Vec3f& pos, float now_s);
+  bool validate(const comms::RendezvousRequest& r, float now_s, comms::CancelReason& why) const;
+  plan::PlanProblem problem_from(const Vec3f& pos, float now_s) const;
+  plan::WorldView world_view();
+  void start_plan(const Vec3f& pos, float now_s, bool warm, std::uint16_t iterations);
+  void follow_current_path();
+  void go_loiter(const Vec3f& pos);
+  plan::ReplanInputs inputs(float cross_track_m, bool feasible) const;
+
+  plan::Planner& planner_;
+  Guidance& guidance_;
+  const world::CoastMap& coast_;
+  const world::CurrentField& current_;
+  const world::ObstacleTracker& tracker_;
+  MissionConfig config_{};
+  plan::ReplanMonitor monitor_{};
+  MissionState state_ = MissionState::Loiter;
+  comms::RendezvousRequest request_{};
+  comms::RendezvousRequest pending_{};
+  bool has_request_ = false;
+  bool has_pending_ = false;
+  std::uint16_t refused_request_id_ = 0xffffu;  // do not re-plan a request already refused
+  std::uint32_t rendezvous_version_ = 0;
+  bool replanning_ = false;
+  float last_replan_s_ = -1e9f;
+  float last_check_s_ = -1e9f;
+  float last_heard_s_ = 0.0f;
+  bool path_feasible_ = true;
+  std::uint32_t replans_ = 0;
+  plan::ReplanReason last_reason_ = plan::ReplanReason::None;
+  world::ObstacleForecast obstacles_[cap::kMaxTracks];
+  std::size_t obstacle_count_ = 0;
+  plan::TrajectoryHistory path_samples_{};
+  RingBuffer<comms::Message, 4> outbox_{};
+  RingBuffer<MissionEvent, 32> events_{};
+  bool configured_ = false;
+};
+
+}  // namespace rdv::mission

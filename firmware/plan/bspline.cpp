@@ -1,0 +1,93 @@
+// plan/bspline.cpp — basis of the clamped B-spline, computed once in double and stored in float.
+#include "firmware/plan/bspline.hpp"
+
+namespace rdv::plan {
+
+Status BSplineBasis::init(std::uint8_t control_points, std::uint8_t degree, std::uint16_t samples) {
+  n_ = 0;
+  p_ = 0;
+  s_ = 0;
+  if (control_points < 2 || control_points > cap::kMaxControlPoints) return Status::OutOfRange;
+  if (degree < 1 || degree >= control_points) return Status::InvalidArgument;
+  if (samples < 2 || samples > cap::kMaxSamples) return Status::OutOfRange;
+
+  const int n = control_points;
+  const int p = degree;
+  const int m = n + p + 1;  // number of knots
+  double t[kMaxKnots] = {};
+  const int interior_spans = n - p;
+  for (int j = 0; j < m; ++j) {
+    if (j <= p) {
+      t[j] = 0.0;
+    } else if (j >= n) {
+      t[j] = 1.0;
+    } else {
+      t[j] = static_cast<double>(j - p) / static_cast<double>(interior_spans);
+    }
+    knots_[j] = static_cast<float>(t[j]);
+  }
+
+  for (int k = 0; k < samples; ++k) {
+    for (int i = 0; i < n; ++i) w_[k][i] = 0.0f;
+    const double u = static_cast<double>(k) / static_cast<double>(samples - 1);
+    // Span s with t[s] <= u < t[s+1], s in [p, n-1]; u = 1 belongs to the last span so that the
+    // curve ends exactly at the last control point.
+    int s = n - 1;
+    if (k < samples - 1) {
+      s = p;
+      while (s < n - 1 && u >= t[s + 1]) ++s;
+    }
+    // The triangular scheme of Piegl & Tiller, "The NURBS Book", A2.2: the p+1 nonzero basis
+    // functions N_{s-p..s, p}(u), free of the 0/0 cases of the plain Cox-de Boor recursion.
+    double left[cap::kMaxControlPoints + 1] = {};
+    double right[cap::kMaxControlPoints + 1] = {};
+    double nb[cap::kMaxControlPoints + 1] = {};
+    nb[0] = 1.0;
+    for (int j = 1; j <= p; ++j) {
+      left[j] = u - t[s + 1 - j];
+      right[j] = t[s + j] - u;
+      double saved = 0.0;
+      for (int r = 0; r < j; ++r) {
+        const double temp = nb[r] / (right[r + 1] + left[j - r]);
+        nb[r] = saved + right[r + 1] * temp;
+        saved = left[j - r] * temp;
+      }
+      nb[j] = saved;
+    }
+    first_[k] = static_cast<std::uint8_t>(s - p);
+    for (int j = 0; j <= p; ++j) w_[k][s - p + j] = static_cast<float>(nb[j]);
+  }
+  n_ = control_points;
+  p_ = degree;
+  s_ = samples;
+  return Status::Ok;
+}
+
+void BSplineBasis::evaluate(const Vec3f* control, Vec3f* positions) const {
+  for (std::uint16_t k = 0; k < s_; ++k) {
+    const int first = first_[k];
+    float x = 0.0f, y = 0.0f, z = 0.0f;
+    for (int i = first; i <= first + p_; ++i) {
+      const float b = w_[k][i];
+      x += b * control[i].x();
+      y += b * control[i].y();
+      z += b * control[i].z();
+    }
+    positions[k] = Vec3f(x, y, z);
+  }
+}
+
+float BSplineBasis::weight(std::uint16_t sample, std::uint8_t control) const {
+  if (sample >= s_ || control >= n_) return 0.0f;
+  return w_[sample][control];
+}
+
+std::uint8_t BSplineBasis::first_nonzero(std::uint16_t sample) const {
+  return sample < s_ ? first_[sample] : 0;
+}
+
+float BSplineBasis::knot(std::uint8_t j) const {
+  return (s_ != 0 && j <= n_ + p_) ? knots_[j] : 0.0f;
+}
+
+}  // namespace rdv::plan

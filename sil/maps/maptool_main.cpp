@@ -1,0 +1,247 @@
+// sil/maps/maptool_main.cpp — rdv-maptool: make, inspect and draw coast masks.
+//   rdv-maptool kmeans --image X.png --k 3 --seed 1 --out mask.pgm [--rule blue-over-red]
+//   rdv-maptool render --map X.pgm --out X.svg|X.png [--field] [--scale 2] [--band-m 25]
+//   rdv-maptool compare --a mask.pgm --b reference.pgm [--min-agreement 0.95]
+//   rdv-maptool info --map X.pgm
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include "firmware/world/coast_map.hpp"
+#include "sil/maps/kmeans.hpp"
+#include "sil/maps/map_loader.hpp"
+#include "sil/maps/map_render.hpp"
+#include "sil/maps/png_io.hpp"
+
+namespace maps = rdv::sil::maps;
+
+namespace {
+
+rdv::world::CoastMap g_map;  // ~620 KB: static, never on the stack
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+int run_kmeans(const std::string& image_path, int k, std::uint64_t seed, int max_iter, const std::string& rule_name,
+               const std::string& out_path, double cell_m, int epsg, double e0, double n0) {
+  maps::KmeansOptions opt;
+  opt.k = k;
+  opt.seed = seed;
+  opt.max_iterations = max_iter;
+  if (!maps::parse_water_rule(rule_name, opt.rule)) {
+    std::fprintf(stderr, "rdv-maptool: unknown rule '%s' (blue-over-red or bluest)\n", rule_name.c_str());
+    return 2;
+  }
+  auto img = maps::read_png(image_path);
+  if (!img.ok()) {
+    std::fprintf(stderr, "rdv-maptool: %s\n", img.error().c_str());
+    return 1;
+  }
+  const auto& im = img.value();
+  if (im.width > 65535 || im.height > 65535) {
+    std::fprintf(stderr, "rdv-maptool: %s: image too large for a mask\n", image_path.c_str());
+    return 1;
+  }
+  maps::KmeansResult res;
+  if (std::string e = maps::kmeans_segment(im, opt, res); !e.empty()) {
+    std::fprintf(stderr, "rdv-maptool: %s\n", e.c_str());
+    return 2;
+  }
+  maps::GreyRaster mask;
+  mask.cols = static_cast<std::uint16_t>(im.width);
+  mask.rows = static_cast<std::uint16_t>(im.height);
+  mask.pixels.resize(res.water.size());
+  std::size_t wet = 0;
+  for (std::size_t i = 0; i < res.water.size(); ++i) {
+    mask.pixels[i] = res.water[i] ? 255 : 0;
+    wet += res.water[i];
+  }
+  const std::string comment = "k-means mask of " + image_path + " (k=" + std::to_string(k) + ", seed=" +
+                              std::to_string(seed) + ", rule=" + maps::to_string(opt.rule) + "), 255=water 0=land";
+  if (std::string e = maps::write_pgm(out_path, mask, comment); !e.empty()) {
+    std::fprintf(stderr, "rdv-maptool: %s\n", e.c_str());
+    return 1;
+  }
+  maps::MapMetadata meta;
+  const std::string base = out_path.substr(out_path.find_last_of('/') == std::string::npos ? 0 : out_path.find_last_of('/') + 1);
+  meta.name = base.substr(0, base.find_last_of('.'));
+  meta.rows = mask.rows;
+  meta.cols = mask.cols;
+  meta.cell_m = cell_m;
+  meta.epsg = epsg;
+  meta.utm_zone = static_cast<std::int16_t>(epsg == 0 ? 0 : (epsg < 32700 ? epsg % 100 : -(epsg % 100)));
+  meta.e_min_m = e0;
+  meta.e_max_m = e0 + mask.cols * cell_m;
+  meta.n_min_m = n0;
+  meta.n_max_m = n0 + mask.rows * cell_m;
+  meta.water_fraction = static_cast<double>(wet) / static_cast<double>(res.water.size());
+  meta.extra.emplace_back("encoding", base + " binary PGM (P5); 255 = water, 0 = land; row 0 = north, col 0 = west");
+  meta.extra.emplace_back("method", "k-means (paper Eq. 15) on RGB of " + image_path + ": k = " + std::to_string(k) +
+                                        ", seed " + std::to_string(seed) + ", k-means++ init (PCG32), " +
+                                        std::to_string(res.iterations) + " Lloyd iterations" +
+                                        (res.converged ? " (converged)" : " (iteration cap)") + "; water rule " +
+                                        maps::to_string(opt.rule));
+  const std::string txt = maps::metadata_path_for(out_path);
+  if (std::string e = maps::write_metadata(txt, meta); !e.empty()) {
+    std::fprintf(stderr, "rdv-maptool: %s\n", e.c_str());
+    return 1;
+  }
+  std::printf("k-means: %ux%u pixels, k=%d, seed=%llu, %d iterations%s, objective %.6g\n", im.width, im.height, k,
+              static_cast<unsigned long long>(seed), res.iterations, res.converged ? " (converged)" : " (cap)",
+              res.objective);
+  for (int j = 0; j < k; ++j) {
+    std::printf("  cluster %d: %zu px, mean RGB (%.1f, %.1f, %.1f) -> %s\n", j, res.count[j], res.centre_rgb[3 * j],
+                res.centre_rgb[3 * j + 1], res.centre_rgb[3 * j + 2], res.cluster_is_water[j] ? "water" : "land");
+  }
+  std::printf("water fraction %.4f; wrote %s and %s\n", meta.water_fraction, out_path.c_str(), txt.c_str());
+  return 0;
+}
+
+int run_compare(const std::string& a, const std::string& b, double min_agreement) {
+  auto ra = maps::read_pgm(a);
+  auto rb = maps::read_pgm(b);
+  if (!ra.ok() || !rb.ok()) {
+    std::fprintf(stderr, "rdv-maptool: %s\n", (!ra.ok() ? ra.error() : rb.error()).c_str());
+    return 1;
+  }
+  if (ra.value().rows != rb.value().rows || ra.value().cols != rb.value().cols) {
+    std::fprintf(stderr, "rdv-maptool: %s is %ux%u but %s is %ux%u\n", a.c_str(), ra.value().cols, ra.value().rows,
+                 b.c_str(), rb.value().cols, rb.value().rows);
+    return 1;
+  }
+  const auto& pa = ra.value().pixels;
+  const auto& pb = rb.value().pixels;
+  std::size_t agree = 0, ww = 0, wl = 0, lw = 0, ll = 0;
+  for (std::size_t i = 0; i < pa.size(); ++i) {
+    const bool x = pa[i] >= 128, y = pb[i] >= 128;
+    agree += x == y;
+    (x ? (y ? ww : wl) : (y ? lw : ll))++;
+  }
+  const double f = static_cast<double>(agree) / static_cast<double>(pa.size());
+  std::printf("agreement %.4f (%zu of %zu pixels); water/water %zu, water/land %zu, land/water %zu, land/land %zu\n", f,
+              agree, pa.size(), ww, wl, lw, ll);
+  if (min_agreement > 0.0 && f < min_agreement) {
+    std::fprintf(stderr, "rdv-maptool: agreement %.4f below the required %.4f\n", f, min_agreement);
+    return 3;
+  }
+  return 0;
+}
+
+bool load_into_map(const std::string& path) {
+  auto m = maps::load_map(path);
+  if (!m.ok()) {
+    std::fprintf(stderr, "rdv-maptool: %s\n", m.error().c_str());
+    return false;
+  }
+  const rdv::Status st = g_map.init(m.value().view());
+  if (st != rdv::Status::Ok) {
+    std::fprintf(stderr, "rdv-maptool: %s: CoastMap::init failed: %s\n", path.c_str(), rdv::to_string(st));
+    return false;
+  }
+  return true;
+}
+
+int run_render(const std::string& map_path, const std::string& out, const maps::RenderOptions& opt) {
+  if (!load_into_map(map_path)) return 1;
+  if (ends_with(out, ".png")) {
+    const maps::RgbImage img = maps::render_image(g_map, opt);
+    if (std::string e = maps::write_png(out, img); !e.empty()) {
+      std::fprintf(stderr, "rdv-maptool: %s\n", e.c_str());
+      return 1;
+    }
+  } else if (ends_with(out, ".svg")) {
+    std::string svg;
+    if (std::string e = maps::render_svg(g_map, opt, svg); !e.empty()) {
+      std::fprintf(stderr, "rdv-maptool: %s: %s\n", out.c_str(), e.c_str());
+      return 1;
+    }
+    std::ofstream f(out);
+    f << svg;
+    if (!f) {
+      std::fprintf(stderr, "rdv-maptool: %s: write error\n", out.c_str());
+      return 1;
+    }
+  } else {
+    std::fprintf(stderr, "rdv-maptool: %s: output must end in .svg or .png\n", out.c_str());
+    return 2;
+  }
+  std::printf("wrote %s\n", out.c_str());
+  return 0;
+}
+
+int run_info(const std::string& map_path) {
+  auto m = maps::load_map(map_path);
+  if (!m.ok()) {
+    std::fprintf(stderr, "rdv-maptool: %s\n", m.error().c_str());
+    return 1;
+  }
+  const auto& lm = m.value();
+  std::printf("%s: %u x %u cells (cols x rows) of %g m, EPSG %d (zone %d), E %.1f .. %.1f, N %.1f .. %.1f, water %.4f\n",
+              map_path.c_str(), lm.cols, lm.rows, lm.cell_m, lm.meta.epsg, lm.meta.utm_zone, lm.meta.e_min_m,
+              lm.meta.e_max_m, lm.meta.n_min_m, lm.meta.n_max_m, lm.water_fraction());
+  if (!load_into_map(map_path)) return 1;
+  float lo = 0.0f, hi = 0.0f;
+  for (std::uint16_t r = 0; r < g_map.rows(); ++r)
+    for (std::uint16_t c = 0; c < g_map.cols(); ++c) {
+      const float d = g_map.cell_clearance_m(r, c);
+      lo = d < lo ? d : lo;
+      hi = d > hi ? d : hi;
+    }
+  std::printf("signed clearance at cell centres: %.1f .. %.1f m\n", lo, hi);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"rdv-maptool: coast masks for the rendezvous planner (k-means from an image, render, compare)"};
+  app.require_subcommand(1);
+
+  auto* km = app.add_subcommand("kmeans", "cluster a colour image with k-means (paper Eq. 15) into a water mask");
+  std::string image, out, rule = "blue-over-red";
+  int k = 3, max_iter = 100, epsg = 0;
+  std::uint64_t seed = 1;
+  double cell_m = 10.0, e0 = 0.0, n0 = 0.0;
+  km->add_option("--image", image, "input PNG")->required();
+  km->add_option("--k", k, "number of clusters")->capture_default_str();
+  km->add_option("--seed", seed, "PCG32 seed of the k-means++ initialisation")->capture_default_str();
+  km->add_option("--max-iterations", max_iter, "Lloyd iteration cap")->capture_default_str();
+  km->add_option("--rule", rule, "water rule: blue-over-red (clusters with mean B > mean R) or bluest")
+      ->capture_default_str();
+  km->add_option("--out", out, "output mask .pgm (a metadata .txt is written beside it)")->required();
+  km->add_option("--cell-m", cell_m, "cell size written to the metadata")->capture_default_str();
+  km->add_option("--epsg", epsg, "UTM EPSG code for the metadata (0 = local grid)")->capture_default_str();
+  km->add_option("--easting0", e0, "UTM easting of the west edge")->capture_default_str();
+  km->add_option("--northing0", n0, "UTM northing of the south edge")->capture_default_str();
+
+  auto* rd = app.add_subcommand("render", "draw a map (and optionally its signed distance field) as SVG or PNG");
+  std::string map_path, render_out;
+  maps::RenderOptions ropt;
+  rd->add_option("--map", map_path, "mask .pgm with its .txt")->required();
+  rd->add_option("--out", render_out, "output .svg or .png")->required();
+  rd->add_flag("--field", ropt.field, "shade the signed distance field");
+  rd->add_option("--scale", ropt.scale, "output pixels per cell")->capture_default_str();
+  rd->add_option("--band-m", ropt.band_m, "field band width in metres (0 = automatic)")->capture_default_str();
+  rd->add_option("--title", ropt.title, "SVG title");
+
+  auto* cmp = app.add_subcommand("compare", "pixel agreement of two masks (>= 128 = water)");
+  std::string a, b;
+  double min_agreement = 0.0;
+  cmp->add_option("--a", a, "first mask .pgm")->required();
+  cmp->add_option("--b", b, "second (reference) mask .pgm")->required();
+  cmp->add_option("--min-agreement", min_agreement, "exit 3 if the agreement is below this fraction");
+
+  auto* info = app.add_subcommand("info", "load a map, print its metadata and field range");
+  std::string info_map;
+  info->add_option("--map", info_map, "mask .pgm with its .txt")->required();
+
+  CLI11_PARSE(app, argc, argv);
+  if (km->parsed()) return run_kmeans(image, k, seed, max_iter, rule, out, cell_m, epsg, e0, n0);
+  if (rd->parsed()) return run_render(map_path, render_out, ropt);
+  if (cmp->parsed()) return run_compare(a, b, min_agreement);
+  if (info->parsed()) return run_info(info_map);
+  return 2;
+}
