@@ -22,6 +22,7 @@ else()
   set(_rdv_sil_default OFF)
 endif()
 option(RDV_BUILD_SIL "Build the SIL host, its tools and benchmarks (host only)" ${_rdv_sil_default})
+option(RDV_BUILD_FUZZ "Build the libFuzzer targets of tests/fuzz and their smoke tests (clang; preset fuzz)" OFF)
 
 include(Determinism)   # -ffp-contract=off everywhere, refuses fast-math
 include(Warnings)      # rdv_strict_warnings(): warnings as errors for firmware/ and hal/
@@ -41,4 +42,7 @@ endif()
 if(RDV_BUILD_TESTS)
   include(CppUTest)
   add_subdirectory(tests)
+endif()
+if(RDV_BUILD_FUZZ AND NOT RDV_BUILD_TESTS)
+  add_subdirectory(tests/fuzz)  # with RDV_BUILD_TESTS, tests/ adds it among the other suites
 endif()

@@ -4,5 +4,10 @@ function(rdv_strict_warnings target)
     -Wall -Wextra -Wpedantic -Werror
     -Wshadow -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual
     -Wnull-dereference -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough
-    -Wmisleading-indentation -Wduplicated-cond -Wlogical-op)
+    -Wmisleading-indentation)
+  # GCC-only checks (clang, used by the fuzz preset, does not know them).
+  target_compile_options(${target} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wduplicated-cond -Wlogical-op>)
+  # Clang's -Wdouble-promotion also flags float arguments passed to double parameters, which
+  # GCC (the gate for firmware/) accepts: a warning, not an error, under clang.
+  target_compile_options(${target} PRIVATE $<$<CXX_COMPILER_ID:Clang>:-Wno-error=double-promotion>)
 endfunction()

@@ -6,7 +6,7 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 ./scripts/setup.sh
 
-presets=(cortex-m7 aarch64 host-asan host)
+presets=(cortex-m7 aarch64 host-asan fuzz host)
 for preset in "${presets[@]}"; do
   echo
   echo "=== preset ${preset} ==="

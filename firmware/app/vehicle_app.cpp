@@ -81,21 +81,18 @@ Status VehicleApp::init(const AppConfig& config) {
     log(hal::LogLevel::Error, "app", line.c_str());
     return s;
   }
-  // The link's message counter must never be reused across restarts: resume after the stored one.
+  // The link keeps its own non-volatile record (docs/security.md): a counter reservation stored
+  // before any frame carries a counter (never reused across restarts) and the peers' replay
+  // windows (a frame accepted before a restart is not accepted again after it).
   comms::LinkConfig link_config = config.link;
-  std::uint8_t rec[4] = {};
-  if (hal_.data.load(kRecordLinkCounter, rec, sizeof rec) == sizeof rec) {
-    std::uint32_t stored = 0;
-    std::memcpy(&stored, rec, sizeof stored);
-    if (stored >= link_config.first_counter) link_config.first_counter = stored + 1;
-  }
+  link_config.store = &hal_.data;
+  link_config.record_key = kRecordLinkCounter;
   s = link_.configure(link_config);
   if (s != Status::Ok) {
     line.put("modem link configuration refused: ").put(to_string(s));
     log(hal::LogLevel::Error, "app", line.c_str());
     return s;
   }
-  persisted_counter_ = link_config.first_counter;
   ready_ = true;
   log(hal::LogLevel::Info, "app", "init complete");
   return Status::Ok;
@@ -158,13 +155,8 @@ void VehicleApp::task_modem(VehicleApp& a) {
     line.put(" counter=").put_u64(o.counter).put(" transmissions=").put_u64(o.transmissions);
     a.log(o.delivered ? hal::LogLevel::Info : hal::LogLevel::Warn, "event", line.c_str());
   }
-  // Persist the message counter ahead of use (never reused after a restart, issue 7).
-  if (a.link_.next_counter() >= a.persisted_counter_) {
-    const std::uint32_t reserve = a.link_.next_counter() + 16u;
-    std::uint8_t rec[4];
-    std::memcpy(rec, &reserve, sizeof reserve);
-    if (a.hal_.data.store(kRecordLinkCounter, rec, sizeof rec)) a.persisted_counter_ = reserve;
-  }
+  // The counter reservation and the replay windows are stored by the link itself (in poll and
+  // before a frame would carry an unreserved counter): nothing to persist here.
 }
 
 void VehicleApp::task_mission(VehicleApp& a) {

@@ -307,12 +307,30 @@ void write_tag(hal::ModemFrame& frame, std::uint64_t tag) {
   seal_crc(frame.bytes);
 }
 
-FrameError decode_frame(const std::uint8_t* bytes, std::size_t length, DecodedFrame& out) {
+namespace {
+FrameError check_envelope(const std::uint8_t* bytes, std::size_t length) {
   if (bytes == nullptr || length != kFrameBytes) return FrameError::BadLength;
   // Version before CRC: a later version may place its CRC elsewhere.
   const std::uint8_t version = bytes[kOffsetVersionType] >> 4;
   if (version != kFrameVersion) return FrameError::UnknownVersion;
   if (crc16_ccitt(bytes, kOffsetCrc) != get_be(bytes + kOffsetCrc, 2)) return FrameError::BadCrc;
+  return FrameError::None;
+}
+}  // namespace
+
+FrameError check_envelope(const hal::ModemFrame& frame) {
+  if (frame.length > kFrameBytes) return FrameError::BadLength;  // never read past bytes[]
+  return check_envelope(frame.bytes, frame.length);
+}
+
+std::uint64_t read_tag(const hal::ModemFrame& frame) {
+  return get_be(frame.bytes + kOffsetTag, kTagBytes);
+}
+
+FrameError decode_frame(const std::uint8_t* bytes, std::size_t length, DecodedFrame& out) {
+  const FrameError envelope = check_envelope(bytes, length);
+  if (envelope != FrameError::None) return envelope;
+  const std::uint8_t version = bytes[kOffsetVersionType] >> 4;
   const std::uint8_t type = bytes[kOffsetVersionType] & 0x0Fu;
   if (type == 0 || type > kMaxMessageType) return FrameError::UnknownType;
 

@@ -81,6 +81,13 @@ const char* to_string(FrameError e);
 // over bytes [0, kMacCoveredBytes) of the encoded frame, then call this).
 void write_tag(hal::ModemFrame& frame, std::uint64_t tag);
 
+// The checks that need no parsing, in decode_frame's order: length, version, CRC. The link
+// runs these, then verifies the tag, and only then parses the payload (docs/security.md: a
+// forged frame is counted BadTag whatever garbage its payload holds, and is never parsed).
+[[nodiscard]] FrameError check_envelope(const hal::ModemFrame& frame);
+// The tag bytes of a frame that passed check_envelope.
+std::uint64_t read_tag(const hal::ModemFrame& frame);
+
 // Decodes and checks one received frame. `out` is meaningful only when the result is None.
 [[nodiscard]] FrameError decode_frame(const std::uint8_t* bytes, std::size_t length,
                                       DecodedFrame& out);

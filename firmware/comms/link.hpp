@@ -1,8 +1,8 @@
 // comms/link.hpp — the link layer between the mission logic and hal::Modem: counters, retries
-// until acknowledged, acknowledgements, duplicate/stale suppression, counted rejections.
-// Owns: fixed tx/ack/rx queues (core/capacity.hpp), per-peer replay windows, link counters.
-// Never: allocates, blocks, reads a clock (mission time comes in as an argument), or delivers
-// a frame that failed a check, a duplicate, or a frame older than the replay window.
+// until acknowledged, acknowledgements, tag verification, anti-replay, counted rejections.
+// Owns: fixed tx/ack/rx queues (core/capacity.hpp), per-peer replay windows, link counters, and
+// their non-volatile record (docs/security.md). Never: allocates, blocks, reads a clock, sends a
+// counter not durably reserved, or delivers a forged, corrupted, replayed or stale frame.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -16,12 +16,15 @@
 
 namespace rdv::comms {
 
-// The MAC hook for issue 7 (SipHash-2-4 or AES-CMAC truncated to 64 bits): computes the tag
-// over bytes [0, kMacCoveredBytes) of an encoded frame. Without one, tags are sent as zero and
-// a received non-zero tag is rejected as BadTag.
+// The MAC hook (comms::SipHashAuthenticator, firmware/comms/authenticator.hpp): computes the
+// tag over bytes [0, kMacCoveredBytes) of an encoded frame. Without one, tags are sent as zero
+// and a received non-zero tag is rejected as BadTag.
 class FrameAuthenticator {
  public:
   virtual std::uint64_t tag(const std::uint8_t* bytes, std::size_t length) = 0;
+  // False while the authenticator has no key: a Link refuses to configure with it, and never
+  // seals or accepts a frame through it.
+  virtual bool keyed() const { return true; }
 
  protected:
   ~FrameAuthenticator() = default;
@@ -34,9 +37,22 @@ struct LinkConfig {
   // about 5 km of range at 80 bit/s.
   hal::TimeUs retry_interval_us = 20'000'000;
   std::uint8_t max_retries = 5;    // retransmissions after the first, then give up
-  std::uint32_t first_counter = 1; // issue 7 restores this from MissionData (never reused)
+  // The first counter when there is no stored record (a fresh vehicle). With `store`, the
+  // stored reservation overrides it whenever it is higher (a counter is never reused).
+  std::uint32_t first_counter = 1;
   FrameAuthenticator* authenticator = nullptr;
+  // Non-volatile link state (counter reservation + replay windows) in record `record_key`, so a
+  // restart neither reuses a counter nor accepts a replay of a frame from before it. Null: RAM
+  // only (tests, a link that never restarts).
+  hal::MissionData* store = nullptr;
+  std::uint16_t record_key = 0;
 };
+
+// Counters are reserved in blocks: the record holds a bound B such that no counter >= B has
+// ever been used; a new bound (next + kCounterReserveAhead) is stored before the link gets
+// within kCounterReserveLowWater of the old one. A restart wastes at most one block.
+inline constexpr std::uint32_t kCounterReserveAhead = 32;
+inline constexpr std::uint32_t kCounterReserveLowWater = 16;
 
 // Counters since configure(). `rejected` is indexed by FrameError.
 struct LinkCounters {
@@ -49,14 +65,21 @@ struct LinkCounters {
   std::uint32_t tx_queue_full = 0;     // send() refused for lack of a slot
   std::uint32_t ack_queue_full = 0;    // an ack not queued (the peer's retry will ask again)
   std::uint32_t received = 0;          // frames accepted (delivered messages and acks)
+  // Every refused frame by reason. rejected[BadCrc] is channel corruption; rejected[BadTag] is a
+  // frame with a good CRC whose MAC does not verify: a forgery (or a wrong key).
   std::uint32_t rejected[kFrameErrorCount] = {};
-  std::uint32_t duplicates = 0;        // counter already seen from that source
-  std::uint32_t stale = 0;             // counter older than the replay window
+  std::uint32_t duplicates = 0;        // replayed counter: already accepted from that source
+  std::uint32_t stale = 0;             // old counter: below that source's replay window
   std::uint32_t not_for_us = 0;        // another destination, or our own source id
   std::uint32_t unmatched_acks = 0;    // an ack for nothing we wait on (late or foreign)
   std::uint32_t rx_queue_full = 0;     // accepted frame not deliverable: dropped, not acked
   std::uint32_t peer_table_full = 0;   // a source beyond kMaxLinkPeers
   std::uint32_t counter_exhausted = 0; // send() refused: the 32-bit counter is used up
+  std::uint32_t counter_unreserved = 0;// a frame refused: its counter is not durably reserved
+  std::uint32_t records_stored = 0;    // non-volatile link records written
+  std::uint32_t record_store_failed = 0; // MissionData::store refused (retried next poll)
+  std::uint32_t forged() const { return rejected[static_cast<std::size_t>(FrameError::BadTag)]; }
+  std::uint32_t corrupted() const { return rejected[static_cast<std::size_t>(FrameError::BadCrc)]; }
   std::uint32_t rejected_total() const {
     std::uint32_t n = 0;
     for (std::uint32_t r : rejected) n += r;
@@ -86,12 +109,23 @@ inline constexpr std::uint32_t kReplayWindow = 32;
 
 class Link {
  public:
+  static constexpr std::uint64_t kNoCounterLimit = std::uint64_t{1} << 32;
+  // The stored record: 'L', format 1, reservation bound (u64 BE), peer count, per peer id +
+  // newest counter (u32 BE) + seen bitmap (u32 BE), CRC-16/CCITT-FALSE (BE) of all before it.
+  static constexpr std::size_t kRecordHeaderBytes = 11;
+  static constexpr std::size_t kRecordPeerBytes = 9;
+  static constexpr std::size_t kRecordMaxBytes =
+      kRecordHeaderBytes + kRecordPeerBytes * cap::kMaxLinkPeers + 2;
+
   explicit Link(hal::Modem& modem) : modem_(modem) {}
   Link(const Link&) = delete;
   Link& operator=(const Link&) = delete;
 
-  // Resets queues, peers and counters. InvalidArgument for own_id 255, a zero retry interval
-  // or a zero first counter.
+  // Resets queues, peers and counters. With `store`, resumes from the stored record (counter
+  // reservation, replay windows) and stores a new reservation. InvalidArgument for own_id 255,
+  // a zero retry interval or a zero first counter; NotReady for an authenticator without a key;
+  // Corrupt for a stored record that fails its checks (the link stays unconfigured: a vehicle
+  // that cannot know its counter must not talk).
   [[nodiscard]] Status configure(const LinkConfig& config);
 
   // Queues a message for `destination_id` (kBroadcastId: sent once, never acknowledged).
@@ -110,7 +144,9 @@ class Link {
 
   const LinkCounters& counters() const { return counters_; }
   std::uint32_t outcomes_dropped() const { return outcomes_.dropped(); }
-  std::uint32_t next_counter() const { return next_counter_; }  // persist this (issue 7)
+  std::uint32_t next_counter() const { return next_counter_; }
+  // Exclusive bound of the counters durably reserved (2^32 without a store).
+  std::uint64_t counter_limit() const { return counter_limit_; }
   std::size_t frames_pending() const;                            // data frames not yet done
   std::size_t acks_pending() const { return acks_.size(); }
 
@@ -139,6 +175,9 @@ class Link {
   enum class Freshness : std::uint8_t { New, Duplicate, Stale };
 
   void handle_frame(const hal::ModemFrame& frame);
+  Status load_record();
+  bool store_record(std::uint64_t new_limit);
+  bool ensure_reserved();
   bool tag_ok(const hal::ModemFrame& frame, std::uint64_t tag);
   Peer* peer_for(std::uint8_t id);
   static Freshness freshness(const Peer& p, std::uint32_t counter);
@@ -155,6 +194,8 @@ class Link {
   bool configured_ = false;
   bool counter_exhausted_ = false;
   std::uint32_t next_counter_ = 1;
+  std::uint64_t counter_limit_ = kNoCounterLimit;
+  bool windows_dirty_ = false;  // a replay window changed since the last stored record
   TxSlot tx_[cap::kModemTxQueue]{};
   RingBuffer<PendingAck, cap::kModemAckQueue> acks_{};
   RingBuffer<ReceivedMessage, cap::kModemRxQueue> rx_{};

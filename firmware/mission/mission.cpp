@@ -52,7 +52,23 @@ Status Mission::configure(const MissionConfig& config) {
       config.plan_iterations == 0 || config.replan_iterations == 0)
     return Status::InvalidArgument;
   config_ = config;
+  // A (re)configured mission starts from scratch: the same inputs give the same mission.
   state_ = MissionState::Loiter;
+  request_ = comms::RendezvousRequest{};
+  pending_ = comms::RendezvousRequest{};
+  has_request_ = has_pending_ = false;
+  refused_request_id_ = 0xffffu;
+  rendezvous_version_ = 0;
+  replanning_ = false;
+  last_replan_s_ = last_check_s_ = -1e9f;
+  last_heard_s_ = 0.0f;
+  path_feasible_ = true;
+  replans_ = 0;
+  last_reason_ = plan::ReplanReason::None;
+  obstacle_count_ = 0;
+  outbox_.clear();
+  events_.clear();
+  monitor_.planned_with(plan::ReplanInputs{});
   guidance_.loiter(config.loiter_centre_m, config.loiter_radius_m);
   configured_ = true;
   return Status::Ok;

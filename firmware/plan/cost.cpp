@@ -12,7 +12,24 @@ constexpr float kTinySegmentM = 1e-3f;
 constexpr float kBigCost = 1e30f;
 constexpr int kCoastSubdivisionDepth = 4;      // 16 sub-segments at most per sample segment
 constexpr std::uint16_t kChunk = 8;            // segments per culling chunk (obstacles)
+constexpr std::size_t kMaxChunks = (cap::kMaxSamples + kChunk - 2) / kChunk;  // ceil((S - 1) / kChunk)
+// Performance only (docs/performance-planner.md): each shortcut below skips work whose result
+// is provably an exact 0 contribution, with these safety factors against float rounding.
+constexpr float kYawSafety = 0.999f;     // |atan2(c, d)| <= |c| / d: a turn this far inside r_max adds 0
+constexpr float kCullPadM = 1.0f;        // whole-path obstacle box test: 1 m looser than the chunk test
+constexpr float kClearSkipFactor = 1.0001f;  // squared-distance test of a certainly clear segment
 
+// Box [lo, hi] and the cube of half-side `reach` around c do not meet.
+inline bool box_apart(const Vec3f& c, float reach, const Vec3f& lo, const Vec3f& hi) {
+  return c.x() + reach < lo.x() || c.x() - reach > hi.x() || c.y() + reach < lo.y() || c.y() - reach > hi.y() ||
+         c.z() + reach < lo.z() || c.z() - reach > hi.z();
+}
+// The 2-sigma boundary of the forecast never shrinks with time when every growth parameter is
+// non-negative (each float operation of sigma_at is then monotone), which the culling relies on.
+inline bool boundary_monotone(const world::ObstacleForecast& ob) {
+  return ob.sigma0_m >= 0.0f && ob.sigma_v_mps >= 0.0f && ob.sigma_growth_m2_per_s >= 0.0f &&
+         ob.accel_psd_m2_per_s3 >= 0.0f;
+}
 inline bool finite3(const Vec3f& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
 inline float sq(float v) { return v * v; }
 inline float excess_sq(float value, float limit) {  // max(0, |value| - limit)^2 / limit^2
@@ -67,6 +84,8 @@ Status RendezvousCost::configure(const BSplineBasis& basis, const PlanProblem& p
     }
   }
   evaluations_ = 0;
+  tan_theta_max_ = fm::sinf(limits.theta_max_rad) / fm::cosf(limits.theta_max_rad);
+  inv_margin2_ = 1.0f / (weights.coast_margin_m * weights.coast_margin_m);
   return Status::Ok;
 }
 
@@ -98,7 +117,7 @@ float RendezvousCost::evaluate(const float* x, std::uint16_t dims, float& violat
     violation = kBigCost;
     return kBigCost;
   }
-  const CostBreakdown b = run(x, nullptr);
+  const CostBreakdown b = run<false>(x, nullptr);
   violation = b.violation;
   return b.total;
 }
@@ -109,7 +128,7 @@ CostBreakdown RendezvousCost::evaluate_detailed(const float* x, TrajectoryHistor
     bad.total = bad.violation = kBigCost;
     return bad;
   }
-  return run(x, history);
+  return run<true>(x, history);
 }
 
 // Coast clearance along a segment (MODEL.md): the distance field changes no faster than the
@@ -145,9 +164,10 @@ CostBreakdown RendezvousCost::evaluate_controls(const Vec3f* control_m, Trajecto
       return bad;
     }
   }
-  return run_controls(control_m, history);
+  return run_controls<true>(control_m, history);
 }
 
+template <bool kDetail>
 CostBreakdown RendezvousCost::run(const float* x, TrajectoryHistory* history) {
   for (std::uint16_t d = 0; d < dims_; ++d) {
     if (!std::isfinite(x[d])) {
@@ -159,9 +179,10 @@ CostBreakdown RendezvousCost::run(const float* x, TrajectoryHistory* history) {
   }
   Vec3f ctrl[cap::kMaxControlPoints];
   control_points(x, ctrl);
-  return run_controls(ctrl, history);
+  return run_controls<kDetail>(ctrl, history);
 }
 
+template <bool kDetail>
 CostBreakdown RendezvousCost::run_controls(const Vec3f* ctrl, TrajectoryHistory* history) {
   ++evaluations_;
   CostBreakdown out;
@@ -171,9 +192,9 @@ CostBreakdown RendezvousCost::run_controls(const Vec3f* ctrl, TrajectoryHistory*
 
   const float speed = limits_.speed_mps;
   const float v2 = speed * speed;
-  const float tan_theta_max = fm::sinf(limits_.theta_max_rad) / fm::cosf(limits_.theta_max_rad);
+  const float tan_theta_max = tan_theta_max_;  // sin / cos of theta_max, once per configure
   const float margin = weights_.coast_margin_m;
-  const float inv_margin2 = 1.0f / (margin * margin);
+  const float inv_margin2 = inv_margin2_;
 
   float t_at[cap::kMaxSamples];  // time since X0 at each sample
   t_at[0] = 0.0f;
@@ -242,8 +263,13 @@ CostBreakdown RendezvousCost::run_controls(const Vec3f* ctrl, TrajectoryHistory*
         const float cross = prev_cos_psi * sin_psi - prev_sin_psi * cos_psi;
         const float dot = prev_cos_psi * cos_psi + prev_sin_psi * sin_psi;
         const float h = 0.5f * (prev_dt + dt);
-        r = h > 0.0f ? fm::atan2_fast(cross, dot) / h : 0.0f;
-        sum_yaw += excess_sq(r, limits_.r_max_radps);
+        // For dot > 0, |atan2(cross, dot)| <= |cross| / dot: a turn certainly inside r_max adds
+        // exactly 0, so the atan2 is needed only near or beyond the limit (or for the history).
+        const bool inside = dot > 0.0f && std::fabs(cross) < kYawSafety * limits_.r_max_radps * h * dot;
+        if (!inside || history != nullptr) {
+          r = h > 0.0f ? fm::atan2_fast(cross, dot) / h : 0.0f;
+          sum_yaw += excess_sq(r, limits_.r_max_radps);
+        }
       }
       if (history != nullptr) psi = fm::atan2_fast(sin_psi, cos_psi);
       prev_cos_psi = cos_psi;
@@ -251,9 +277,12 @@ CostBreakdown RendezvousCost::run_controls(const Vec3f* ctrl, TrajectoryHistory*
       prev_dt = dt;
       have_prev = true;
       if (world_.coast != nullptr && t_at[k] + dt >= problem_.check_from_s) {
-        const float viol = coast_segment_violation(p[k], p[k + 1], coast_d[k] - margin, coast_d[k + 1] - margin,
-                                                   kCoastSubdivisionDepth);
-        collision += viol * viol * inv_margin2;
+        // The first test of coast_segment_violation inline: most segments pass it and add 0.
+        const float da = coast_d[k] - margin, db = coast_d[k + 1] - margin;
+        if (!(da + db >= world::CoastMap::lipschitz_length_m(d.x(), d.y()))) {
+          const float viol = coast_segment_violation(p[k], p[k + 1], da, db, kCoastSubdivisionDepth);
+          collision += viol * viol * inv_margin2;
+        }
       }
     }
     t_at[k + 1] = t_at[k] + dt;
@@ -289,35 +318,78 @@ CostBreakdown RendezvousCost::run_controls(const Vec3f* ctrl, TrajectoryHistory*
   float min_obst = 1e30f;
   if (world_.obstacle_count > 0) {
     const float t0 = problem_.t0_s;
+    // Chunk boxes of the path (they do not depend on the obstacle) and the whole path's box.
+    // Also each chunk's time window [ta, tb] (mission time).
+    Vec3f box_lo[kMaxChunks], box_hi[kMaxChunks];
+    float chunk_ta[kMaxChunks], chunk_tb[kMaxChunks];
+    Vec3f path_lo = p[0], path_hi = p[0];
+    std::uint16_t chunks = 0;
+    for (std::uint16_t k0 = 0; k0 + 1 < samples; k0 = static_cast<std::uint16_t>(k0 + kChunk), ++chunks) {
+      const std::uint16_t k1 = static_cast<std::uint16_t>((k0 + kChunk < samples - 1) ? k0 + kChunk : samples - 1);
+      Vec3f lo = p[k0], hi = p[k0];
+      for (std::uint16_t k = static_cast<std::uint16_t>(k0 + 1); k <= k1; ++k) {
+        lo = lo.cwiseMin(p[k]);
+        hi = hi.cwiseMax(p[k]);
+      }
+      box_lo[chunks] = lo;
+      box_hi[chunks] = hi;
+      chunk_ta[chunks] = t0 + t_at[k0];
+      chunk_tb[chunks] = t0 + t_at[k1];
+      path_lo = path_lo.cwiseMin(lo);
+      path_hi = path_hi.cwiseMax(hi);
+    }
     for (std::size_t o = 0; o < world_.obstacle_count; ++o) {
       const world::ObstacleForecast& ob = world_.obstacles[o];
       const float vel = ob.velocity_mps.norm();
-      for (std::uint16_t k0 = 0; k0 + 1 < samples; k0 = static_cast<std::uint16_t>(k0 + kChunk)) {
+      const bool monotone = boundary_monotone(ob);
+      float boundary_end = 0.0f;  // the boundary at the end of the plan: >= every earlier one
+      if (monotone) {
+        // Whole-path test first: with a boundary that never shrinks, the reach over the whole
+        // plan contains every chunk's reach below, so an obstacle clear of it (by kCullPadM more,
+        // for rounding) would be culled by every chunk test too.
+        const float ta = t0 + t_at[0], tb = t0 + tf;
+        const Vec3f cmid = ob.centre_at(0.5f * (ta + tb));
+        boundary_end = ob.boundary_at(tb);
+        const float reach = 0.5f * vel * (tb - ta) + boundary_end + weights_.obstacle_margin_m + kCullPadM;
+        if (box_apart(cmid, reach, path_lo, path_hi)) continue;
+      }
+      std::uint16_t chunk = 0;
+      for (std::uint16_t k0 = 0; k0 + 1 < samples; k0 = static_cast<std::uint16_t>(k0 + kChunk), ++chunk) {
         const std::uint16_t k1 = static_cast<std::uint16_t>((k0 + kChunk < samples - 1) ? k0 + kChunk : samples - 1);
         // Chunk box of the path and the obstacle's reach over the chunk's time window.
-        Vec3f lo = p[k0], hi = p[k0];
-        for (std::uint16_t k = static_cast<std::uint16_t>(k0 + 1); k <= k1; ++k) {
-          lo = lo.cwiseMin(p[k]);
-          hi = hi.cwiseMax(p[k]);
-        }
-        const float ta = t0 + t_at[k0], tb = t0 + t_at[k1];
+        const float ta = chunk_ta[chunk], tb = chunk_tb[chunk];
         const Vec3f cmid = ob.centre_at(0.5f * (ta + tb));
-        const float reach = 0.5f * vel * (tb - ta) + ob.boundary_at(tb) + weights_.obstacle_margin_m;
-        if (cmid.x() + reach < lo.x() || cmid.x() - reach > hi.x() || cmid.y() + reach < lo.y() ||
-            cmid.y() - reach > hi.y() || cmid.z() + reach < lo.z() || cmid.z() - reach > hi.z()) {
+        const float sweep = 0.5f * vel * (tb - ta);
+        // With the (larger) boundary at the end of the plan first: apart then means apart with
+        // the chunk's own boundary too (the same decision), and saves its square root.
+        if (monotone && box_apart(cmid, sweep + boundary_end + weights_.obstacle_margin_m, box_lo[chunk], box_hi[chunk]))
+          continue;
+        const float boundary_tb = ob.boundary_at(tb);  // >= every segment's boundary in the chunk
+        const float reach = sweep + boundary_tb + weights_.obstacle_margin_m;
+        if (box_apart(cmid, reach, box_lo[chunk], box_hi[chunk])) {
           // Far from this chunk; its clearance is still at least the box gap.
           continue;
         }
+        // A segment whose closest approach exceeds the chunk's largest boundary plus the margin
+        // adds exactly 0; evaluate() skips the rest of its work (the exact minimum clearance is
+        // only reported by the detailed evaluations).
+        const float skip2 = (boundary_tb + weights_.obstacle_margin_m) * (boundary_tb + weights_.obstacle_margin_m) *
+                            kClearSkipFactor;
+        Vec3f centre_a = ob.centre_at(t0 + t_at[k0]);
         for (std::uint16_t k = k0; k < k1; ++k) {
+          const float tkb = t0 + t_at[k + 1];
+          const Vec3f centre_b = ob.centre_at(tkb);
+          const Vec3f a = p[k] - centre_a;
+          centre_a = centre_b;
           if (t_at[k + 1] < problem_.check_from_s) continue;  // already flown
-          const float tka = t0 + t_at[k], tkb = t0 + t_at[k + 1];
-          const Vec3f a = p[k] - ob.centre_at(tka);
-          const Vec3f b = p[k + 1] - ob.centre_at(tkb);
+          const Vec3f b = p[k + 1] - centre_b;
           const Vec3f ab = b - a;
           const float ab2 = ab.squaredNorm();
           float s = ab2 > 0.0f ? -a.dot(ab) / ab2 : 0.0f;
           s = s < 0.0f ? 0.0f : (s > 1.0f ? 1.0f : s);
-          const float dist = (a + s * ab).norm();
+          const float dist2 = (a + s * ab).squaredNorm();
+          if (!kDetail && monotone && dist2 > skip2) continue;
+          const float dist = fm::sqrtf(dist2);  // == (a + s * ab).norm()
           const float clear = dist - ob.boundary_at(tkb);
           if (clear < min_obst) min_obst = clear;
           const float dd = clear - weights_.obstacle_margin_m;

@@ -128,7 +128,12 @@ class RendezvousCost final : public CostFunction {
   std::uint64_t evaluations() const { return evaluations_; }
 
  private:
+  // kDetail = false is evaluate()'s path: only total and violation are used, so work that can
+  // only change the other breakdown fields (the minimum obstacle clearance) is skipped. Both
+  // paths give the same total and violation bits (docs/performance-planner.md).
+  template <bool kDetail>
   CostBreakdown run(const float* x, TrajectoryHistory* history);
+  template <bool kDetail>
   CostBreakdown run_controls(const Vec3f* ctrl, TrajectoryHistory* history);
   float coast_segment_violation(const Vec3f& a, const Vec3f& b, float da, float db, int depth) const;
 
@@ -141,6 +146,9 @@ class RendezvousCost final : public CostFunction {
   float lo_[cap::kMaxDims] = {};
   float span_[cap::kMaxDims] = {};
   std::uint64_t evaluations_ = 0;
+  // Per-configure constants of the evaluation (hoisted out of the hot loop).
+  float tan_theta_max_ = 0.0f;
+  float inv_margin2_ = 0.0f;
 };
 
 }  // namespace rdv::plan

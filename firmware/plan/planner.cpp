@@ -41,7 +41,10 @@ Status Planner::configure(const PlannerConfig& config) {
     return Status::OutOfRange;
   configured_ = true;
   current_ = Plan{};
+  candidate_ = Plan{};
   outcome_ = PlanOutcome::None;
+  episode_ = 0;  // episode seeds restart: a reconfigured planner repeats itself exactly
+  rejected_ = 0;
   return Status::Ok;
 }
 

@@ -1,6 +1,7 @@
 // rdv-sim — the SIL host's command line.
 #include <CLI/CLI.hpp>
 
+#include "sil/run/run_main.hpp"
 #include "sil/src/sched_demo.hpp"
 
 int main(int argc, char** argv) {
@@ -13,7 +14,12 @@ int main(int argc, char** argv) {
   sd->add_option("--seed", demo.seed, "workload seed");
   sd->add_option("--load", demo.load, "workload scale factor")->check(CLI::Range(0.01, 100.0));
 
+  rdv::sil::run::RunCli run;
+  CLI::App* run_cmd = nullptr;
+  rdv::sil::run::add_run_command(app, run, run_cmd);
+
   CLI11_PARSE(app, argc, argv);
   if (sd->parsed()) return rdv::sil::run_sched_demo(demo);
+  if (run_cmd->parsed()) return rdv::sil::run::run_command(run);
   return 2;
 }

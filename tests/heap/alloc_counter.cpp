@@ -67,4 +67,6 @@ void alloc_counter_arm() {
 }
 void alloc_counter_disarm() { g_armed.store(false); }
 std::size_t alloc_count() { return g_count.load(); }
+void alloc_counter_resume() { g_armed.store(true); }
+void alloc_counter_pause() { g_armed.store(false); }
 }  // namespace rdv::test

@@ -9,4 +9,7 @@ namespace rdv::test {
 void alloc_counter_arm();
 void alloc_counter_disarm();
 std::size_t alloc_count();
+// Arm/disarm without resetting the count: for counting across many separate windows.
+void alloc_counter_resume();
+void alloc_counter_pause();
 }  // namespace rdv::test

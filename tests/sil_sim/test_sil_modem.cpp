@@ -320,5 +320,5 @@ TEST(ModemChannel, GoldenHashOfRecords) {
     mix(r.bit_flips);
   }
   std::printf("modem golden hash %016llx\n", static_cast<unsigned long long>(h));
-  UNSIGNED_LONGS_EQUAL(0x0ull, h);
+  UNSIGNED_LONGS_EQUAL(0x8eaa777a6db95059ull, h);
 }

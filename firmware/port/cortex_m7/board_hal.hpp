@@ -41,4 +41,71 @@ class RamLog final : public hal::LogSink {
   std::uint32_t head_ = 0;
 };
 
+// Driver stand-ins for the link check: a real port reads its navigator, sonar, HADCP and modem
+// here. They keep the image honest (every HAL call is linked) without a board.
+class BoardNavigation final : public hal::Navigation {
+ public:
+  bool latest(hal::NavEstimate& out) override {
+    out = estimate_;
+    return estimate_.valid;
+  }
+
+ private:
+  hal::NavEstimate estimate_{};
+};
+class BoardSonar final : public hal::Sonar {
+ public:
+  bool poll(hal::SonarScan&) override { return false; }
+};
+class BoardHadcp final : public hal::Hadcp {
+ public:
+  bool poll(hal::HadcpProfile&) override { return false; }
+};
+class BoardModem final : public hal::Modem {
+ public:
+  bool receive(hal::ModemFrame&) override { return false; }
+  bool transmit(const hal::ModemFrame&) override { return true; }
+};
+class BoardAutopilot final : public hal::Autopilot {
+ public:
+  void command(const hal::AutopilotSetpoint& s) override { last_ = s; }
+
+ private:
+  hal::AutopilotSetpoint last_{};
+};
+
+// Mission data from flash: a vehicle port links its map and forecast as const arrays (or reads
+// them from its file system at init); here a small open-water raster and a still-water grid.
+class FlashMissionData final : public hal::MissionData {
+ public:
+  hal::MapView map() const override {
+    hal::MapView m;
+    m.water = kWater;
+    m.rows = kSide;
+    m.cols = kSide;
+    m.cell_m = 100.0f;
+    m.origin_north_m = kSide * 100.0;
+    return m;
+  }
+  hal::CurrentForecastView current_forecast() const override {
+    hal::CurrentForecastView f;
+    f.u_mps = kZero;
+    f.v_mps = kZero;
+    f.w_mps = kZero;
+    f.nx = 2;
+    f.ny = 2;
+    f.nz = 2;
+    f.spacing_xy_m = 3500.0f;
+    f.spacing_z_m = 1000.0f;
+    return f;
+  }
+  std::size_t load(std::uint16_t, std::uint8_t*, std::size_t) override { return 0; }
+  bool store(std::uint16_t, const std::uint8_t*, std::size_t) override { return true; }
+
+ private:
+  static constexpr std::uint16_t kSide = 36;
+  static constexpr std::uint8_t kWater[kSide * kSide] = {255};
+  static constexpr float kZero[8] = {};
+};
+
 }  // namespace rdv::port

@@ -1,45 +1,23 @@
-// port/cortex_m7/link_check_main.cpp — the bare-metal image that proves the firmware links for
-// the vehicle's MCU without the heap. It references the scheduler and every firmware component
-// that exists (extend it as components arrive); the build then fails if any heap symbol is in
-// the final image (see CheckNoHeap.cmake).
-#include <array>
+// port/cortex_m7/link_check_main.cpp — the bare-metal image that proves the whole vehicle
+// firmware (scheduler, world model, planner with its four optimizers, comms, mission, guidance:
+// firmware/app's VehicleApp) links for the vehicle's MCU without the heap. The build fails if
+// any heap symbol is in the final image (see cmake/CheckNoHeap.cmake).
 #include <cstdint>
 
-#include "firmware/core/capacity.hpp"
-#include "firmware/core/fmath.hpp"
-#include "firmware/core/ring_buffer.hpp"
-#include "firmware/core/rng.hpp"
-#include "firmware/core/static_vector.hpp"
-#include "firmware/core/text.hpp"
+#include "firmware/app/vehicle_app.hpp"
 #include "firmware/port/cortex_m7/board_hal.hpp"
-#include "firmware/sched/scheduler.hpp"
 
 namespace {
 
-struct Vehicle {
-  rdv::Pcg32 rng{7u, 1u};
-  rdv::StaticVector<float, rdv::cap::kMaxSamples> samples;
-  rdv::RingBuffer<std::uint32_t, 16> events;
-  volatile double sink = 0.0;
-};
-
-void core_task(Vehicle& v) {
-  const double x = static_cast<double>(v.rng.uniform01f());
-  if (v.samples.push_back(static_cast<float>(x)) != rdv::Status::Ok) v.samples.clear();
-  v.events.push_overwrite(v.rng.next_u32());
-  v.sink = v.sink + rdv::fm::atan2(v.rng.normal(), 1.0) + rdv::fm::exp(-1.0 * x) +
-           rdv::fm::sin(1.0 * x) + rdv::fm::cos(1.0 * x) + rdv::fm::sqrt(1.0 * x);
-}
-
-constexpr std::uint32_t kLoopHz = 50;
-constexpr std::array<rdv::sched::Task<Vehicle>, 1> kTable = {{
-    {"core", &core_task, 50, 2000, 0},
-}};
-RDV_CHECK_TASK_TABLE(kTable, kLoopHz, rdv::cap::kMaxTasks);
-
 rdv::port::DwtClock g_clock(480000000u);
 rdv::port::RamLog g_log;
-Vehicle g_vehicle;
+rdv::port::BoardNavigation g_nav;
+rdv::port::BoardSonar g_sonar;
+rdv::port::BoardHadcp g_hadcp;
+rdv::port::BoardModem g_modem;
+rdv::port::BoardAutopilot g_autopilot;
+rdv::port::FlashMissionData g_data;
+rdv::app::VehicleApp g_app(rdv::app::VehicleHal{g_clock, g_nav, g_sonar, g_hadcp, g_modem, g_autopilot, g_log, g_data});
 
 }  // namespace
 
@@ -52,13 +30,18 @@ extern "C" int rdv_vehicle_main() {
   heap_canary_allocate();
 #endif
   g_clock.start();
-  static rdv::sched::Scheduler<Vehicle, kTable.size()> scheduler(kTable, kLoopHz, g_clock, g_log, g_vehicle);
-  const std::uint32_t frame_us = scheduler.frame_us();
+  rdv::app::AppConfig config;
+  config.mission.volume_max_m = rdv::Vec3f(3600.0f, 3600.0f, 1000.0f);
+  if (g_app.init(config) != rdv::Status::Ok) {
+    for (;;) {
+    }  // no valid mission data: stay safe, do not run the frame loop
+  }
+  const std::uint32_t frame_us = 1000000u / rdv::app::VehicleApp::kLoopHz;
   rdv::hal::TimeUs next = g_clock.now_us();
   for (;;) {
     while (g_clock.now_us() < next) {
     }
-    scheduler.run_frame();
+    g_app.run_frame();
     next += frame_us;
   }
 }

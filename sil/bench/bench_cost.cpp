@@ -1,0 +1,220 @@
+// sil/bench/bench_cost.cpp — benchmark (not a test): RendezvousCost::evaluate per second and
+// median ns per evaluation at S = 64 and S = 128 with 20 obstacles, currents and the coast of the
+// default map, on random x in [0,1]^15 and on near-feasible x (the final population of a
+// finished DE plan). Figures in docs/performance-planner.md.
+//   bench_cost [--instances 10] [--random 200] [--passes 15] [--samples 64|128] [--kind random|near]
+//              [--dump FILE]
+// --dump writes every (total, violation, feasible, tf, min clearances) of the evaluated x at
+// both S to FILE, one line each: diff two dumps to see what a change to cost.cpp did.
+// Instruction count: run one configuration under callgrind with collection off at start; the
+// timed loops switch it on (CALLGRIND_TOGGLE_COLLECT, a no-op outside valgrind), so Ir / the
+// printed number of collected evaluations is the instruction count per evaluation:
+//   valgrind --tool=callgrind --collect-atstart=no build/h-bench/sil/bench_cost --passes 1 --samples 64 --kind random
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
+
+#if __has_include(<valgrind/callgrind.h>)
+#include <valgrind/callgrind.h>
+#else
+#define CALLGRIND_TOGGLE_COLLECT  // valgrind not installed: no instruction-count markers
+#endif
+
+#include "firmware/plan/planner.hpp"
+#include "sil/bench/instances.hpp"
+
+using namespace rdv;
+namespace bench = rdv::sil::bench;
+
+namespace {
+
+world::CurrentField g_current;  // 171 KB: static (the plan that makes the near-feasible set)
+plan::Planner g_planner;
+plan::BSplineBasis g_basis;
+plan::RendezvousCost g_cost;
+volatile float g_sink = 0.0f;
+
+struct XSet {
+  std::vector<float> x;  // rows of 15
+  std::size_t rows() const { return x.size() / 15; }
+};
+
+// Final population of a DE plan on this instance (S = 64): near-feasible candidates.
+XSet finished_population(const bench::InstanceSet& set, const bench::Instance& inst) {
+  plan::PlannerConfig cfg;
+  cfg.optimizer.algorithm = plan::Algorithm::De;
+  cfg.optimizer.seed = inst.seed;
+  cfg.evaluations_per_slice = 10000;
+  g_planner.configure(cfg);
+  g_planner.begin(inst.problem, set.view(inst, &g_current), false);
+  while (g_planner.planning()) g_planner.slice();
+  XSet out;
+  const plan::Optimizer& opt = g_planner.optimizer();
+  for (std::uint16_t i = 0; i < opt.settings().population; ++i)
+    out.x.insert(out.x.end(), opt.member(i), opt.member(i) + 15);
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int n_inst = 10, n_random = 200, passes = 15;
+  int only_samples = 0, only_kind = -1;
+  std::string dump_path;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--instances") && i + 1 < argc) n_inst = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--random") && i + 1 < argc) n_random = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--passes") && i + 1 < argc) passes = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--samples") && i + 1 < argc) only_samples = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--kind") && i + 1 < argc) only_kind = std::strcmp(argv[++i], "random") ? 1 : 0;
+    else if (!std::strcmp(argv[i], "--dump") && i + 1 < argc) dump_path = argv[++i];
+  }
+  bench::InstanceSpec spec;
+  spec.count = n_inst;
+  bench::InstanceSet set;
+  std::string err;
+  if (!set.init(spec, err)) {
+    std::fprintf(stderr, "bench_cost: %s\n", err.c_str());
+    return 1;
+  }
+
+  // Per instance: the current field, random x and the near-feasible population.
+  std::vector<XSet> random_x(static_cast<std::size_t>(n_inst)), near_x(static_cast<std::size_t>(n_inst));
+  std::vector<std::unique_ptr<world::CurrentField>> fields;  // one per instance, kept (host heap)
+  int near_feasible_rows = 0, near_rows = 0;
+  for (int i = 0; i < n_inst; ++i) {
+    const bench::Instance& inst = set.instances()[static_cast<std::size_t>(i)];
+    Pcg32 rng = derive_rng(inst.seed, 77u);
+    for (int r = 0; r < n_random * 15; ++r) random_x[static_cast<std::size_t>(i)].x.push_back(rng.uniform01f());
+    if (!set.load_current(inst, 0.0, g_current)) return 1;
+    near_x[static_cast<std::size_t>(i)] = finished_population(set, inst);
+    fields.push_back(std::make_unique<world::CurrentField>(g_current));
+  }
+
+  if (!dump_path.empty()) {
+    FILE* f = std::fopen(dump_path.c_str(), "w");
+    if (f == nullptr) return 1;
+    for (std::uint16_t samples : {std::uint16_t{64}, std::uint16_t{128}}) {
+      if (g_basis.init(7, 3, samples) != Status::Ok) return 1;
+      for (int i = 0; i < n_inst; ++i) {
+        const bench::Instance& inst = set.instances()[static_cast<std::size_t>(i)];
+        if (g_cost.configure(g_basis, inst.problem, plan::VehicleLimits{}, plan::CostWeights{},
+                             set.view(inst, fields[static_cast<std::size_t>(i)].get())) != Status::Ok)
+          return 1;
+        for (const XSet* xs : {&random_x[static_cast<std::size_t>(i)], &near_x[static_cast<std::size_t>(i)]}) {
+          for (std::size_t r = 0; r < xs->rows(); ++r) {
+            float viol = 0.0f;
+            const float total = g_cost.evaluate(&xs->x[r * 15], 15, viol);
+            const plan::CostBreakdown b = g_cost.evaluate_detailed(&xs->x[r * 15]);
+            std::fprintf(f, "%u %d %zu %a %a | %a %a %d %a %a %a %a %a %a %a %a %u %a\n", samples, i, r, total, viol,
+                         b.total, b.violation, b.feasible ? 1 : 0, b.tf_s, b.length_m, b.collision, b.surge, b.sway,
+                         b.pitch, b.yaw_rate, b.min_coast_clearance_m, b.unflyable_segments, b.min_obstacle_clearance_m);
+          }
+        }
+      }
+    }
+    std::fclose(f);
+    std::printf("bench_cost: wrote %s\n", dump_path.c_str());
+    return 0;
+  }
+
+  using Clock = std::chrono::steady_clock;
+  std::printf("bench_cost: %d instances (20 obstacles each, currents, default map), %d passes\n", n_inst, passes);
+  for (std::uint16_t samples : {std::uint16_t{64}, std::uint16_t{128}}) {
+    if (only_samples != 0 && only_samples != samples) continue;
+    if (g_basis.init(7, 3, samples) != Status::Ok) return 1;
+    for (int kind = 0; kind < 2; ++kind) {
+      if (only_kind >= 0 && only_kind != kind) continue;
+      const std::vector<XSet>& xs = kind == 0 ? random_x : near_x;
+      std::vector<double> ns;  // per pass: ns per evaluation over all instances
+      long calls = 0, feasible = 0;
+      double total_ns = 0.0;
+      for (int pass = 0; pass < passes; ++pass) {
+        double pass_ns = 0.0;
+        long pass_calls = 0;
+        for (int i = 0; i < n_inst; ++i) {
+          const bench::Instance& inst = set.instances()[static_cast<std::size_t>(i)];
+          if (g_cost.configure(g_basis, inst.problem, plan::VehicleLimits{}, plan::CostWeights{},
+                               set.view(inst, fields[static_cast<std::size_t>(i)].get())) != Status::Ok)
+            return 1;
+          const XSet& x = xs[static_cast<std::size_t>(i)];
+          const std::size_t rows = x.rows();
+          float acc = 0.0f;
+          long feas = 0;
+          CALLGRIND_TOGGLE_COLLECT;
+          const auto t0 = Clock::now();
+          for (std::size_t r = 0; r < rows; ++r) {
+            float viol = 0.0f;
+            acc += g_cost.evaluate(&x.x[r * 15], 15, viol);
+            feas += viol == 0.0f;
+          }
+          const auto t1 = Clock::now();
+          CALLGRIND_TOGGLE_COLLECT;
+          g_sink = acc;
+          pass_ns += std::chrono::duration<double, std::nano>(t1 - t0).count();
+          pass_calls += static_cast<long>(rows);
+          if (pass == 0) feasible += feas;
+        }
+        ns.push_back(pass_ns / static_cast<double>(pass_calls));
+        calls += pass_calls;
+        total_ns += pass_ns;
+      }
+      const double med = bench::median(ns);
+      std::printf("S=%3u %-13s: median %7.1f ns/eval (q25 %.1f, q75 %.1f, min %.1f) = %.0f evals/s  [%ld evals/pass, %.0f %% zero-violation]\n",
+                  samples, kind == 0 ? "random x" : "near-feasible", med, bench::quantile(ns, 0.25),
+                  bench::quantile(ns, 0.75), bench::quantile(ns, 0.0), 1e9 / med, calls / passes,
+                  100.0 * static_cast<double>(feasible) / static_cast<double>(calls / passes));
+      if (kind == 1) {
+        near_feasible_rows += static_cast<int>(feasible);
+        near_rows += static_cast<int>(calls / passes);
+      }
+    }
+  }
+  (void)near_feasible_rows;
+  (void)near_rows;
+  // Where the time goes (S = 64): the same x with parts of the world removed, interleaved in
+  // every pass so that the machine's load hits all variants alike.
+  if (only_samples == 0 || only_samples == 64) {
+    if (g_basis.init(7, 3, 64) != Status::Ok) return 1;
+    const char* names[] = {"full world", "no current", "no obstacles", "no coast", "nothing (still open water)"};
+    for (int kind = 0; kind < 2; ++kind) {
+      if (only_kind >= 0 && only_kind != kind) continue;
+      const std::vector<XSet>& xs = kind == 0 ? random_x : near_x;
+      std::vector<double> ns[5];
+      for (int pass = 0; pass < passes; ++pass) {
+        for (int v = 0; v < 5; ++v) {
+          double pass_ns = 0.0;
+          long pass_calls = 0;
+          for (int i = 0; i < n_inst; ++i) {
+            const bench::Instance& inst = set.instances()[static_cast<std::size_t>(i)];
+            plan::WorldView w = set.view(inst, fields[static_cast<std::size_t>(i)].get());
+            if (v == 1 || v == 4) w.current = nullptr;
+            if (v == 2 || v == 4) w.obstacles = nullptr, w.obstacle_count = 0;
+            if (v == 3 || v == 4) w.coast = nullptr;
+            if (g_cost.configure(g_basis, inst.problem, plan::VehicleLimits{}, plan::CostWeights{}, w) != Status::Ok)
+              return 1;
+            const XSet& x = xs[static_cast<std::size_t>(i)];
+            float acc = 0.0f;
+            const auto t0 = Clock::now();
+            for (std::size_t r = 0; r < x.rows(); ++r) {
+              float viol = 0.0f;
+              acc += g_cost.evaluate(&x.x[r * 15], 15, viol);
+            }
+            pass_ns += std::chrono::duration<double, std::nano>(Clock::now() - t0).count();
+            pass_calls += static_cast<long>(x.rows());
+            g_sink = acc;
+          }
+          ns[v].push_back(pass_ns / static_cast<double>(pass_calls));
+        }
+      }
+      std::printf("breakdown S=64 %s (median ns/eval over %d passes):\n", kind == 0 ? "random x" : "near-feasible",
+                  passes);
+      for (int v = 0; v < 5; ++v) std::printf("  %-28s %8.1f\n", names[v], bench::median(ns[v]));
+    }
+  }
+  return 0;
+}

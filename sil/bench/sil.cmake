@@ -1,0 +1,29 @@
+# ==== bench (owner: benchmark engineer) =========================================================
+# Planner benchmarks (programs, not tests; figures in docs/performance-planner.md): the seeded
+# planning instances on the default map, cost evaluations per second, full plans per algorithm
+# with cold/warm re-plans, and the side-by-side against pagmo2 (optional, never in firmware).
+# Paths are relative to sil/.
+add_library(rdv_sil_bench STATIC bench/instances.cpp)
+target_include_directories(rdv_sil_bench PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(rdv_sil_bench PUBLIC rdv_fw_plan_cost rdv_sil_maps rdv_sil_ocean_currents
+                                           rdv_sil_ocean_obstacles)
+target_compile_options(rdv_sil_bench PRIVATE -Wall -Wextra)
+
+add_executable(bench_cost bench/bench_cost.cpp)
+target_link_libraries(bench_cost PRIVATE rdv_sil_bench)
+target_compile_options(bench_cost PRIVATE -Wall -Wextra)
+
+add_executable(bench_plan bench/bench_plan.cpp)
+target_link_libraries(bench_plan PRIVATE rdv_sil_bench)
+target_compile_options(bench_plan PRIVATE -Wall -Wextra)
+
+# pagmo2 (Debian libpagmo-dev, scripts/packages.d/bench.list): benchmark-only, optional.
+find_package(pagmo CONFIG QUIET)
+if(TARGET Pagmo::pagmo)
+  add_executable(bench_pagmo bench/bench_pagmo.cpp)
+  target_link_libraries(bench_pagmo PRIVATE rdv_sil_bench Pagmo::pagmo)
+  target_compile_options(bench_pagmo PRIVATE -Wall -Wextra)
+else()
+  message(STATUS "bench: pagmo2 not found (apt-get install libpagmo-dev): bench_pagmo not built")
+endif()
+# ==== end bench =================================================================================

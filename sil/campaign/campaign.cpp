@@ -1,0 +1,611 @@
+#include "sil/campaign/campaign.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "firmware/core/rng.hpp"
+#include "sil/campaign/merge.hpp"
+#include "sil/maps/map_loader.hpp"
+#include "sil/run/runner.hpp"
+#include "sil/run/scenario.hpp"
+
+namespace rdv::sil::campaign {
+namespace fs = std::filesystem;
+
+namespace {
+
+bool parse_u32(const std::string& s, std::uint32_t& v) {
+  if (s.empty() || s.size() > 9 || !std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    return false;
+  v = static_cast<std::uint32_t>(std::stoul(s));
+  return true;
+}
+
+bool parse_i64(const char* s, long long& v) {
+  if (s == nullptr || *s == '\0') return false;
+  char* end = nullptr;
+  errno = 0;
+  v = std::strtoll(s, &end, 10);
+  return errno == 0 && end != nullptr && *end == '\0';
+}
+
+std::string temp_suffix() {
+  char host[128] = {0};
+  if (gethostname(host, sizeof host - 1) != 0) std::snprintf(host, sizeof host, "host");
+  return ".tmp." + std::string(host) + "." + std::to_string(static_cast<long>(getpid()));
+}
+
+std::string hms(double s) {
+  if (!(s >= 0.0) || s > 1e7) return "?";
+  const long t = static_cast<long>(s + 0.5);
+  char b[32];
+  if (t >= 3600) std::snprintf(b, sizeof b, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+  else std::snprintf(b, sizeof b, "%ld:%02ld", t / 60, t % 60);
+  return b;
+}
+
+// Progress on stderr: a redrawn bar on a terminal, else one line per 10 % (logs stay short).
+class Progress {
+ public:
+  Progress(std::uint64_t total, bool enabled) : total_(total), enabled_(enabled), tty_(isatty(2) != 0) {}
+  void update(std::uint64_t done, std::uint64_t not_met, std::uint64_t errors, bool force = false) {
+    if (!enabled_ || total_ == 0) return;
+    const auto now = std::chrono::steady_clock::now();
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    const double left = done > 0 ? elapsed / static_cast<double>(done) * static_cast<double>(total_ - done) : -1.0;
+    const int pct = static_cast<int>(100 * done / total_);
+    char line[256];
+    if (tty_) {
+      if (!force && std::chrono::duration<double>(now - last_draw_).count() < 0.2) return;
+      last_draw_ = now;
+      constexpr int kWidth = 30;
+      const int fill = static_cast<int>(kWidth * done / total_);
+      std::string bar(static_cast<std::size_t>(fill), '#');
+      bar.append(static_cast<std::size_t>(kWidth - fill), '.');
+      std::snprintf(line, sizeof line, "\r\033[K[%s] %llu/%llu runs %3d%%  not met %llu  errors %llu  elapsed %s  left %s",
+                    bar.c_str(), static_cast<unsigned long long>(done), static_cast<unsigned long long>(total_), pct,
+                    static_cast<unsigned long long>(not_met), static_cast<unsigned long long>(errors), hms(elapsed).c_str(),
+                    left < 0 ? "?" : hms(left).c_str());
+      std::fputs(line, stderr);
+      if (done == total_) std::fputc('\n', stderr);
+      std::fflush(stderr);
+    } else {
+      const int decile = static_cast<int>(10 * done / total_);
+      if (decile <= last_decile_ && !(force && done == total_ && !final_printed_)) return;
+      if (done == total_) {
+        if (final_printed_) return;
+        final_printed_ = true;
+      }
+      last_decile_ = decile;
+      std::snprintf(line, sizeof line, "campaign: %llu/%llu runs (%d%%), not met %llu, errors %llu, elapsed %s, left %s\n",
+                    static_cast<unsigned long long>(done), static_cast<unsigned long long>(total_), pct,
+                    static_cast<unsigned long long>(not_met), static_cast<unsigned long long>(errors), hms(elapsed).c_str(),
+                    left < 0 ? "?" : hms(left).c_str());
+      std::fputs(line, stderr);
+    }
+  }
+  // A message that must not be overwritten by the bar.
+  void note(const std::string& text) {
+    if (tty_ && enabled_) std::fputs("\r\033[K", stderr);
+    std::fprintf(stderr, "%s\n", text.c_str());
+    last_draw_ = {};
+  }
+
+ private:
+  std::uint64_t total_;
+  bool enabled_, tty_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_draw_{};
+  int last_decile_ = 0;
+  bool final_printed_ = false;
+};
+
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void on_stop_signal(int) { g_stop = 1; }
+
+struct SummaryCheck {
+  bool present = false;
+  std::uint64_t seed = 0;
+  bool success = false;
+};
+SummaryCheck read_summary_check(const std::string& dir) {
+  SummaryCheck c;
+  std::string text;
+  if (!read_text(dir + "/summary.json", text)) return c;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(text);
+    c.seed = j.at("seed").get<std::uint64_t>();
+    c.success = j.at("success").get<bool>();
+    c.present = true;
+  } catch (const std::exception&) {
+  }
+  return c;
+}
+
+// One run, in a forked child. Exit code: 0 written, 3 the scenario could not be set up, 4 I/O.
+int run_child(const run::Scenario& base, const std::string& algo, std::uint64_t seed, const std::string& dir, bool keep_logs) {
+  run::Scenario s = base;
+  run::reseed(s, seed);
+  if (!run::set_algorithm(s, algo)) return 3;
+  run::RunOptions opt;
+  opt.quiet = true;
+  opt.write_svg = keep_logs;
+  const std::string tmp_dir = dir + temp_suffix();
+  std::error_code ec;
+  if (keep_logs) {
+    fs::remove_all(tmp_dir, ec);
+    opt.out_dir = tmp_dir;
+  }
+  std::string error;
+  const run::RunSummary r = run::run_mission(s, opt, error);
+  if (r.outcome == "init_failed") {
+    std::fprintf(stderr, "rdv-sim campaign: %s\n", error.c_str());
+    if (keep_logs) fs::remove_all(tmp_dir, ec);
+    return 3;
+  }
+  nlohmann::json timing;
+  timing["first_plan_wall_ms"] = r.first_plan_wall_ms;
+  timing["wall_s"] = r.wall_s;
+  timing["plans_accepted"] = r.plans_accepted;
+  const std::string timing_text = timing.dump(2) + "\n";
+  if (keep_logs) {  // the whole directory appears at once
+    {
+      std::ofstream t(tmp_dir + "/timing.json");
+      t << timing_text;
+      if (!t) return 4;
+    }
+    fs::remove_all(dir, ec);
+    fs::rename(tmp_dir, dir, ec);
+    if (ec) {
+      std::fprintf(stderr, "rdv-sim campaign: cannot rename %s to %s: %s\n", tmp_dir.c_str(), dir.c_str(), ec.message().c_str());
+      return 4;
+    }
+    return 0;
+  }
+  fs::create_directories(dir, ec);
+  std::string werr;
+  // summary.json last: its presence means the run is complete.
+  if (!write_file_atomic(dir + "/timing.json", timing_text, werr) ||
+      !write_file_atomic(dir + "/summary.json", run::summary_json(r) + "\n", werr)) {
+    std::fprintf(stderr, "rdv-sim campaign: %s\n", werr.c_str());
+    return 4;
+  }
+  return 0;
+}
+
+}  // namespace
+
+std::uint64_t fnv1a64(const std::string& bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (const unsigned char c : bytes) {
+    h ^= c;
+    h *= 0x100000001b3ull;
+  }
+  return h;
+}
+
+std::uint64_t run_seed(std::uint64_t base_seed, const std::string& scenario_key, std::uint32_t run_index) {
+  const std::uint64_t scenario_stream = splitmix64(base_seed ^ fnv1a64(scenario_key));
+  return splitmix64(scenario_stream + 0x9E3779B97F4A7C15ull * (static_cast<std::uint64_t>(run_index) + 1u));
+}
+
+std::uint64_t global_index(const CampaignSpec& spec, const RunId& id) {
+  return (static_cast<std::uint64_t>(id.scenario) * spec.runs + id.index) * spec.algos.size() + id.algo;
+}
+
+RunId run_at(const CampaignSpec& spec, std::uint64_t g) {
+  RunId id;
+  const std::uint64_t a = spec.algos.size();
+  id.algo = static_cast<std::size_t>(g % a);
+  id.index = static_cast<std::uint32_t>((g / a) % spec.runs);
+  id.scenario = static_cast<std::size_t>(g / (a * spec.runs));
+  return id;
+}
+
+std::string run_name(const CampaignSpec& spec, const RunId& id) {
+  char idx[16];
+  std::snprintf(idx, sizeof idx, "%03u", id.index);
+  return spec.scenarios[id.scenario].key + "/" + spec.algos[id.algo] + "/" + idx;
+}
+
+std::string run_dir(const std::string& out, const CampaignSpec& spec, const RunId& id) {
+  return out + "/runs/" + run_name(spec, id);
+}
+
+bool parse_shard(const std::string& text, Shard& shard, std::string& error) {
+  const auto slash = text.find('/');
+  std::uint32_t i = 0, n = 0;
+  if (slash == std::string::npos || !parse_u32(text.substr(0, slash), i) || !parse_u32(text.substr(slash + 1), n) || n == 0 ||
+      i < 1 || i > n) {
+    error = "--shard: expected i/N with 1 <= i <= N (e.g. 2/8), got '" + text + "'";
+    return false;
+  }
+  shard = {i, n};
+  return true;
+}
+
+bool shard_from_slurm(GetEnv getenv_fn, Shard& shard, std::string& error) {
+  error.clear();
+  long long id = 0, count = 0, min = 0, step = 1;
+  const char* id_s = getenv_fn("SLURM_ARRAY_TASK_ID");
+  if (id_s == nullptr || *id_s == '\0') return false;
+  if (!parse_i64(id_s, id) || !parse_i64(getenv_fn("SLURM_ARRAY_TASK_COUNT"), count) || count < 1) {
+    error = "SLURM_ARRAY_TASK_ID is set but SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT are not integers";
+    return false;
+  }
+  if (!parse_i64(getenv_fn("SLURM_ARRAY_TASK_MIN"), min)) min = 1;  // Slurm always sets it; 1 if absent
+  if (const char* st = getenv_fn("SLURM_ARRAY_TASK_STEP"); st != nullptr && *st != '\0' && (!parse_i64(st, step) || step < 1)) {
+    error = "SLURM_ARRAY_TASK_STEP is not a positive integer";
+    return false;
+  }
+  const long long offset = id - min;
+  if (offset < 0 || offset % step != 0 || offset / step >= count) {
+    error = "the Slurm array is not a contiguous range (task " + std::to_string(id) + ", min " + std::to_string(min) +
+            ", step " + std::to_string(step) + ", count " + std::to_string(count) +
+            "): use --array=1-N or pass --shard i/N";
+    return false;
+  }
+  shard.index = static_cast<std::uint32_t>(offset / step + 1);
+  shard.count = static_cast<std::uint32_t>(count);
+  return true;
+}
+
+std::string resolve_scenario(const std::string& item, const std::string& scenario_dir) {
+  if (item.empty() || !std::all_of(item.begin(), item.end(), [](char c) { return c >= '0' && c <= '9'; })) return item;
+  const fs::path p = fs::path(scenario_dir) / ("scenario" + item + ".json");
+  if (fs::exists(p) || p.is_absolute()) return p.string();
+  const fs::path src = fs::path(maps::default_data_dir()).parent_path().parent_path() / p;  // the source tree
+  if (fs::exists(src)) return src.string();
+  return p.string();
+}
+
+std::string manifest_json(const CampaignSpec& spec) {
+  nlohmann::ordered_json j;
+  j["format"] = "rdv-campaign-1";
+  j["base_seed"] = spec.base_seed;
+  j["runs"] = spec.runs;
+  j["algos"] = spec.algos;
+  nlohmann::ordered_json sc = nlohmann::ordered_json::array();
+  for (const ScenarioEntry& e : spec.scenarios) {
+    nlohmann::ordered_json x;
+    x["key"] = e.key;
+    x["name"] = e.name;
+    x["file"] = e.file;
+    char h[24];
+    std::snprintf(h, sizeof h, "%016llx", static_cast<unsigned long long>(e.file_hash));
+    x["file_fnv1a64"] = h;
+    x["request_time_s"] = e.request_time_s;
+    x["tr_s"] = e.tr_s;
+    x["eps_s"] = e.eps_s;
+    sc.push_back(x);
+  }
+  j["scenarios"] = sc;
+  j["total_runs"] = spec.total();
+  j["global_index"] = "(scenario * runs + run_index) * algos + algo; shard i/N runs g % N == i - 1";
+  j["run_seed"] = "splitmix64(splitmix64(base_seed ^ fnv1a64(key)) + 0x9E3779B97F4A7C15 * (run_index + 1))";
+  return j.dump(2) + "\n";
+}
+
+bool parse_manifest(const std::string& text, CampaignSpec& spec, std::string& error) {
+  try {
+    const nlohmann::json j = nlohmann::json::parse(text);
+    if (j.at("format").get<std::string>() != "rdv-campaign-1") {
+      error = "unknown manifest format";
+      return false;
+    }
+    CampaignSpec s;
+    s.base_seed = j.at("base_seed").get<std::uint64_t>();
+    s.runs = j.at("runs").get<std::uint32_t>();
+    s.algos = j.at("algos").get<std::vector<std::string>>();
+    for (const auto& x : j.at("scenarios")) {
+      ScenarioEntry e;
+      e.key = x.at("key").get<std::string>();
+      e.name = x.at("name").get<std::string>();
+      e.file = x.at("file").get<std::string>();
+      e.file_hash = std::stoull(x.at("file_fnv1a64").get<std::string>(), nullptr, 16);
+      e.request_time_s = x.at("request_time_s").get<double>();
+      e.tr_s = x.at("tr_s").get<double>();
+      e.eps_s = x.at("eps_s").get<double>();
+      s.scenarios.push_back(e);
+    }
+    if (s.runs == 0 || s.algos.empty() || s.scenarios.empty()) {
+      error = "empty campaign (no runs, algorithms or scenarios)";
+      return false;
+    }
+    spec = std::move(s);
+    return true;
+  } catch (const std::exception& e) {
+    error = std::string("not a campaign manifest: ") + e.what();
+    return false;
+  }
+}
+
+bool read_manifest(const std::string& path, CampaignSpec& spec, std::string& error) {
+  std::string text;
+  if (!read_text(path, text)) {
+    error = path + ": cannot read the manifest";
+    return false;
+  }
+  if (!parse_manifest(text, spec, error)) {
+    error = path + ": " + error;
+    return false;
+  }
+  return true;
+}
+
+bool same_campaign(const CampaignSpec& a, const CampaignSpec& b) {
+  if (a.base_seed != b.base_seed || a.runs != b.runs || a.algos != b.algos || a.scenarios.size() != b.scenarios.size())
+    return false;
+  for (std::size_t i = 0; i < a.scenarios.size(); ++i) {
+    const ScenarioEntry &x = a.scenarios[i], &y = b.scenarios[i];
+    if (x.key != y.key || x.file_hash != y.file_hash) return false;
+  }
+  return true;
+}
+
+bool write_file_atomic(const std::string& path, const std::string& content, std::string& error) {
+  const std::string tmp = path + temp_suffix();
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    f << content;
+    f.flush();
+    if (!f) {
+      error = tmp + ": cannot write";
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      return false;
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    error = "cannot rename " + tmp + " to " + path + ": " + std::strerror(errno);
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    return false;
+  }
+  return true;
+}
+
+bool read_text(const std::string& path, std::string& out) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return false;
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  out = ss.str();
+  return true;
+}
+
+int run_campaign(const CampaignOptions& o) {
+  // --- the campaign's definition --------------------------------------------------------------
+  if (o.out.empty()) {
+    std::fprintf(stderr, "rdv-sim campaign: --out is required\n");
+    return 2;
+  }
+  if (o.runs == 0 || o.scenarios.empty() || o.algos.empty()) {
+    std::fprintf(stderr, "rdv-sim campaign: nothing to run (no scenarios, algorithms or runs)\n");
+    return 2;
+  }
+  CampaignSpec spec;
+  spec.runs = o.runs;
+  spec.base_seed = o.base_seed;
+  std::vector<run::Scenario> loaded;
+  for (const std::string& item : o.scenarios) {
+    const std::string file = resolve_scenario(item, o.scenario_dir);
+    run::LoadResult lr = run::load_scenario(file);
+    if (!lr.scenario) {
+      std::fprintf(stderr, "rdv-sim campaign: bad scenario '%s': %s\n", item.c_str(), lr.error.c_str());
+      return 2;
+    }
+    ScenarioEntry e;
+    e.key = fs::path(file).stem().string();
+    e.file = file;
+    e.name = lr.scenario->name;
+    std::string bytes;
+    read_text(file, bytes);
+    e.file_hash = fnv1a64(bytes);
+    e.request_time_s = lr.scenario->rendezvous.request_time_s;
+    e.tr_s = lr.scenario->rendezvous.tr_s;
+    e.eps_s = lr.scenario->rendezvous.eps_s;
+    for (const ScenarioEntry& prev : spec.scenarios)
+      if (prev.key == e.key) {
+        std::fprintf(stderr, "rdv-sim campaign: scenario '%s' is listed twice\n", e.key.c_str());
+        return 2;
+      }
+    spec.scenarios.push_back(e);
+    loaded.push_back(std::move(*lr.scenario));
+  }
+  for (const std::string& a : o.algos) {
+    run::Scenario probe = loaded.front();
+    if (!run::set_algorithm(probe, a)) {
+      std::fprintf(stderr, "rdv-sim campaign: unknown algorithm '%s' (pso, bbo, de, fa)\n", a.c_str());
+      return 2;
+    }
+    if (std::count(o.algos.begin(), o.algos.end(), a) > 1) {
+      std::fprintf(stderr, "rdv-sim campaign: algorithm '%s' is listed twice\n", a.c_str());
+      return 2;
+    }
+  }
+  spec.algos = o.algos;
+
+  Shard shard;
+  std::string err;
+  if (!o.shard.empty()) {
+    if (!parse_shard(o.shard, shard, err)) {
+      std::fprintf(stderr, "rdv-sim campaign: %s\n", err.c_str());
+      return 2;
+    }
+  } else if (!shard_from_slurm(&std::getenv, shard, err) && !err.empty()) {
+    std::fprintf(stderr, "rdv-sim campaign: %s\n", err.c_str());
+    return 2;
+  }
+  unsigned jobs = o.jobs;
+  if (jobs == 0) {
+    long long cpus = 0;
+    if (parse_i64(std::getenv("SLURM_CPUS_PER_TASK"), cpus) && cpus > 0) jobs = static_cast<unsigned>(cpus);
+    else jobs = std::max(1u, std::thread::hardware_concurrency());
+  }
+
+  // --- the directory: manifest (same campaign or refuse), runs/, shards/ ----------------------
+  std::error_code ec;
+  fs::create_directories(o.out + "/runs", ec);
+  fs::create_directories(o.out + "/shards", ec);
+  if (ec) {
+    std::fprintf(stderr, "rdv-sim campaign: cannot create %s: %s\n", o.out.c_str(), ec.message().c_str());
+    return 1;
+  }
+  const std::string manifest_path = o.out + "/manifest.json";
+  if (fs::exists(manifest_path)) {
+    CampaignSpec existing;
+    if (!read_manifest(manifest_path, existing, err)) {
+      std::fprintf(stderr, "rdv-sim campaign: %s\n", err.c_str());
+      return 1;
+    }
+    if (!same_campaign(existing, spec)) {
+      std::fprintf(stderr,
+                   "rdv-sim campaign: %s holds another campaign (scenarios, scenario files, algorithms, runs or base "
+                   "seed differ): use a new --out\n",
+                   o.out.c_str());
+      return 2;
+    }
+  } else if (!write_file_atomic(manifest_path, manifest_json(spec), err)) {
+    std::fprintf(stderr, "rdv-sim campaign: %s\n", err.c_str());
+    return 1;
+  }
+
+  // --- this shard's runs ------------------------------------------------------------------------
+  std::vector<std::uint64_t> todo, recorded;
+  for (std::uint64_t g = shard.index - 1; g < spec.total(); g += shard.count) {
+    if (o.resume) {
+      const RunId id = run_at(spec, g);
+      const SummaryCheck c = read_summary_check(run_dir(o.out, spec, id));
+      if (c.present && c.seed == run_seed(spec.base_seed, spec.scenarios[id.scenario].key, id.index) &&
+          fs::exists(run_dir(o.out, spec, id) + "/timing.json")) {
+        recorded.push_back(g);
+        continue;
+      }
+    }
+    todo.push_back(g);
+  }
+  std::printf("rdv-sim campaign: %zu scenario(s) x %zu algorithm(s) x %u runs = %llu runs, base seed %llu; shard %u/%u: %zu "
+              "to run%s, %u job(s); output %s/\n",
+              spec.scenarios.size(), spec.algos.size(), spec.runs, static_cast<unsigned long long>(spec.total()),
+              static_cast<unsigned long long>(spec.base_seed), shard.index, shard.count, todo.size(),
+              recorded.empty() ? "" : (" (" + std::to_string(recorded.size()) + " already done)").c_str(), jobs,
+              o.out.c_str());
+  std::fflush(stdout);
+
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  struct sigaction old_int {}, old_term {};
+  sigaction(SIGINT, &sa, &old_int);
+  sigaction(SIGTERM, &sa, &old_term);
+
+  Progress progress(todo.size(), o.progress);
+  std::map<pid_t, std::uint64_t> running;
+  std::size_t next = 0;
+  std::uint64_t done = 0, not_met = 0, errors = 0;
+  std::vector<std::uint64_t> failed;
+  while ((next < todo.size() && g_stop == 0) || !running.empty()) {
+    if (g_stop != 0 && !running.empty()) {
+      for (const auto& [pid, g] : running) kill(pid, SIGTERM);
+    }
+    while (g_stop == 0 && running.size() < jobs && next < todo.size()) {
+      const std::uint64_t g = todo[next++];
+      const RunId id = run_at(spec, g);
+      const std::uint64_t seed = run_seed(spec.base_seed, spec.scenarios[id.scenario].key, id.index);
+      const std::string dir = run_dir(o.out, spec, id);
+      std::fflush(nullptr);
+      const pid_t pid = fork();
+      if (pid < 0) {
+        progress.note("rdv-sim campaign: fork failed: " + std::string(std::strerror(errno)));
+        --next;
+        break;
+      }
+      if (pid == 0) {
+        sigaction(SIGINT, &old_int, nullptr);
+        sigaction(SIGTERM, &old_term, nullptr);
+        if (std::freopen("/dev/null", "w", stdout) == nullptr) _exit(4);
+        const int code = run_child(loaded[id.scenario], spec.algos[id.algo], seed, dir, o.keep_logs);
+        std::fflush(nullptr);
+        _exit(code);
+      }
+      running[pid] = g;
+    }
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, WNOHANG);
+    if (pid > 0) {
+      const auto it = running.find(pid);
+      if (it == running.end()) continue;
+      const std::uint64_t g = it->second;
+      running.erase(it);
+      const RunId id = run_at(spec, g);
+      ++done;
+      if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+        recorded.push_back(g);
+        if (!read_summary_check(run_dir(o.out, spec, id)).success) ++not_met;
+      } else {
+        ++errors;
+        failed.push_back(g);
+        const std::string why = WIFEXITED(status) ? "exit code " + std::to_string(WEXITSTATUS(status))
+                                                  : "killed by signal " + std::to_string(WTERMSIG(status));
+        progress.note("rdv-sim campaign: run " + run_name(spec, id) + " (global index " + std::to_string(g) + ", seed " +
+                      std::to_string(run_seed(spec.base_seed, spec.scenarios[id.scenario].key, id.index)) + ") failed: " +
+                      why);
+      }
+      progress.update(done, not_met, errors, done == todo.size());
+      continue;
+    }
+    if (pid < 0 && errno == ECHILD) running.clear();
+    progress.update(done, not_met, errors);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  sigaction(SIGINT, &old_int, nullptr);
+  sigaction(SIGTERM, &old_term, nullptr);
+  if (todo.empty()) progress.update(0, 0, 0, true);
+
+  // --- the shard record: which runs this shard wrote (merge checks "exactly once") -------------
+  std::sort(recorded.begin(), recorded.end());
+  nlohmann::ordered_json rec;
+  rec["shard"] = shard.index;
+  rec["count"] = shard.count;
+  rec["runs"] = recorded;
+  rec["failed"] = failed;
+  rec["complete"] = g_stop == 0 && errors == 0;
+  const std::string rec_path =
+      o.out + "/shards/shard-" + std::to_string(shard.index) + "-of-" + std::to_string(shard.count) + ".json";
+  if (!write_file_atomic(rec_path, rec.dump(1) + "\n", err)) {
+    std::fprintf(stderr, "rdv-sim campaign: %s\n", err.c_str());
+    return 1;
+  }
+  if (g_stop != 0) {
+    std::fprintf(stderr, "rdv-sim campaign: stopped by a signal after %llu of %zu runs\n",
+                 static_cast<unsigned long long>(done), todo.size());
+    return 1;
+  }
+  std::printf("rdv-sim campaign: shard %u/%u: %zu runs written, %llu not met, %llu errors\n", shard.index, shard.count,
+              recorded.size(), static_cast<unsigned long long>(not_met), static_cast<unsigned long long>(errors));
+  if (errors > 0) return 1;
+  if (shard.count == 1 && o.merge) {
+    MergeOptions m;
+    m.dir = o.out;
+    return run_merge(m);
+  }
+  return 0;
+}
+
+}  // namespace rdv::sil::campaign

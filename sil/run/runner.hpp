@@ -1,0 +1,63 @@
+// sil/run/runner.hpp — one SIL mission in lockstep: each step advances simulated time by one
+// frame (the firmware's 50 ms), moves the truth (currents, obstacles, both vehicles), feeds the
+// simulated sensors and the modem channel, then runs one scheduler frame of the unchanged
+// firmware. Writes the run's logs and returns its summary.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sil/run/scenario.hpp"
+
+namespace rdv::sil::run {
+
+struct RunOptions {
+  std::string out_dir;     // where logs go (created); empty: no files
+  bool quiet = false;      // no per-event lines on stdout
+  bool write_svg = true;
+};
+
+struct PathRecord {            // one accepted plan, sampled, for plots and exports
+  double accepted_s = 0.0;
+  std::uint32_t episode = 0;
+  double tf_s = 0.0;
+  double cost = 0.0;
+  std::uint32_t first_feasible_eval = 0;
+  std::vector<std::array<double, 3>> points;
+  std::vector<double> times_s;  // mission time at each point (planned)
+};
+
+struct RunSummary {
+  std::string scenario;
+  std::string algorithm;
+  std::uint64_t seed = 0;
+  std::string outcome;          // met | cancelled | failsafe | timeout | collision | init_failed
+  bool success = false;         // met within eps, no collision
+  double tr_abs_s = 0.0;        // rendezvous mission time
+  double eps_s = 0.0;
+  double met_time_s = -1.0;     // mission time of the rendezvous (or -1)
+  double tf_s = -1.0;           // met time minus the first request's reception
+  double arrival_error_s = 0.0; // met time minus Tr
+  double min_coast_clearance_m = 1e9;
+  double min_obstacle_clearance_m = 1e9;
+  std::vector<double> min_clearance_per_obstacle_m;
+  int collisions = 0;           // frames in contact with land or an obstacle (truth)
+  std::uint32_t replans = 0;
+  std::uint32_t plans_accepted = 0;
+  std::uint32_t first_feasible_eval = 0;
+  double first_plan_wall_ms = 0.0;  // not written to files (not reproducible)
+  std::string cancel_reason;
+  std::uint64_t frames_sent = 0, frames_lost = 0, retries = 0, given_up = 0;
+  std::uint32_t sched_overruns = 0, sched_skips = 0, frame_overruns = 0;
+  double sim_time_s = 0.0;
+  double wall_s = 0.0;              // not written to files (not reproducible)
+  std::vector<PathRecord> plans;
+};
+
+// Runs the scenario; on a setup error returns a summary with outcome "init_failed" and `error`.
+RunSummary run_mission(const Scenario& scenario, const RunOptions& options, std::string& error);
+
+// Summary as JSON (reproducible fields only).
+std::string summary_json(const RunSummary& s);
+
+}  // namespace rdv::sil::run

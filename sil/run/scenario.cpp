@@ -1,0 +1,237 @@
+#include "sil/run/scenario.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "firmware/core/rng.hpp"
+#include "sil/run/json_fields.hpp"
+
+namespace rdv::sil::run {
+namespace {
+
+constexpr double kBig = 1e9;
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+std::array<double, 3> vec3(Fields& f, const std::string& key, double hi) {
+  const std::vector<double> v = f.numbers(key, 3, -kBig, hi);
+  return {v[0], v[1], v[2]};
+}
+
+void read_currents(Fields f, Scenario& s) {
+  VortexFieldParams& c = s.currents;
+  s.currents_enabled = f.boolean("enabled", true);
+  c.vortex_count = f.integer("vortices", c.vortex_count, 0, 1000);
+  c.peak_speed_mps = f.number("peak_speed_mps", c.peak_speed_mps, 0.0, 5.0);
+  c.radius_min_m = f.number("radius_min_m", c.radius_min_m, 1.0, 1e5);
+  c.radius_max_m = f.number("radius_max_m", c.radius_max_m, c.radius_min_m, 1e5);
+  c.layer_noise = f.number("layer_noise", c.layer_noise, 0.0, 5.0);
+  c.layers = f.integer("layers", c.layers, 1, 10);
+  c.gamma = f.number("gamma", c.gamma, 0.0, 1.0);
+  c.update_period_s = f.number("update_period_s", c.update_period_s, 0.1, 3600.0);
+  c.time_noise = f.number("time_noise", c.time_noise, 0.0, 5.0);
+  c.update_rate = f.number("update_rate", c.update_rate, 0.0, 1.0);
+  c.seed = f.seed("seed", splitmix64(s.seed ^ 0xC0FFEEu));
+  f.finish();
+}
+
+ObstacleTruthParams read_obstacle_group(Fields f, const Scenario& s, std::size_t index) {
+  ObstacleTruthParams p;
+  const std::string kind = f.choice("kind", "quasi_static", {"quasi_static", "moving", "dynamic"});
+  p.kind = kind == "moving" ? ObstacleKind::Moving : kind == "dynamic" ? ObstacleKind::Dynamic : ObstacleKind::QuasiStatic;
+  p.count = f.integer("count", p.count, 0, 64);
+  p.radius_min_m = f.number("radius_min_m", p.radius_min_m, 0.1, 1000.0);
+  p.radius_max_m = f.number("radius_max_m", p.radius_max_m, p.radius_min_m, 1000.0);
+  const std::string placement = f.choice("placement", "along_leg", {"along_leg", "uniform"});
+  p.placement = placement == "uniform" ? ObstaclePlacement::UniformVolume : ObstaclePlacement::AlongLeg;
+  p.lateral_sigma_m = f.number("lateral_sigma_m", p.lateral_sigma_m, 0.0, 1e5);
+  p.depth_sigma_m = f.number("depth_sigma_m", p.depth_sigma_m, 0.0, 1e4);
+  p.keep_clear_m = f.number("keep_clear_m", p.keep_clear_m, 0.0, 1e4);
+  p.sigma0_max_m = f.number("sigma0_max_m", p.sigma0_max_m, 0.0, 100.0);
+  p.sigma_rate_mps = f.number("sigma_rate_mps", p.sigma_rate_mps, 0.0, 10.0);
+  p.step_period_s = f.number("step_period_s", p.step_period_s, 0.1, 3600.0);
+  p.step_min_m = f.number("step_min_m", p.step_min_m, 0.0, 100.0);
+  p.step_max_m = f.number("step_max_m", p.step_max_m, p.step_min_m, 100.0);
+  p.speed_min_mps = f.number("speed_min_mps", p.speed_min_mps, 0.0, 5.0);
+  p.speed_max_mps = f.number("speed_max_mps", p.speed_max_mps, p.speed_min_mps, 5.0);
+  p.drift_gain = f.number("drift_gain", p.drift_gain, 0.0, 5.0);
+  p.seed = f.seed("seed", splitmix64(s.seed ^ (0x0B5700u + index)));
+  f.finish();
+  return p;
+}
+
+void read_planner(Fields f, Scenario& s) {
+  plan::PlannerConfig& p = s.firmware.planner;
+  s.algorithm = f.choice("algorithm", s.algorithm, {"pso", "bbo", "de", "fa"});
+  p.optimizer.population = static_cast<std::uint16_t>(f.integer("population", p.optimizer.population, 8, 100));
+  p.optimizer.iterations = static_cast<std::uint16_t>(f.integer("iterations", p.optimizer.iterations, 1, 1000));
+  s.firmware.mission.plan_iterations = p.optimizer.iterations;
+  s.firmware.mission.replan_iterations =
+      static_cast<std::uint16_t>(f.integer("replan_iterations", s.firmware.mission.replan_iterations, 1, 1000));
+  p.control_points = static_cast<std::uint8_t>(f.integer("control_points", p.control_points, 3, 10));
+  p.samples = static_cast<std::uint16_t>(f.integer("samples", p.samples, 8, 128));
+  p.evaluations_per_slice = static_cast<std::uint32_t>(f.integer("evaluations_per_slice", static_cast<int>(p.evaluations_per_slice), 1, 100000));
+  p.optimizer.seed = f.seed("seed", splitmix64(s.seed ^ 0x91A7u));
+  s.firmware.mission.replan_min_interval_s =
+      static_cast<float>(f.number("replan_min_interval_s", s.firmware.mission.replan_min_interval_s, 0.0, 3600.0));
+  s.firmware.current_significance_mps =
+      static_cast<float>(f.number("current_significance_mps", s.firmware.current_significance_mps, 0.001, 10.0));
+  Fields w = f.object("weights");
+  plan::CostWeights& cw = p.weights;
+  cw.coast_margin_m = static_cast<float>(w.number("coast_margin_m", cw.coast_margin_m, 0.1, 1000.0));
+  cw.obstacle_margin_m = static_cast<float>(w.number("obstacle_margin_m", cw.obstacle_margin_m, 0.0, 1000.0));
+  cw.b_collision = static_cast<float>(w.number("b_collision", cw.b_collision, 0.0, 1e9));
+  cw.b_time_window = static_cast<float>(w.number("b_time_window", cw.b_time_window, 0.0, 1e9));
+  w.finish();
+  f.finish();
+}
+
+void read_limits(Fields f, Scenario& s) {
+  plan::VehicleLimits& l = s.firmware.planner.limits;
+  l.speed_mps = static_cast<float>(f.number("speed_mps", l.speed_mps, 0.1, 10.0));
+  l.u_max_mps = static_cast<float>(f.number("u_max_mps", l.u_max_mps, 0.1, 20.0));
+  l.v_max_mps = static_cast<float>(f.number("v_max_mps", l.v_max_mps, 0.01, 20.0));
+  l.theta_max_rad = static_cast<float>(f.number("theta_max_deg", l.theta_max_rad / kDeg, 1.0, 89.0) * kDeg);
+  l.r_max_radps = static_cast<float>(f.number("r_max_dps", l.r_max_radps / kDeg, 0.1, 180.0) * kDeg);
+  f.finish();
+}
+
+}  // namespace
+
+bool set_algorithm(Scenario& s, const std::string& name) {
+  using plan::Algorithm;
+  if (name == "pso") s.firmware.planner.optimizer.algorithm = Algorithm::Pso;
+  else if (name == "bbo") s.firmware.planner.optimizer.algorithm = Algorithm::Bbo;
+  else if (name == "de") s.firmware.planner.optimizer.algorithm = Algorithm::De;
+  else if (name == "fa") s.firmware.planner.optimizer.algorithm = Algorithm::Fa;
+  else return false;
+  s.algorithm = name;
+  // BBO keeps 40 and makes 40 by migration at the paper's 100; scale for smaller populations.
+  const std::uint16_t pop = s.firmware.planner.optimizer.population;
+  s.firmware.planner.optimizer.bbo.keep = static_cast<std::uint16_t>(pop * 2 / 5);
+  s.firmware.planner.optimizer.bbo.new_from_migration = static_cast<std::uint16_t>(pop * 2 / 5);
+  return true;
+}
+
+void reseed(Scenario& s, std::uint64_t seed) {
+  s.seed = seed;
+  s.currents.seed = splitmix64(seed ^ 0xC0FFEEu);
+  for (std::size_t i = 0; i < s.obstacles.size(); ++i) s.obstacles[i].seed = splitmix64(seed ^ (0x0B5700u + i));
+  s.firmware.planner.optimizer.seed = splitmix64(seed ^ 0x91A7u);
+}
+
+LoadResult load_scenario(const std::string& path) {
+  LoadResult out;
+  std::ifstream in(path);
+  if (!in) {
+    out.error = path + ": cannot open the file";
+    return out;
+  }
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    out.error = path + ": not valid JSON (byte " + std::to_string(e.byte) + "): " + e.what();
+    return out;
+  }
+  try {
+    Scenario s;
+    s.file = path;
+    Fields top(j, "");
+    s.name = top.text("name", std::filesystem::path(path).stem().string());
+    s.description = top.text("description", "");
+    s.seed = top.seed("seed", 1);
+    s.duration_s = top.number("duration_s", s.duration_s, 1.0, 86400.0);
+    s.depth_max_m = top.number("depth_max_m", s.depth_max_m, 1.0, 1000.0);
+
+    Fields m = top.object("map");
+    s.map.open_water = m.boolean("open_water", false);
+    s.map.file = m.text("file", s.map.open_water ? "" : "sil/data/maps/no_oygarden_skerries.pgm");
+    s.map.size_north_m = m.number("size_north_m", s.map.size_north_m, 10.0, 1e6);
+    s.map.size_east_m = m.number("size_east_m", s.map.size_east_m, 10.0, 1e6);
+    s.map.cell_m = m.number("cell_m", s.map.cell_m, 0.1, 1e4);
+    m.finish();
+
+    read_currents(top.object("currents"), s);
+    std::size_t gi = 0;
+    for (Fields g : top.objects("obstacles")) s.obstacles.push_back(read_obstacle_group(std::move(g), s, gi++));
+
+    Fields fo = top.object("follower");
+    s.follower.start = fo.has("start") ? vec3(fo, "start", kBig) : s.follower.start;
+    s.follower.heading_deg = fo.number("heading_deg", 0.0, -360.0, 360.0);
+    s.follower.loiter_radius_m = fo.number("loiter_radius_m", s.follower.loiter_radius_m, 5.0, 5000.0);
+    fo.finish();
+
+    Fields le = top.object("leader");
+    s.leader.centre_north_m = le.number("centre_north_m", s.leader.centre_north_m, -kBig, kBig);
+    s.leader.centre_east_m = le.number("centre_east_m", s.leader.centre_east_m, -kBig, kBig);
+    s.leader.length_m = le.number("length_m", s.leader.length_m, 1.0, 1e5);
+    s.leader.width_m = le.number("width_m", s.leader.width_m, 1.0, 1e5);
+    s.leader.course_deg = le.number("course_deg", s.leader.course_deg, -360.0, 360.0);
+    s.leader.speed_mps = le.number("speed_mps", s.leader.speed_mps, 0.1, 10.0);
+    s.leader.depth_m = le.number("depth_m", s.leader.depth_m, 0.0, 1000.0);
+    le.finish();
+
+    Fields r = top.object("rendezvous");
+    s.rendezvous.request_time_s = r.number("request_time_s", s.rendezvous.request_time_s, 0.0, 86400.0);
+    s.rendezvous.tr_s = r.number("tr_s", s.rendezvous.tr_s, -86400.0, 86400.0);
+    s.rendezvous.eps_s = r.number("eps_s", s.rendezvous.eps_s, 1.0, 2047.0);
+    if (r.has("point")) s.rendezvous.point = vec3(r, "point", kBig);
+    s.rendezvous.status_period_s = r.number("status_period_s", s.rendezvous.status_period_s, 1.0, 86400.0);
+    s.rendezvous.new_request_time_s = r.number("new_request_time_s", -1.0, -1.0, 86400.0);
+    if (r.has("new_point")) s.rendezvous.new_point = vec3(r, "new_point", kBig);
+    s.rendezvous.new_tr_s = r.number("new_tr_s", 0.0, -86400.0, 86400.0);
+    r.finish();
+
+    Fields so = top.object("sonar");
+    s.sonar.rate_hz = so.number("rate_hz", s.sonar.rate_hz, 0.1, 50.0);
+    s.sonar.horizontal_fov_deg = so.number("fov_deg", s.sonar.horizontal_fov_deg, 1.0, 360.0);
+    s.sonar.max_range_m = so.number("max_range_m", s.sonar.max_range_m, 1.0, 1000.0);
+    s.sonar.p_detect = so.number("p_detect", s.sonar.p_detect, 0.0, 1.0);
+    s.sonar.range_sigma_m = so.number("range_sigma_m", s.sonar.range_sigma_m, 0.0, 100.0);
+    s.sonar.bearing_sigma_deg = so.number("bearing_sigma_deg", s.sonar.bearing_sigma_deg, 0.0, 90.0);
+    s.sonar.false_contacts_per_ping = so.number("false_contacts_per_ping", s.sonar.false_contacts_per_ping, 0.0, 32.0);
+    so.finish();
+
+    Fields ha = top.object("hadcp");
+    s.hadcp.ping_period_s = ha.number("ping_period_s", s.hadcp.ping_period_s, 0.1, 3600.0);
+    s.hadcp.cell_count = ha.integer("cell_count", s.hadcp.cell_count, 1, 32);
+    s.hadcp.cell_m = ha.number("cell_m", s.hadcp.cell_m, 0.1, 50.0);
+    s.hadcp.noise_fraction = ha.number("noise_fraction", s.hadcp.noise_fraction, 0.0, 1.0);
+    s.hadcp.noise_floor_mps = ha.number("noise_floor_mps", s.hadcp.noise_floor_mps, 0.0, 1.0);
+    ha.finish();
+
+    Fields na = top.object("navigation");
+    s.navigation.position_sigma_m = na.number("position_sigma_m", s.navigation.position_sigma_m, 0.0, 1000.0);
+    s.navigation.position_bound_m = na.number("position_bound_m", s.navigation.position_bound_m, 0.0, 1000.0);
+    s.navigation.correlation_time_s = na.number("correlation_time_s", s.navigation.correlation_time_s, 1.0, 1e6);
+    na.finish();
+
+    Fields mo = top.object("modem");
+    s.modem.bitrate_bps = mo.number("bitrate_bps", s.modem.bitrate_bps, 1.0, 1e6);
+    s.modem.range_sigma_m = mo.number("range_sigma_m", s.modem.range_sigma_m, 1.0, 1e6);
+    s.modem.max_range_m = mo.number("max_range_m", s.modem.max_range_m, 1.0, 1e6);
+    s.modem.extra_loss_probability = mo.number("extra_loss", s.modem.extra_loss_probability, 0.0, 0.99);
+    s.modem.p_good_to_bad = mo.number("burst_p_good_to_bad", s.modem.p_good_to_bad, 0.0, 1.0);
+    s.modem.p_bad_to_good = mo.number("burst_p_bad_to_good", s.modem.p_bad_to_good, 0.0, 1.0);
+    s.modem.loss_in_bad = mo.number("burst_loss", s.modem.loss_in_bad, 0.0, 1.0);
+    s.modem.bit_error_rate = mo.number("bit_error_rate", s.modem.bit_error_rate, 0.0, 0.1);
+    s.firmware.link.retry_interval_us =
+        static_cast<hal::TimeUs>(mo.number("retry_interval_s", 20.0, 1.0, 3600.0) * 1e6);
+    s.firmware.link.max_retries = static_cast<std::uint8_t>(mo.integer("max_retries", s.firmware.link.max_retries, 0, 255));
+    mo.finish();
+
+    read_planner(top.object("planner"), s);
+    read_limits(top.object("limits"), s);
+    top.finish();
+
+    if (!set_algorithm(s, s.algorithm)) throw ScenarioError("planner.algorithm", "unknown");
+    out.scenario = std::move(s);
+  } catch (const ScenarioError& e) {
+    out.error = path + ": " + e.field_path + ": " + e.why;
+  }
+  return out;
+}
+
+}  // namespace rdv::sil::run

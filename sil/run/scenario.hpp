@@ -1,0 +1,82 @@
+// sil/run/scenario.hpp — one SIL scenario, read from a JSON file with every parameter and seed
+// (docs/scenarios.md). Strict: an unknown field, a wrong type or a value out of range is an
+// error naming the file, the field and the reason (the CLI exits with code 2).
+#pragma once
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "firmware/app/vehicle_app.hpp"
+#include "sil/ocean/currents_truth.hpp"
+#include "sil/ocean/obstacles_truth.hpp"
+#include "sil/sim/modem_channel.hpp"
+#include "sil/sim/sensors.hpp"
+#include "sil/sim/vehicles.hpp"
+
+namespace rdv::sil::run {
+
+struct MapSpec {
+  std::string file;          // PGM path (relative to the scenario file or the source tree), or empty
+  bool open_water = false;   // no coast: an all-water raster of size_m at cell_m
+  double size_north_m = 3500.0, size_east_m = 3500.0, cell_m = 10.0;
+};
+
+struct RendezvousSpec {
+  double request_time_s = 20.0;   // the leader's first broadcast
+  double tr_s = 1800.0;           // Tr, counted from the first broadcast
+  double eps_s = 300.0;           // Eq. 12 threshold
+  std::optional<std::array<double, 3>> point;  // default: where the leader will be at Tr
+  double status_period_s = 120.0;  // leader heartbeats (LeaderStatus)
+  double new_request_time_s = -1.0;  // < 0: none; else the leader moves the rendezvous then
+  std::array<double, 3> new_point{0.0, 0.0, 0.0};
+  double new_tr_s = 0.0;
+};
+
+struct LeaderSpec {
+  double centre_north_m = 2500.0, centre_east_m = 2500.0;
+  double length_m = 600.0, width_m = 300.0, course_deg = 0.0;
+  double speed_mps = 1.5, depth_m = 30.0;
+};
+
+struct FollowerSpec {
+  std::array<double, 3> start{500.0, 500.0, 30.0};
+  double heading_deg = 0.0;
+  double loiter_radius_m = 150.0;
+  sim::FollowerParams dynamics{};
+};
+
+struct Scenario {
+  std::string file;         // where it was read from
+  std::string name;
+  std::string description;
+  std::uint64_t seed = 1;   // base seed: every component seed is derived from it unless given
+  double duration_s = 2400.0;
+  double depth_max_m = 200.0;  // operating volume depth (MODEL.md allows 1000 m)
+  MapSpec map;
+  VortexFieldParams currents;
+  bool currents_enabled = true;
+  std::vector<ObstacleTruthParams> obstacles;
+  FollowerSpec follower;
+  LeaderSpec leader;
+  RendezvousSpec rendezvous;
+  sim::SonarParams sonar;
+  sim::HadcpParams hadcp;
+  sim::NavigationParams navigation;
+  sim::ModemChannelParams modem;
+  app::AppConfig firmware;  // planner (algorithm, budget), limits, weights, mission, link, tracker
+  std::string algorithm = "de";
+};
+
+struct LoadResult {
+  std::optional<Scenario> scenario;
+  std::string error;  // "<file>: <field>: <reason>"
+};
+
+LoadResult load_scenario(const std::string& path);
+// Re-derives every component seed from `seed` (the CLI's --seed).
+void reseed(Scenario& s, std::uint64_t seed);
+bool set_algorithm(Scenario& s, const std::string& name);
+
+}  // namespace rdv::sil::run

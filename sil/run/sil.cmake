@@ -1,0 +1,9 @@
+# sil/run: scenarios (strict JSON), the lockstep mission runner, its logs; wired into rdv-sim.
+find_package(nlohmann_json CONFIG REQUIRED)
+add_library(rdv_sil_run STATIC run/json_fields.cpp run/scenario.cpp run/run_log.cpp run/runner.cpp)
+target_include_directories(rdv_sil_run PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(rdv_sil_run PUBLIC rdv_sil_sim rdv_sil_maps rdv_sil_ocean_currents rdv_sil_ocean_obstacles
+  rdv_sil rdv_firmware nlohmann_json::nlohmann_json)
+target_compile_options(rdv_sil_run PRIVATE -Wall -Wextra)
+target_sources(rdv-sim PRIVATE run/run_main.cpp)
+target_link_libraries(rdv-sim PRIVATE rdv_sil_run)

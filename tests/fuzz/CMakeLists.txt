@@ -1,0 +1,56 @@
+# tests/fuzz: libFuzzer targets, one per untrusted input (docs/reliability.md, "Fuzzing"), built
+# by the `fuzz` preset (clang, ASan + UBSan, RDV_BUILD_FUZZ=ON). Each target has a seed corpus in
+# corpus/<target>/ and a bounded CTest smoke run that fails on any crash or sanitizer report.
+if(NOT RDV_BUILD_FUZZ)
+  return()
+endif()
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "RDV_BUILD_FUZZ needs clang (libFuzzer): use the fuzz preset")
+endif()
+
+# Seconds each smoke run fuzzes (CTest runs two at a time: 4 targets take about 2 x this).
+set(RDV_FUZZ_SMOKE_SECONDS 20 CACHE STRING "Duration of each fuzz smoke test, seconds")
+add_custom_target(rdv_fuzz_all)
+
+# rdv_add_fuzzer(<name> SOURCES ... LIBS ... [DICT file]): a libFuzzer executable and its smoke
+# test (with the libFuzzer dictionary DICT, if given, of the input format's words). The
+# smoke run reads corpus/<name>/ (never written) and keeps what it finds in the build tree;
+# any crash, leak, timeout or sanitizer report makes libFuzzer exit non-zero (the test fails),
+# leaving the reproducer as artifacts/<name>-crash-<sha1> in the build tree.
+function(rdv_add_fuzzer name)
+  cmake_parse_arguments(F "" "DICT" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${F_SOURCES})
+  target_link_libraries(${name} PRIVATE ${F_LIBS})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_compile_options(${name} PRIVATE -Wall -Wextra)
+  add_dependencies(rdv_fuzz_all ${name})
+  set(_work ${CMAKE_CURRENT_BINARY_DIR}/work/${name})
+  set(_seeds ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+  file(MAKE_DIRECTORY ${_work}/corpus ${_work}/artifacts)
+  set(_dict "")
+  if(F_DICT)
+    set(_dict -dict=${CMAKE_CURRENT_SOURCE_DIR}/${F_DICT})
+  endif()
+  add_test(NAME fuzz.${name}
+    COMMAND ${name} -max_total_time=${RDV_FUZZ_SMOKE_SECONDS} -rss_limit_mb=2048 -timeout=10
+            -print_final_stats=1 ${_dict} -artifact_prefix=${_work}/artifacts/${name}-
+            ${_work}/corpus ${_seeds}
+    WORKING_DIRECTORY ${_work})
+  set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz
+    TIMEOUT 300 FAIL_REGULAR_EXPRESSION "ERROR: (AddressSanitizer|LeakSanitizer|libFuzzer)|runtime error:")
+endfunction()
+
+rdv_add_fuzzer(fuzz_frame_decoder SOURCES fuzz_frame_decoder.cpp LIBS rdv_fw_comms)
+rdv_add_fuzzer(fuzz_hadcp_sonar SOURCES fuzz_hadcp_sonar.cpp LIBS rdv_fw_world_current rdv_fw_world_obstacles)
+if(RDV_BUILD_SIL)
+  rdv_add_fuzzer(fuzz_scenario_parser SOURCES fuzz_scenario_parser.cpp LIBS rdv_sil_run DICT scenario.dict)
+  rdv_add_fuzzer(fuzz_map_loader SOURCES fuzz_map_loader.cpp LIBS rdv_sil_maps DICT map.dict)
+endif()
+
+# The seed writer (not a test): build/<dir>/tests/fuzz/fuzz_make_seeds <corpus dir> <source dir>
+if(RDV_BUILD_SIL)
+  add_executable(fuzz_make_seeds make_seeds.cpp)
+  target_link_libraries(fuzz_make_seeds PRIVATE rdv_fw_comms rdv_sil_maps)
+  target_include_directories(fuzz_make_seeds PRIVATE ${PROJECT_SOURCE_DIR})
+endif()

@@ -1,0 +1,263 @@
+// Zero heap allocations in the whole vehicle firmware after init: the real VehicleApp (map and
+// distance field, current estimate with HADCP updates, obstacle tracking, comms link, mission,
+// guidance and full plans and re-plans with each of the four optimizers) runs thousands of
+// scheduler frames against allocation-free HAL fakes while the process-wide counter is armed.
+// No CppUTest macro runs while it is armed (CppUTest itself allocates).
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+
+#include "firmware/app/vehicle_app.hpp"
+#include "firmware/comms/frame_codec.hpp"
+#include "firmware/core/fmath.hpp"
+#include "tests/heap/alloc_counter.hpp"
+
+#include <CppUTest/TestHarness.h>
+
+namespace {
+
+using namespace rdv;
+
+constexpr std::uint16_t kSide = 100;  // 1 km x 1 km at 10 m cells
+constexpr float kCell = 10.0f;
+
+struct Clock final : hal::Clock {
+  hal::TimeUs t = 0;
+  hal::TimeUs now_us() const override { return t; }
+};
+
+// The vehicle: flies the commanded heading at the commanded speed (no dynamics: this test is
+// about memory, not control), seen by a perfect navigator.
+struct Nav final : hal::Navigation {
+  hal::NavEstimate est{};
+  bool latest(hal::NavEstimate& out) override {
+    out = est;
+    return true;
+  }
+};
+
+struct Sonar final : hal::Sonar {
+  hal::SonarScan scan{};
+  bool pending = false;
+  bool poll(hal::SonarScan& out) override {
+    if (!pending) return false;
+    out = scan;
+    pending = false;
+    return true;
+  }
+};
+
+struct Hadcp final : hal::Hadcp {
+  hal::HadcpProfile profile{};
+  bool pending = false;
+  bool poll(hal::HadcpProfile& out) override {
+    if (!pending) return false;
+    out = profile;
+    pending = false;
+    return true;
+  }
+};
+
+struct Modem final : hal::Modem {
+  hal::ModemFrame rx[4];
+  int rx_count = 0;
+  int transmitted = 0;
+  bool receive(hal::ModemFrame& out) override {
+    if (rx_count == 0) return false;
+    out = rx[--rx_count];
+    return true;
+  }
+  bool transmit(const hal::ModemFrame&) override {
+    ++transmitted;
+    return true;
+  }
+};
+
+struct Autopilot final : hal::Autopilot {
+  hal::AutopilotSetpoint sp{};
+  void command(const hal::AutopilotSetpoint& s) override { sp = s; }
+};
+
+struct Log final : hal::LogSink {
+  int lines = 0;
+  void write(hal::LogLevel, const char*, const char*) override { ++lines; }
+};
+
+struct Data final : hal::MissionData {
+  std::uint8_t water[kSide * kSide];
+  float u[6 * 6 * 2], v[6 * 6 * 2], w[6 * 6 * 2];
+  std::uint8_t record[4] = {};
+  bool have_record = false;
+  Data() {
+    for (int r = 0; r < kSide; ++r)
+      for (int c = 0; c < kSide; ++c) {
+        const float dn = static_cast<float>(r - 45), de = static_cast<float>(c - 55);
+        water[r * kSide + c] = (dn * dn + de * de < 64.0f) ? 0 : 255;  // an 80 m islet mid-map
+      }
+    for (int i = 0; i < 72; ++i) {
+      u[i] = 0.15f;
+      v[i] = -0.1f;
+      w[i] = 0.0f;
+    }
+  }
+  hal::MapView map() const override {
+    hal::MapView m;
+    m.water = water;
+    m.rows = kSide;
+    m.cols = kSide;
+    m.cell_m = kCell;
+    m.origin_north_m = kSide * kCell;
+    return m;
+  }
+  hal::CurrentForecastView current_forecast() const override {
+    hal::CurrentForecastView f;
+    f.u_mps = u;
+    f.v_mps = v;
+    f.w_mps = w;
+    f.nx = 6;
+    f.ny = 6;
+    f.nz = 2;
+    f.spacing_xy_m = 200.0f;
+    f.spacing_z_m = 200.0f;
+    return f;
+  }
+  std::size_t load(std::uint16_t, std::uint8_t* out, std::size_t cap) override {
+    if (!have_record || cap < 4) return 0;
+    std::memcpy(out, record, 4);
+    return 4;
+  }
+  bool store(std::uint16_t, const std::uint8_t* d, std::size_t n) override {
+    if (n != 4) return false;
+    std::memcpy(record, d, 4);
+    have_record = true;
+    return true;
+  }
+};
+
+Clock g_clock;
+Nav g_nav;
+Sonar g_sonar;
+Hadcp g_hadcp;
+Modem g_modem;
+Autopilot g_ap;
+Log g_log;
+Data g_data;
+app::VehicleApp g_app(app::VehicleHal{g_clock, g_nav, g_sonar, g_hadcp, g_modem, g_ap, g_log, g_data});
+
+app::AppConfig config_for(plan::Algorithm a) {
+  app::AppConfig c;
+  c.planner.optimizer.algorithm = a;
+  c.planner.optimizer.seed = 11;
+  c.planner.evaluations_per_slice = 1000;
+  c.planner.limits.depth_max_m = 200.0f;
+  c.mission.volume_min_m = Vec3f(0.0f, 0.0f, 0.0f);
+  c.mission.volume_max_m = Vec3f(1000.0f, 1000.0f, 200.0f);
+  c.mission.loiter_centre_m = Vec3f(150.0f, 150.0f, 20.0f);
+  c.mission.loiter_radius_m = 50.0f;
+  c.tracker.max_range_m = 200.0f;
+  return c;
+}
+
+// One frame of the test's world: move the vehicle, feed the sensors, step the clock.
+void world_step(int frame, const Vec3f& obstacle) {
+  constexpr double dt = 1.0 / app::VehicleApp::kLoopHz;
+  g_clock.t = static_cast<hal::TimeUs>(frame) * (1000000u / app::VehicleApp::kLoopHz);
+  hal::NavEstimate& n = g_nav.est;
+  n.time_us = g_clock.t;
+  n.valid = true;
+  n.heading_rad = g_ap.sp.heading_rad;
+  const double speed = 2.5;
+  n.north_m += speed * dt * static_cast<double>(fm::cosf(n.heading_rad));
+  n.east_m += speed * dt * static_cast<double>(fm::sinf(n.heading_rad));
+  n.depth_m = 20.0;
+  if (frame % 4 == 0) {  // sonar at 5 Hz: the obstacle, when ahead and in range
+    const float dn = obstacle.x() - static_cast<float>(n.north_m), de = obstacle.y() - static_cast<float>(n.east_m);
+    const float range = fm::sqrtf(dn * dn + de * de);
+    g_sonar.scan = hal::SonarScan{};
+    g_sonar.scan.time_us = g_clock.t;
+    if (range < 150.0f) {
+      g_sonar.scan.count = 1;
+      g_sonar.scan.contacts[0].range_m = range;
+      g_sonar.scan.contacts[0].bearing_rad = fm::wrap_pif(fm::atan2f(de, dn) - n.heading_rad);
+      g_sonar.scan.contacts[0].radius_m = 10.0f;
+    }
+    g_sonar.pending = true;
+  }
+  if (frame % 80 == 0) {  // HADCP every 4 s: a current a little off the forecast
+    hal::HadcpProfile& p = g_hadcp.profile;
+    p = hal::HadcpProfile{};
+    p.time_us = g_clock.t;
+    p.beam_heading_rad = n.heading_rad;
+    p.depth_m = 20.0f;
+    p.count = 12;
+    for (int i = 0; i < 12; ++i) {
+      p.cells[i].range_m = 6.0f + 7.0f * static_cast<float>(i);
+      p.cells[i].vel_north_mps = 0.3f + 0.01f * static_cast<float>(frame % 7);
+      p.cells[i].vel_east_mps = -0.2f;
+      p.cells[i].correlation = 0.9f;
+    }
+    g_hadcp.pending = true;
+  }
+}
+
+struct RunResult {
+  std::size_t allocations;
+  mission::MissionState state;
+  std::uint32_t replans;
+  std::uint64_t evaluations;
+};
+
+RunResult run_mission(plan::Algorithm a) {
+  g_clock.t = 0;
+  g_nav.est = hal::NavEstimate{};
+  g_nav.est.north_m = 150.0;
+  g_nav.est.east_m = 100.0;
+  g_nav.est.valid = true;
+  g_ap.sp = hal::AutopilotSetpoint{};
+  CHECK(g_app.init(config_for(a)) == Status::Ok);  // init may touch the C library: not counted
+  comms::RendezvousRequest req;
+  req.request_id = 7;
+  req.north_m = 850.0;
+  req.east_m = 800.0;
+  req.depth_m = 20.0;
+  req.rendezvous_time_s = 2.0 + 480.0;
+  req.tolerance_s = 150.0;
+  hal::ModemFrame frame;
+  CHECK(comms::encode_frame(comms::Message::of(req), app::AppConfig{}.leader_id, 1, 1, frame) == Status::Ok);
+  const Vec3f obstacle(500.0f, 420.0f, 20.0f);
+
+  test::alloc_counter_arm();
+  const int frames = 560 * static_cast<int>(app::VehicleApp::kLoopHz);
+  for (int f = 0; f < frames; ++f) {
+    if (f == 40) {
+      g_modem.rx[0] = frame;
+      g_modem.rx_count = 1;
+    }
+    world_step(f, obstacle);
+    g_app.run_frame();
+  }
+  test::alloc_counter_disarm();
+  return RunResult{test::alloc_count(), g_app.mission().state(), g_app.mission().replans(),
+                   static_cast<std::uint64_t>(g_app.planner().episodes())};
+}
+
+}  // namespace
+
+TEST_GROUP(NoHeapVehicleApp){};
+
+TEST(NoHeapVehicleApp, WholeMissionWithEveryOptimizerAllocatesNothing) {
+  const plan::Algorithm algos[4] = {plan::Algorithm::Pso, plan::Algorithm::Bbo, plan::Algorithm::De, plan::Algorithm::Fa};
+  for (plan::Algorithm a : algos) {
+    const RunResult r = run_mission(a);
+    std::printf("\n  %s: state %s, %u re-plans, %llu planning episodes, 0 == %zu allocations", rdv::plan::to_string(a),
+                mission::to_string(r.state), r.replans, static_cast<unsigned long long>(r.evaluations), r.allocations);
+    LONGS_EQUAL(0, r.allocations);
+    CHECK_TEXT(r.evaluations >= 1, rdv::plan::to_string(a));  // at least the first full plan ran
+    CHECK_TEXT(r.state == mission::MissionState::Met || r.state == mission::MissionState::Transit ||
+                   r.state == mission::MissionState::Waiting,
+               mission::to_string(r.state));
+  }
+  CHECK(g_log.lines > 0);
+  CHECK(g_modem.transmitted > 0);
+}

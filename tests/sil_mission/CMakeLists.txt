@@ -1,0 +1,11 @@
+# SIL integration tests (host only): whole missions through the runner. Label `mission`; the
+# 16-run scenario group is also `slow` (the host-asan preset runs only the smoke mission).
+if(RDV_BUILD_SIL)
+  rdv_add_cpputest(test_missions SOURCES test_missions.cpp LIBS rdv_sil_run rdv_test_alloc_counter LABELS sil mission)
+  target_compile_definitions(test_missions PRIVATE RDV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    RDV_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+  foreach(_g MissionScenarios MissionDeterminism MissionFaults MissionNoHeap)
+    set_tests_properties(test_missions.${_g} PROPERTIES LABELS "sil;mission;slow")
+  endforeach()
+endif()
