@@ -7,7 +7,9 @@ function(rdv_strict_warnings target)
     -Wmisleading-indentation)
   # GCC-only checks (clang, used by the fuzz preset, does not know them).
   target_compile_options(${target} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wduplicated-cond -Wlogical-op>)
-  # Clang's -Wdouble-promotion also flags float arguments passed to double parameters, which
-  # GCC (the gate for firmware/) accepts: a warning, not an error, under clang.
-  target_compile_options(${target} PRIVATE $<$<CXX_COMPILER_ID:Clang>:-Wno-error=double-promotion>)
+  # Clang-only diagnostics stay warnings under clang (GCC is the gate for firmware/): its
+  # -Wdouble-promotion also flags float arguments passed to double parameters, and it has
+  # -Wunused-private-field, which GCC lacks.
+  target_compile_options(${target} PRIVATE
+    $<$<CXX_COMPILER_ID:Clang>:-Wno-error=double-promotion -Wno-error=unused-private-field>)
 endfunction()

@@ -3,7 +3,7 @@
 // default map, on random x in [0,1]^15 and on near-feasible x (the final population of a
 // finished DE plan). Figures in docs/performance-planner.md.
 //   bench_cost [--instances 10] [--random 200] [--passes 15] [--samples 64|128] [--kind random|near]
-//              [--dump FILE]
+//              [--dump FILE] [--no-witness]
 // --dump writes every (total, violation, feasible, tf, min clearances) of the evaluated x at
 // both S to FILE, one line each: diff two dumps to see what a change to cost.cpp did.
 // Instruction count: run one configuration under callgrind with collection off at start; the
@@ -75,6 +75,8 @@ int main(int argc, char** argv) {
   }
   bench::InstanceSpec spec;
   spec.count = n_inst;
+  for (int i = 1; i < argc; ++i)
+    if (!std::strcmp(argv[i], "--no-witness")) spec.require_witness = false;
   bench::InstanceSet set;
   std::string err;
   if (!set.init(spec, err)) {

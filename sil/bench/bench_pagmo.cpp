@@ -5,7 +5,7 @@
 // ours/pagmo measured in the same run, the distribution of final costs and the feasibility.
 // pagmo is a benchmark-only dependency: never linked into firmware/.
 // Figures in docs/performance-planner.md.
-//   bench_pagmo [--instances 30] [--repeats 3]
+//   bench_pagmo [--instances 30] [--repeats 3] [--no-witness]
 //
 // Equal budgets: pagmo::population{prob, 100, seed} evaluates its 100 members when it is built,
 // and de/sade/pso/cmaes(gen) then evaluate 100 new points per generation, so gen = 99 gives
@@ -153,6 +153,8 @@ int main(int argc, char** argv) {
   }
   bench::InstanceSpec spec;
   spec.count = n_inst;
+  for (int i = 1; i < argc; ++i)
+    if (!std::strcmp(argv[i], "--no-witness")) spec.require_witness = false;
   bench::InstanceSet set;
   std::string err;
   if (!set.init(spec, err)) {

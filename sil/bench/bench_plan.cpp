@@ -4,6 +4,7 @@
 // cold versus warm re-plans after 200 s of flight along the plan with the current field moved on
 // by the same time (Eq. 22) and re-sampled. Figures in docs/performance-planner.md.
 //   bench_plan [--instances 30] [--repeats 3] [--flight-s 200] [--current-dt-s 200] [--algo de]
+//              [--verbose] [--no-witness]   (--no-witness: keep every connected start/goal pair)
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -68,6 +69,8 @@ int main(int argc, char** argv) {
   }
   bench::InstanceSpec spec;
   spec.count = n_inst;
+  for (int i = 1; i < argc; ++i)
+    if (!std::strcmp(argv[i], "--no-witness")) spec.require_witness = false;
   bench::InstanceSet set;
   std::string err;
   if (!set.init(spec, err)) {

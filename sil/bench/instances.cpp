@@ -47,7 +47,7 @@ bool InstanceSet::init(const InstanceSpec& spec, std::string& error) {
 
 // Shortest 8-connected path between the cells of a and b over cells whose clearance is at least
 // path_clearance_m (Dijkstra, cell-centre lengths). +inf when they are not connected.
-float InstanceSet::grid_path_m(const Vec3f& a, const Vec3f& b) const {
+float InstanceSet::grid_path_m(const Vec3f& a, const Vec3f& b, std::vector<Vec3f>* polyline) const {
   const world::CoastMap& cm = *coast_;
   const int rows = cm.rows(), cols = cm.cols();
   const float cell = cm.cell_m();
@@ -62,6 +62,7 @@ float InstanceSet::grid_path_m(const Vec3f& a, const Vec3f& b) const {
   cell_of(b, rb, cb);
   const std::size_t n = static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols);
   std::vector<float> dist(n, std::numeric_limits<float>::infinity());
+  std::vector<int> prev(n, -1);
   using Item = std::pair<float, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> pq;
   const int src = ra * cols + ca, dst = rb * cols + cb;
@@ -85,12 +86,58 @@ float InstanceSet::grid_path_m(const Vec3f& a, const Vec3f& b) const {
         const float nd = d + ((dr != 0 && dc != 0) ? diag : cell);
         if (nd < dist[static_cast<std::size_t>(v)]) {
           dist[static_cast<std::size_t>(v)] = nd;
+          prev[static_cast<std::size_t>(v)] = u;
           pq.push({nd, v});
         }
       }
     }
   }
+  if (polyline != nullptr && std::isfinite(dist[static_cast<std::size_t>(dst)])) {
+    polyline->clear();
+    for (int v = dst; v >= 0; v = prev[static_cast<std::size_t>(v)]) {
+      const int r = v / cols, c = v % cols;
+      polyline->push_back(Vec3f(cm.cell_north_m(static_cast<std::uint16_t>(r)), cm.cell_east_m(static_cast<std::uint16_t>(c)), 0.0f));
+      if (v == src) break;
+    }
+    std::reverse(polyline->begin(), polyline->end());
+  }
   return dist[static_cast<std::size_t>(dst)];
+}
+
+// The witness (InstanceSpec::require_witness): control points at equal arc-length steps along
+// start -> grid path -> goal (depth linear), checked by the cost itself for the coast term.
+bool InstanceSet::witness_clear(const Vec3f& a, const Vec3f& b, const std::vector<Vec3f>& polyline,
+                                Vec3f* control) const {
+  std::vector<Vec3f> poly;
+  poly.push_back(Vec3f(a.x(), a.y(), 0.0f));
+  poly.insert(poly.end(), polyline.begin(), polyline.end());
+  poly.push_back(Vec3f(b.x(), b.y(), 0.0f));
+  std::vector<float> arc(poly.size(), 0.0f);
+  for (std::size_t i = 1; i < poly.size(); ++i) arc[i] = arc[i - 1] + (poly[i] - poly[i - 1]).norm();
+  const float total = arc.back();
+  std::size_t seg = 0;
+  for (int i = 0; i < 7; ++i) {
+    const float want = total * static_cast<float>(i) / 6.0f;
+    while (seg + 2 < poly.size() && arc[seg + 1] < want) ++seg;
+    const float l = arc[seg + 1] - arc[seg];
+    const float f = l > 0.0f ? std::clamp((want - arc[seg]) / l, 0.0f, 1.0f) : 0.0f;
+    control[i] = poly[seg] + f * (poly[seg + 1] - poly[seg]);
+    control[i].z() = a.z() + (b.z() - a.z()) * static_cast<float>(i) / 6.0f;
+  }
+  control[0] = a;
+  control[6] = b;
+  plan::BSplineBasis basis;
+  if (basis.init(7, 3, 64) != Status::Ok) return false;
+  plan::PlanProblem p;
+  p.start_m = a;
+  p.goal_m = b;
+  p.volume_min_m = Vec3f(coast_->south_m(), coast_->west_m(), 0.0f);
+  p.volume_max_m = Vec3f(coast_->north_m(), coast_->east_m(), spec_.volume_depth_m);
+  plan::WorldView w;
+  w.coast = coast_.get();
+  auto cost = std::make_unique<plan::RendezvousCost>();
+  if (cost->configure(basis, p, plan::VehicleLimits{}, plan::CostWeights{}, w) != Status::Ok) return false;
+  return cost->evaluate_controls(control).collision == 0.0f;
 }
 
 Instance InstanceSet::make(int index) {
@@ -115,8 +162,10 @@ Instance InstanceSet::make(int index) {
     goal = draw_water();
     const float dh = std::hypot(goal.x() - start.x(), goal.y() - start.y());
     if (dh < spec_.min_distance_m || dh > spec_.max_distance_m) continue;
-    const float gp = grid_path_m(start, goal);
+    std::vector<Vec3f> polyline;
+    const float gp = grid_path_m(start, goal, &polyline);
     if (!std::isfinite(gp)) continue;  // not connected by water
+    if (spec_.require_witness && !witness_clear(start, goal, polyline, inst.witness_m)) continue;
     path = std::hypot(gp, goal.z() - start.z());
     break;
   }

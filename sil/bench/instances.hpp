@@ -5,7 +5,8 @@
 // used by a test (these are figures, not checks).
 //
 // An instance, from its seed: start and rendezvous point in water (clearance >= 50 m, 2.5-4 km
-// apart, depth U(20, 180) m), Tr = (shortest water path on the map grid) / V x U(1.1, 1.3),
+// apart, depth U(20, 180) m) joined by a water path the planner's own representation can fly
+// (the witness below), Tr = (shortest water path on the map grid) / V x U(1.1, 1.3),
 // eps = 300 s, V = 2.5 m/s, volume = map extent x [0, 200] m; a LambVortexField (50 vortices,
 // peak 1.0 m/s, seed per instance) sampled on the default forecast grid; 20 obstacles from
 // ObstacleTruth placed along the leg (10 quasi-static, zero velocity; 10 moving, a small
@@ -42,6 +43,11 @@ struct InstanceSpec {
   float eps_s = 300.0f;
   float tr_factor_min = 1.1f, tr_factor_max = 1.3f;
   float path_clearance_m = 30.0f;  // the grid path that sets Tr keeps this from the coast
+  // Witness that a path exists in the planner's representation: the 7-point cubic B-spline whose
+  // interior control points sit on the grid path at equal arc-length steps must clear the coast
+  // by the cost's margin along whole segments (RendezvousCost, still water, no obstacles);
+  // otherwise the pair is redrawn. false keeps every connected pair.
+  bool require_witness = true;
   int vortices = 50;
   double peak_current_mps = 1.0;
 };
@@ -54,6 +60,7 @@ struct Instance {
   VortexFieldParams current_params{};
   float straight_m = 0.0f;    // start-rendezvous distance
   float water_path_m = 0.0f;  // shortest 8-connected grid path in water (clearance >= path_clearance_m)
+  Vec3f witness_m[7];         // the witness path's control points (see InstanceSpec)
   float tr_factor = 0.0f;
   int draws = 0;              // start/goal pairs drawn before one passed
 };
@@ -76,7 +83,9 @@ class InstanceSet {
   plan::WorldView view(const Instance& inst, const world::CurrentField* current) const;
 
  private:
-  float grid_path_m(const Vec3f& a, const Vec3f& b) const;
+  // Length of the shortest grid path (+inf if none); its cell centres into `polyline` if given.
+  float grid_path_m(const Vec3f& a, const Vec3f& b, std::vector<Vec3f>* polyline = nullptr) const;
+  bool witness_clear(const Vec3f& a, const Vec3f& b, const std::vector<Vec3f>& polyline, Vec3f* control) const;
   Instance make(int index);
 
   InstanceSpec spec_{};

@@ -448,7 +448,7 @@ int run_campaign(const CampaignOptions& o) {
       std::fprintf(stderr, "rdv-sim campaign: %s\n", err.c_str());
       return 2;
     }
-  } else if (!shard_from_slurm(&std::getenv, shard, err) && !err.empty()) {
+  } else if (!shard_from_slurm([](const char* n) -> const char* { return std::getenv(n); }, shard, err) && !err.empty()) {
     std::fprintf(stderr, "rdv-sim campaign: %s\n", err.c_str());
     return 2;
   }

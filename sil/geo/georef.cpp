@@ -119,7 +119,7 @@ bool MapGeoref::transform(int direction, double a, double b, double& x, double& 
   const PJ_COORD in = proj_coord(a, b, 0.0, 0.0);
   const PJ_COORD out = proj_trans(pj_, direction == 1 ? PJ_FWD : PJ_INV, in);
   const int err = proj_errno(pj_);
-  if (err != 0 || !std::isfinite(out.xy.x) || !std::isfinite(out.xy.y) || out.xy.x == HUGE_VAL) {
+  if (err != 0 || !std::isfinite(out.xy.x) || !std::isfinite(out.xy.y)) {
     error = std::string(direction == 1 ? utm_crs() + " -> EPSG:4326" : "EPSG:4326 -> " + utm_crs()) +
             " failed at " + fmt("(%.3f, %.3f): ", a, b) +
             (err != 0 ? proj_context_errno_string(ctx_, err) : "no result") + (log_->empty() ? "" : " (" + *log_ + ")");

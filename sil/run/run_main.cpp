@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "sil/report/report.hpp"
 #include "sil/run/runner.hpp"
 
 namespace rdv::sil::run {
@@ -14,6 +15,7 @@ void add_run_command(CLI::App& app, RunCli& cli, CLI::App*& cmd) {
   cmd->add_option("--seed", cli.seed, "base seed: re-derives every component seed (default: the scenario's)");
   cmd->add_option("--out", cli.out, "output directory for logs (CSV, JSON lines, summary, SVG)");
   cmd->add_flag("--quiet", cli.quiet, "no event lines, only the summary");
+  cmd->add_flag("--report", cli.report, "also write the mission report OUT/report.html");
 }
 
 int run_command(const RunCli& cli) {
@@ -54,6 +56,14 @@ int run_command(const RunCli& cli) {
   std::printf("  %.0f s simulated in %.2f s wall: %.0fx real time\n", r.sim_time_s, r.wall_s,
               r.wall_s > 0 ? r.sim_time_s / r.wall_s : 0.0);
   std::printf("  logs: %s/ (summary.json, events.jsonl, *.csv, map.svg, log.txt)\n", cli.out.c_str());
+  if (cli.report) {  // the mission report (sil/report)
+    std::string report_error;
+    if (!report::write_report(cli.out, report_error)) {
+      std::fprintf(stderr, "rdv-sim: report: %s\n", report_error.c_str());
+      return 2;
+    }
+    std::printf("  report: %s/report.html\n", cli.out.c_str());
+  }
   return 0;
 }
 

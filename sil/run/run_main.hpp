@@ -13,6 +13,7 @@ struct RunCli {
   std::int64_t seed = -1;  // < 0: the scenario's
   std::string out = "out/run";
   bool quiet = false;
+  bool report = false;  // also write DIR/report.html (sil/report)
 };
 
 void add_run_command(CLI::App& app, RunCli& cli, CLI::App*& cmd);

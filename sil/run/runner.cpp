@@ -10,9 +10,11 @@
 #include "firmware/comms/link.hpp"
 #include "firmware/plan/bspline.hpp"
 #include "firmware/world/coast_map.hpp"
+#include "sil/geo/geojson.hpp"
 #include "sil/maps/map_loader.hpp"
 #include "sil/ocean/currents_grid.hpp"
 #include "sil/plot/svg.hpp"
+#include "sil/report/run_logs.hpp"  // report logs (sil/report)
 #include "sil/run/firmware_scope.hpp"
 #include "sil/run/run_log.hpp"
 #include "sil/sim/sil_hal.hpp"
@@ -336,6 +338,11 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
   f_tracks.open(opt.out_dir, "tracks.csv", "t_s,track_id,north_m,east_m,depth_m,boundary_m");
   f_modem.open(opt.out_dir, "modem.csv", "t_s,frame_id,from,to,length,range_m,p_delivery,fate,reason,arrival_s,bit_flips");
   f_plans.open(opt.out_dir, "plans.csv", "t_s,plan,episode,point,planned_t_s,north_m,east_m,depth_m");
+  // --- report logs (sil/report/run_logs.hpp): convergence, planned and flown states, current
+  // snapshots, land mask, limits. Read-only hooks; no-ops without an output directory. ----------
+  report::ReportLogs report_logs;
+  report_logs.open(opt.out_dir, s, w->map, *w->app, point, tr_abs);
+  // --- end report logs -----------------------------------------------------------------------
 
   // --- the lockstep loop ------------------------------------------------------------------------
   const double dt = 1.0 / app::VehicleApp::kLoopHz;
@@ -488,8 +495,10 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
                     fixed(pts[k].z(), 2));
       }
       if (sum.plans.empty()) sum.first_feasible_eval = cur.first_feasible_evaluation;
+      report_logs.plan_accepted(t, sum.plans.size(), *w->app);  // report logs: before push_back
       sum.plans.push_back(std::move(pr));
     }
+    report_logs.frame(t, f, pose, w->currents.get());  // report logs
 
     // Truth clearances: the follower against the coast and every obstacle's physical sphere.
     const double coast = w->truth_coast->clearance_m(static_cast<float>(pose.position_m.x()), static_cast<float>(pose.position_m.y()));
@@ -558,6 +567,7 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
     }
   }
   sum.sim_time_s = static_cast<double>(f) * dt;
+  report_logs.close(sum.sim_time_s);  // report logs
 
   // --- the verdict ------------------------------------------------------------------------------
   const mission::MissionState ms = w->app->mission().state();
@@ -603,6 +613,36 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
          << st.skips << ',' << st.max_us << ',' << st.mean_us() << '\n';
     }
     if (opt.write_svg) write_svg(*w, s, sum, flown, point, opt.out_dir + "/map.svg");
+    // GeoJSON in WGS84 (PROJ, from the map's UTM metadata) for QGIS; a map without a UTM
+    // georeference (open water) has nothing to export to.
+    if (view.utm_zone != 0) {
+      geo::MapGeoref georef;
+      std::string gerr;
+      if (georef.open(view, gerr)) {
+        std::vector<geo::GeoPath> paths;
+        for (std::size_t i = 0; i < sum.plans.size(); ++i)
+          paths.push_back(geo::planned_path(static_cast<int>(i), sum.plans[i].accepted_s, sum.plans[i].tf_s, sum.plans[i].cost,
+                                            sum.plans[i].points));
+        paths.push_back(geo::flown_path(flown));
+        std::vector<geo::GeoCircle> circles;
+        for (const TruthObstacle& o : w->obstacles->obstacles()) {
+          geo::GeoCircle c;
+          c.id = o.id;
+          c.kind = to_string(o.kind);
+          c.north_m = o.position_m.x();
+          c.east_m = o.position_m.y();
+          c.radius_m = o.nominal_radius_m;
+          c.sigma_m = o.sigma_m;
+          c.t_s = sum.sim_time_s;
+          circles.push_back(c);
+        }
+        std::vector<geo::GeoPoint> points{geo::start_point(s.follower.start[0], s.follower.start[1]),
+                                          geo::rendezvous_point(point[0], point[1], tr_abs)};
+        const nlohmann::json fc = geo::make_feature_collection(georef, paths, circles, points, gerr);
+        if (!fc.is_null()) (void)geo::write_geojson(opt.out_dir + "/mission.geojson", fc, gerr);
+      }
+      if (!gerr.empty()) w->log->event("sil", {{"type", "geojson_failed"}, {"error", gerr}});
+    }
   }
   w->log->flush();
   sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

@@ -87,7 +87,8 @@ struct Log final : hal::LogSink {
 struct Data final : hal::MissionData {
   std::uint8_t water[kSide * kSide];
   float u[6 * 6 * 2], v[6 * 6 * 2], w[6 * 6 * 2];
-  std::uint8_t record[4] = {};
+  std::uint8_t record[64] = {};  // the link's record (docs/security.md), up to 4 peers: 49 bytes
+  std::size_t record_len = 0;
   bool have_record = false;
   Data() {
     for (int r = 0; r < kSide; ++r)
@@ -123,13 +124,15 @@ struct Data final : hal::MissionData {
     return f;
   }
   std::size_t load(std::uint16_t, std::uint8_t* out, std::size_t cap) override {
-    if (!have_record || cap < 4) return 0;
-    std::memcpy(out, record, 4);
-    return 4;
+    if (!have_record) return 0;
+    const std::size_t n = record_len < cap ? record_len : cap;
+    std::memcpy(out, record, n);
+    return n;
   }
   bool store(std::uint16_t, const std::uint8_t* d, std::size_t n) override {
-    if (n != 4) return false;
-    std::memcpy(record, d, 4);
+    if (n > sizeof record) return false;
+    std::memcpy(record, d, n);
+    record_len = n;
     have_record = true;
     return true;
   }
@@ -224,7 +227,10 @@ RunResult run_mission(plan::Algorithm a) {
   req.rendezvous_time_s = 2.0 + 480.0;
   req.tolerance_s = 150.0;
   hal::ModemFrame frame;
-  CHECK(comms::encode_frame(comms::Message::of(req), app::AppConfig{}.leader_id, 1, 1, frame) == Status::Ok);
+  // The follower's link keeps its replay windows in g_data across these restarts, so each
+  // mission's request carries a new leader counter (the same counter again is a replay).
+  static std::uint32_t leader_counter = 0;
+  CHECK(comms::encode_frame(comms::Message::of(req), app::AppConfig{}.leader_id, 1, ++leader_counter, frame) == Status::Ok);
   const Vec3f obstacle(500.0f, 420.0f, 20.0f);
 
   test::alloc_counter_arm();

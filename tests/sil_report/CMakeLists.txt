@@ -1,0 +1,12 @@
+# The mission report (sil/report): the extra run logs against independent references, the page's
+# markup, and the page rendered in headless Chromium without network (Debian's chromium,
+# scripts/packages.d/report.list). Host only (sil/ is not built for cross targets).
+if(RDV_BUILD_SIL)
+  rdv_add_cpputest(test_sil_report SOURCES test_sil_report.cpp
+    LIBS rdv_sil_report rdv_sil_run rdv_sil_maps rdv_sil_ocean_currents LABELS sil report)
+  target_compile_definitions(test_sil_report PRIVATE RDV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             RDV_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+  # Each group runs one ~1800 s mission (a few seconds); Chromium is bounded by `timeout 120`.
+  set_tests_properties(test_sil_report.ReportLogs test_sil_report.ReportHtml test_sil_report.ReportChromium
+    PROPERTIES TIMEOUT 400)
+endif()
