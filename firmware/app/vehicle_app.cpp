@@ -202,6 +202,7 @@ void VehicleApp::log_event(const mission::MissionEvent& e) {
       break;
     case mission::MissionEventType::ReplanStarted:
       line.put(" reason=").put(plan::to_string(static_cast<plan::ReplanReason>(e.code)));
+      line.put(" path_collision=").put_fixed(e.value_a, 4).put(" path_obstacle_clearance_m=").put_fixed(e.value_b, 1);
       break;
     case mission::MissionEventType::CancelSent:
     case mission::MissionEventType::RequestRejected:

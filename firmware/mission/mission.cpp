@@ -63,6 +63,7 @@ Status Mission::configure(const MissionConfig& config) {
   last_replan_s_ = last_check_s_ = -1e9f;
   last_heard_s_ = 0.0f;
   path_feasible_ = true;
+  last_check_collision_ = last_check_obstacle_m_ = 0.0f;
   replans_ = 0;
   last_reason_ = plan::ReplanReason::None;
   obstacle_count_ = 0;
@@ -298,6 +299,8 @@ void Mission::tick(const hal::NavEstimate& nav, float now_s) {
           last_check_s_ = now_s;
           const Result<plan::CostBreakdown> r = planner_.check_current(now_s, world_view());
           path_feasible_ = !r.ok() || r.value().collision <= 0.0f;
+          last_check_collision_ = r.ok() ? r.value().collision : 0.0f;
+          last_check_obstacle_m_ = r.ok() ? r.value().min_obstacle_clearance_m : 0.0f;
         }
         const plan::ReplanReason reason = monitor_.check(inputs(guidance_.cross_track_m(), path_feasible_));
         const bool urgent = reason == plan::ReplanReason::NewRendezvous || reason == plan::ReplanReason::PredictedViolation;
@@ -305,7 +308,8 @@ void Mission::tick(const hal::NavEstimate& nav, float now_s) {
           last_reason_ = reason;
           last_replan_s_ = now_s;
           ++replans_;
-          emit(MissionEventType::ReplanStarted, now_s, 0.0f, 0.0f, static_cast<std::uint8_t>(reason));
+          emit(MissionEventType::ReplanStarted, now_s, last_check_collision_, last_check_obstacle_m_,
+               static_cast<std::uint8_t>(reason));
           start_plan(pos, now_s, true, config_.replan_iterations);
           replanning_ = true;
         }

@@ -38,7 +38,7 @@ enum class MissionEventType : std::uint8_t {
   PlanFailed,       // no feasible path within the budget
   ProceedSent,
   CancelSent,       // code = comms::CancelReason
-  ReplanStarted,    // code = plan::ReplanReason
+  ReplanStarted,    // code = plan::ReplanReason; value_a = collision term, value_b = obstacle clearance
   ReplanAccepted,   // value_a = tf, value_b = cost
   ReplanRejected,   // kept the path being flown
   Arrived,
@@ -132,6 +132,8 @@ class Mission {
   float last_check_s_ = -1e9f;
   float last_heard_s_ = 0.0f;
   bool path_feasible_ = true;
+  float last_check_collision_ = 0.0f;   // collision term of the flown path at the last check
+  float last_check_obstacle_m_ = 0.0f;  // its minimum clearance to an obstacle boundary
   std::uint32_t replans_ = 0;
   plan::ReplanReason last_reason_ = plan::ReplanReason::None;
   world::ObstacleForecast obstacles_[cap::kMaxTracks];

@@ -11,7 +11,7 @@ const char* to_string(PlanOutcome o) {
     case PlanOutcome::None: return "none";
     case PlanOutcome::Planning: return "planning";
     case PlanOutcome::Feasible: return "feasible";
-    case PlanOutcome::NoFeasiblePath: return "no feasible path";
+    case PlanOutcome::NoFeasiblePath: return "no_feasible_path";
   }
   return "?";
 }
@@ -19,11 +19,11 @@ const char* to_string(PlanOutcome o) {
 const char* to_string(ReplanReason r) {
   switch (r) {
     case ReplanReason::None: return "none";
-    case ReplanReason::CurrentUpdate: return "current update";
-    case ReplanReason::ObstacleChange: return "obstacle change";
-    case ReplanReason::NewRendezvous: return "new rendezvous";
-    case ReplanReason::PredictedViolation: return "predicted violation";
-    case ReplanReason::CrossTrack: return "cross-track deviation";
+    case ReplanReason::CurrentUpdate: return "current_update";
+    case ReplanReason::ObstacleChange: return "obstacle_change";
+    case ReplanReason::NewRendezvous: return "new_rendezvous";
+    case ReplanReason::PredictedViolation: return "predicted_violation";
+    case ReplanReason::CrossTrack: return "cross_track";
   }
   return "?";
 }

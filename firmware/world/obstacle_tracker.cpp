@@ -150,7 +150,8 @@ ObstacleForecast ObstacleTracker::forecast_of(const ObstacleTrack& t) const {
 
 ObstacleTracker::ContactVerdict ObstacleTracker::check_contact(const hal::SonarContact& c,
                                                                const hal::NavEstimate& nav, Vec3f& ned) const {
-  if (!finite(c.range_m) || !finite(c.bearing_rad) || !finite(c.elevation_rad) || !finite(c.radius_m))
+  if (!finite(c.range_m) || !finite(c.bearing_rad) || !finite(c.elevation_rad) || !finite(c.radius_m) ||
+      std::fabs(c.bearing_rad) > kMaxAngleRad || std::fabs(c.elevation_rad) > kMaxAngleRad)
     return ContactVerdict::NotFinite;
   if (!(c.range_m > 0.0f) || c.range_m > config_.max_range_m) return ContactVerdict::Range;
   if (c.radius_m < 0.0f || c.radius_m > config_.max_radius_m) return ContactVerdict::Radius;
@@ -245,7 +246,8 @@ Status ObstacleTracker::update(const hal::SonarScan& scan, const hal::NavEstimat
   if (!finite(nav.north_m) || !finite(nav.east_m) || !finite(nav.depth_m) || !finite(nav.heading_rad) ||
       !finite(nav.pitch_rad) || !finite(nav.position_sigma_m))
     refused = Status::NotFinite;
-  else if (!nav.valid || scan.count > cap::kMaxContactsPerScan)
+  else if (!nav.valid || scan.count > cap::kMaxContactsPerScan || std::fabs(nav.heading_rad) > kMaxAngleRad ||
+           std::fabs(nav.pitch_rad) > kMaxAngleRad || nav.position_sigma_m > kMaxNavSigmaM)
     refused = Status::InvalidArgument;
   else if (scan.time_us < last_scan_us_)
     refused = Status::Stale;

@@ -52,9 +52,9 @@ struct ObstacleTrackerConfig {
 // Everything rejected or dropped is counted here, never silently lost.
 struct ObstacleTrackerStats {
   std::uint32_t scans_used = 0;
-  std::uint32_t scans_rejected = 0;          // nav invalid/not finite, count too big, time backwards
+  std::uint32_t scans_rejected = 0;          // nav invalid/not finite/out of bounds, count too big, time backwards
   std::uint32_t contacts_used = 0;           // associated to a track or started a new one
-  std::uint32_t rejected_not_finite = 0;     // NaN/inf range, bearing, elevation or radius
+  std::uint32_t rejected_not_finite = 0;     // NaN/inf range, bearing, elevation or radius (or |angle| > kMaxAngleRad)
   std::uint32_t rejected_range = 0;          // range <= 0 or beyond max_range_m
   std::uint32_t rejected_radius = 0;         // radius < 0 or beyond max_radius_m
   std::uint32_t rejected_volume = 0;         // NED position outside the operating volume
@@ -86,6 +86,14 @@ struct ObstacleTrack {
 
 class ObstacleTracker {
  public:
+  // Sanity bounds (found by fuzzing, docs/reliability.md): beyond them the sonar geometry is
+  // garbage (fm::sinf/cosf are accurate for |x| < 1e5 only) or the covariance overflows float.
+  // A scan whose nav heading/pitch exceeds kMaxAngleRad, or whose nav claims more position sigma
+  // than kMaxNavSigmaM (a lost navigator), is refused (InvalidArgument); a contact whose bearing
+  // or elevation exceeds kMaxAngleRad is rejected as not finite.
+  static constexpr float kMaxAngleRad = 4.0f * 3.14159265f;  // two turns either way
+  static constexpr float kMaxNavSigmaM = 1000.0f;
+
   // Validates the configuration (finite, positive noises and limits; a non-empty volume) and
   // empties the tracker.
   Status init(const ObstacleTrackerConfig& config, const OperatingVolume& volume);

@@ -10,7 +10,6 @@
 // timed loops switch it on (CALLGRIND_TOGGLE_COLLECT, a no-op outside valgrind), so Ir / the
 // printed number of collected evaluations is the instruction count per evaluation:
 //   valgrind --tool=callgrind --collect-atstart=no build/h-bench/sil/bench_cost --passes 1 --samples 64 --kind random
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -124,7 +123,6 @@ int main(int argc, char** argv) {
     return 0;
   }
 
-  using Clock = std::chrono::steady_clock;
   std::printf("bench_cost: %d instances (20 obstacles each, currents, default map), %d passes\n", n_inst, passes);
   for (std::uint16_t samples : {std::uint16_t{64}, std::uint16_t{128}}) {
     if (only_samples != 0 && only_samples != samples) continue;
@@ -132,11 +130,11 @@ int main(int argc, char** argv) {
     for (int kind = 0; kind < 2; ++kind) {
       if (only_kind >= 0 && only_kind != kind) continue;
       const std::vector<XSet>& xs = kind == 0 ? random_x : near_x;
-      std::vector<double> ns;  // per pass: ns per evaluation over all instances
+      std::vector<double> ns, cpu;  // per pass: ns per evaluation over all instances (wall, CPU)
       long calls = 0, feasible = 0;
       double total_ns = 0.0;
       for (int pass = 0; pass < passes; ++pass) {
-        double pass_ns = 0.0;
+        double pass_ns = 0.0, pass_cpu = 0.0;
         long pass_calls = 0;
         for (int i = 0; i < n_inst; ++i) {
           const bench::Instance& inst = set.instances()[static_cast<std::size_t>(i)];
@@ -148,27 +146,31 @@ int main(int argc, char** argv) {
           float acc = 0.0f;
           long feas = 0;
           CALLGRIND_TOGGLE_COLLECT;
-          const auto t0 = Clock::now();
+          const bench::Stopwatch sw;
           for (std::size_t r = 0; r < rows; ++r) {
             float viol = 0.0f;
             acc += g_cost.evaluate(&x.x[r * 15], 15, viol);
             feas += viol == 0.0f;
           }
-          const auto t1 = Clock::now();
+          const double w = sw.wall_ns(), c = sw.cpu_ns();
           CALLGRIND_TOGGLE_COLLECT;
           g_sink = acc;
-          pass_ns += std::chrono::duration<double, std::nano>(t1 - t0).count();
+          pass_ns += w;
+          pass_cpu += c;
           pass_calls += static_cast<long>(rows);
           if (pass == 0) feasible += feas;
         }
         ns.push_back(pass_ns / static_cast<double>(pass_calls));
+        cpu.push_back(pass_cpu / static_cast<double>(pass_calls));
         calls += pass_calls;
         total_ns += pass_ns;
       }
-      const double med = bench::median(ns);
-      std::printf("S=%3u %-13s: median %7.1f ns/eval (q25 %.1f, q75 %.1f, min %.1f) = %.0f evals/s  [%ld evals/pass, %.0f %% zero-violation]\n",
-                  samples, kind == 0 ? "random x" : "near-feasible", med, bench::quantile(ns, 0.25),
-                  bench::quantile(ns, 0.75), bench::quantile(ns, 0.0), 1e9 / med, calls / passes,
+      const double med = bench::median(cpu);
+      std::printf("S=%3u %-13s: CPU median %7.1f ns/eval (q25 %.1f, q75 %.1f, min %.1f) = %.0f evals/s; wall median %.1f "
+                  "(min %.1f)  [%ld evals/pass, %.0f %% zero-violation]\n",
+                  samples, kind == 0 ? "random x" : "near-feasible", med, bench::quantile(cpu, 0.25),
+                  bench::quantile(cpu, 0.75), bench::quantile(cpu, 0.0), 1e9 / med, bench::median(ns),
+                  bench::quantile(ns, 0.0), calls / passes,
                   100.0 * static_cast<double>(feasible) / static_cast<double>(calls / passes));
       if (kind == 1) {
         near_feasible_rows += static_cast<int>(feasible);
@@ -201,19 +203,19 @@ int main(int argc, char** argv) {
               return 1;
             const XSet& x = xs[static_cast<std::size_t>(i)];
             float acc = 0.0f;
-            const auto t0 = Clock::now();
+            const bench::Stopwatch sw;
             for (std::size_t r = 0; r < x.rows(); ++r) {
               float viol = 0.0f;
               acc += g_cost.evaluate(&x.x[r * 15], 15, viol);
             }
-            pass_ns += std::chrono::duration<double, std::nano>(Clock::now() - t0).count();
+            pass_ns += sw.cpu_ns();
             pass_calls += static_cast<long>(x.rows());
             g_sink = acc;
           }
           ns[v].push_back(pass_ns / static_cast<double>(pass_calls));
         }
       }
-      std::printf("breakdown S=64 %s (median ns/eval over %d passes):\n", kind == 0 ? "random x" : "near-feasible",
+      std::printf("breakdown S=64 %s (CPU median ns/eval over %d passes):\n", kind == 0 ? "random x" : "near-feasible",
                   passes);
       for (int v = 0; v < 5; ++v) std::printf("  %-28s %8.1f\n", names[v], bench::median(ns[v]));
     }

@@ -23,7 +23,6 @@
 #include <pagmo/problem.hpp>
 #include <pagmo/types.hpp>
 
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -78,10 +77,9 @@ struct PagmoProblem {
   }
 };
 
-using Clock = std::chrono::steady_clock;
-
 struct RunResult {
-  double ms = 0.0;
+  double ms = 0.0;      // thread CPU time (the steadier figure on the shared host)
+  double wall_ms = 0.0;
   std::vector<float> best;  // 15 values in [0,1]
   unsigned long long evaluations = 0;
 };
@@ -93,11 +91,12 @@ RunResult run_ours(plan::Algorithm a, plan::CostFunction& cost, std::uint64_t se
   s.iterations = 100;
   s.dims = 15;
   s.seed = seed;
-  const auto t0 = Clock::now();
+  const bench::Stopwatch sw;
   g_opt.start(s, cost);
   while (!g_opt.finished()) g_opt.step(10000);
   RunResult r;
-  r.ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  r.ms = sw.cpu_ns() * 1e-6;
+  r.wall_ms = sw.wall_ns() * 1e-6;
   r.best.assign(g_opt.best(), g_opt.best() + 15);
   r.evaluations = g_opt.evaluations();
   return r;
@@ -118,13 +117,14 @@ const char* pagmo_name(int which) {
 
 RunResult run_pagmo(int which, plan::CostFunction& cost, std::uint64_t seed) {
   const unsigned s = static_cast<unsigned>(seed & 0xffffffffu);
-  const auto t0 = Clock::now();
+  const bench::Stopwatch sw;
   pagmo::problem prob{PagmoProblem{&cost, 15}};
   pagmo::population pop{prob, 100u, s};
   pagmo::algorithm algo = make_pagmo(which, s ^ 0x5bd1e995u);
   pop = algo.evolve(pop);
   RunResult r;
-  r.ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  r.ms = sw.cpu_ns() * 1e-6;
+  r.wall_ms = sw.wall_ns() * 1e-6;
   const pagmo::vector_double x = pop.champion_x();
   for (double v : x) r.best.push_back(static_cast<float>(v));
   r.evaluations = pop.get_problem().get_fevals();
@@ -133,7 +133,7 @@ RunResult run_pagmo(int which, plan::CostFunction& cost, std::uint64_t seed) {
 
 struct Column {
   std::string name;
-  std::vector<double> ms, cost;
+  std::vector<double> ms, wall_ms, cost;
   int feasible = 0, runs = 0;
   unsigned long long min_evals = ~0ull, max_evals = 0;
 };
@@ -167,7 +167,7 @@ int main(int argc, char** argv) {
   std::vector<Column> col(8);
   for (int a = 0; a < 4; ++a) col[static_cast<std::size_t>(a)].name = std::string("ours ") + plan::to_string(ours[a]);
   for (int p = 0; p < 4; ++p) col[static_cast<std::size_t>(4 + p)].name = pagmo_name(p);
-  std::vector<double> ratio_de, ratio_pso, sphere_ratio_de, sphere_ratio_pso;
+  std::vector<double> ratio_de, ratio_pso, wall_ratio_de, wall_ratio_pso, sphere_ratio_de, sphere_ratio_pso;
 
   std::printf("bench_pagmo: %d instances, 10,000 evaluations per run, S = 64, %d timing repeats (median)\n", n_inst,
               repeats);
@@ -177,17 +177,20 @@ int main(int argc, char** argv) {
     if (g_cost.configure(g_basis, inst.problem, plan::VehicleLimits{}, plan::CostWeights{},
                          set.view(inst, &g_current)) != Status::Ok)
       return 1;
-    double med_ms[8] = {};
+    double med_ms[8] = {}, med_wall[8] = {};
     for (int c = 0; c < 8; ++c) {
-      std::vector<double> ms;
+      std::vector<double> ms, wall;
       RunResult r;
       for (int rep = 0; rep < repeats; ++rep) {
         r = c < 4 ? run_ours(ours[c], g_cost, inst.seed) : run_pagmo(c - 4, g_cost, inst.seed);
         ms.push_back(r.ms);
+        wall.push_back(r.wall_ms);
       }
       Column& k = col[static_cast<std::size_t>(c)];
       med_ms[c] = bench::median(ms);
       k.ms.push_back(med_ms[c]);
+      med_wall[c] = bench::median(wall);
+      k.wall_ms.push_back(med_wall[c]);
       const plan::CostBreakdown b = g_cost.evaluate_detailed(r.best.data());
       k.cost.push_back(b.total);
       k.feasible += b.feasible ? 1 : 0;
@@ -197,6 +200,8 @@ int main(int argc, char** argv) {
     }
     ratio_de.push_back(med_ms[2] / med_ms[4]);
     ratio_pso.push_back(med_ms[0] / med_ms[6]);
+    wall_ratio_de.push_back(med_wall[2] / med_wall[4]);
+    wall_ratio_pso.push_back(med_wall[0] / med_wall[6]);
     std::fprintf(stderr, "instance %d done\n", i);
   }
   // Optimizer overhead alone: the same runs on the floored 15-D sphere (a ~10 ns cost).
@@ -220,18 +225,22 @@ int main(int argc, char** argv) {
     sphere_ratio_pso.push_back(m[2] / m[3]);
   }
 
-  std::printf("\n%-12s %9s %9s | %10s %10s %10s | %9s | %s\n", "algorithm", "ms med", "ms q75", "cost q25", "cost med",
-              "cost q75", "feasible", "evaluations/run");
+  std::printf("\n%-12s %9s %9s %9s | %10s %10s %10s | %9s | %s\n", "algorithm", "cpu ms", "cpu q75", "wall ms",
+              "cost q25", "cost med", "cost q75", "feasible", "evaluations/run");
   for (const Column& k : col) {
-    std::printf("%-12s %9.2f %9.2f | %10.4g %10.4g %10.4g | %3d/%-3d %3.0f%% | %llu..%llu\n", k.name.c_str(),
-                bench::median(k.ms), bench::quantile(k.ms, 0.75), bench::quantile(k.cost, 0.25), bench::median(k.cost),
+    std::printf("%-12s %9.2f %9.2f %9.2f | %10.4g %10.4g %10.4g | %3d/%-3d %3.0f%% | %llu..%llu\n", k.name.c_str(),
+                bench::median(k.ms), bench::quantile(k.ms, 0.75), bench::median(k.wall_ms), bench::quantile(k.cost, 0.25),
+                bench::median(k.cost),
                 bench::quantile(k.cost, 0.75), k.feasible, k.runs, 100.0 * k.feasible / k.runs, k.min_evals,
                 k.max_evals);
   }
-  std::printf("\nwall-time ratio ours/pagmo, same run, per instance (median of %d repeats each):\n", repeats);
+  std::printf("\ntime ratio ours/pagmo (thread CPU time), same run, per instance (median of %d repeats each):\n", repeats);
   print_dist("  DE  (ours de / pagmo de)", ratio_de);
   print_dist("  PSO (ours pso / pagmo pso)", ratio_pso);
-  std::printf("optimizer overhead alone (floored 15-D sphere, 10,000 evaluations): ms per run and ratio\n");
+  std::printf("the same ratios in wall time:\n");
+  print_dist("  DE  (ours de / pagmo de)", wall_ratio_de);
+  print_dist("  PSO (ours pso / pagmo pso)", wall_ratio_pso);
+  std::printf("optimizer overhead alone (floored 15-D sphere, 10,000 evaluations): CPU ms per run and ratio\n");
   print_dist("  ours de ms", sph_ours_de);
   print_dist("  pagmo de ms", sph_pagmo_de);
   print_dist("  ours pso ms", sph_ours_pso);

@@ -5,7 +5,6 @@
 // by the same time (Eq. 22) and re-sampled. Figures in docs/performance-planner.md.
 //   bench_plan [--instances 30] [--repeats 3] [--flight-s 200] [--current-dt-s 200] [--algo de]
 //              [--verbose] [--no-witness]   (--no-witness: keep every connected start/goal pair)
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -27,16 +26,16 @@ world::CurrentField g_current_later;
 plan::Planner g_planner;
 plan::TrajectoryHistory g_history;
 
-using Clock = std::chrono::steady_clock;
-
-double run_episode(plan::Planner& pl) {
-  const auto t0 = Clock::now();
+// Runs the episode to its end; returns the wall time in ms, the thread CPU time in `cpu_ms`.
+double run_episode(plan::Planner& pl, double* cpu_ms = nullptr) {
+  const bench::Stopwatch sw;
   while (pl.planning()) pl.slice();
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  if (cpu_ms != nullptr) *cpu_ms = sw.cpu_ns() * 1e-6;
+  return sw.wall_ns() * 1e-6;
 }
 
 struct Stats {
-  std::vector<double> ms, first_feasible, final_cost, warm_first, cold_first, ratio;
+  std::vector<double> ms, cpu_ms, first_feasible, final_cost, warm_first, cold_first, ratio;
   int runs = 0, feasible = 0;
   int replans = 0, warm_feasible = 0, cold_feasible = 0;
 };
@@ -106,13 +105,16 @@ int main(int argc, char** argv) {
       cfg.optimizer.algorithm = algo;
       cfg.optimizer.seed = inst.seed;
       cfg.evaluations_per_slice = 250;  // the scheduler slice; the episode runs slice after slice
-      std::vector<double> ms;
+      std::vector<double> ms, cpu;
       for (int r = 0; r < repeats; ++r) {
         if (g_planner.configure(cfg) != Status::Ok) return 1;
         if (g_planner.begin(inst.problem, world, false) != Status::Ok) return 1;
-        ms.push_back(run_episode(g_planner));
+        double c = 0.0;
+        ms.push_back(run_episode(g_planner, &c));
+        cpu.push_back(c);
       }
       st.ms.push_back(bench::median(ms));
+      st.cpu_ms.push_back(bench::median(cpu));
       ++st.runs;
       const plan::Plan& cand = g_planner.last_candidate();
       st.final_cost.push_back(cand.breakdown.total);
@@ -169,6 +171,7 @@ int main(int argc, char** argv) {
       }
     }
     std::printf("%s:\n", plan::to_string(algo));
+    print_dist("CPU time of one full plan", st.cpu_ms, "ms");
     print_dist("wall time of one full plan", st.ms, "ms");
     std::printf("  %-34s: %d / %d = %.1f %%\n", "feasible plan", st.feasible, st.runs, 100.0 * st.feasible / st.runs);
     print_dist("evaluations to first feasible", st.first_feasible, "");

@@ -7,12 +7,25 @@
 #include <functional>
 #include <limits>
 #include <queue>
+#include <ctime>
 #include <utility>
 
 #include "firmware/core/rng.hpp"
 #include "sil/ocean/obstacles_truth.hpp"
 
 namespace rdv::sil::bench {
+
+namespace {
+double clock_ns(clockid_t id) {
+  timespec ts{};
+  clock_gettime(id, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e9 + static_cast<double>(ts.tv_nsec);
+}
+}  // namespace
+
+Stopwatch::Stopwatch() : wall0_(clock_ns(CLOCK_MONOTONIC)), cpu0_(clock_ns(CLOCK_THREAD_CPUTIME_ID)) {}
+double Stopwatch::wall_ns() const { return clock_ns(CLOCK_MONOTONIC) - wall0_; }
+double Stopwatch::cpu_ns() const { return clock_ns(CLOCK_THREAD_CPUTIME_ID) - cpu0_; }
 
 double median(std::vector<double> v) { return quantile(std::move(v), 0.5); }
 

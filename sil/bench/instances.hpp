@@ -94,6 +94,19 @@ class InstanceSet {
   std::vector<Instance> instances_;
 };
 
+// Wall and thread CPU time since construction. On the shared, oversubscribed host the CPU time
+// (CLOCK_THREAD_CPUTIME_ID) leaves out the time the thread waited for a core, so it is the
+// steadier figure; both are printed.
+class Stopwatch {
+ public:
+  Stopwatch();
+  double wall_ns() const;
+  double cpu_ns() const;
+
+ private:
+  double wall0_ = 0.0, cpu0_ = 0.0;
+};
+
 double median(std::vector<double> v);
 double quantile(std::vector<double> v, double q);  // linear interpolation, q in [0,1]
 

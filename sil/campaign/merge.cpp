@@ -108,7 +108,7 @@ std::vector<Row> timing_rows(const CampaignSpec& spec, const std::vector<Cell>& 
   for (const Cell& c : cells) {
     Row r;
     r.cells = {spec.scenarios[c.scenario].key, spec.algos[c.algo], std::to_string(c.timed_n),
-               c.timed_n ? f(c.first_plan_wall_ms_median, 1) + " / " + f(c.first_plan_wall_ms_max, 1) : "-",
+               c.first_plan_timed_n ? f(c.first_plan_wall_ms_median, 1) + " / " + f(c.first_plan_wall_ms_max, 1) : "-",
                c.timed_n ? f(c.run_wall_s_mean, 2) : "-"};
     rows.push_back(r);
   }
@@ -178,7 +178,7 @@ std::string fig16_svg(const CampaignSpec& spec, const std::vector<Cell>& cells, 
   lo -= pad;
   hi += pad;
   const double left = 64, right = 16, top = 34, bottom = 58;
-  const double col_w = 110;
+  const double col_w = 140;
   const double width = left + right + col_w * static_cast<double>(cs.size());
   const double height = 330;
   const double plot_h = height - top - bottom;
@@ -242,7 +242,7 @@ std::string fig16_svg(const CampaignSpec& spec, const std::vector<Cell>& cells, 
     o << "\n<text x=\"" << f(cx, 1) << "\" y=\"" << f(top + plot_h + 18, 1) << "\" text-anchor=\"middle\" font-weight=\"bold\">"
       << plot::escape_xml(algo) << "</text>";
     o << "<text x=\"" << f(cx, 1) << "\" y=\"" << f(top + plot_h + 34, 1) << "\" text-anchor=\"middle\" font-size=\"11\">met "
-      << c.tf_n << "/" << c.runs << ", in window " << c.success << "</text>";
+      << c.tf_n << "/" << c.runs << ", " << c.success << " in window</text>";
     if (c.tf_n)
       o << "<text x=\"" << f(cx, 1) << "\" y=\"" << f(top + plot_h + 48, 1)
         << "\" text-anchor=\"middle\" font-size=\"11\">mean " << f(c.tf_mean_s, 0) << " ± " << f(c.tf_std_s, 0) << " s</text>";
@@ -258,7 +258,7 @@ std::string success_svg(const CampaignSpec& spec, const std::vector<Cell>& cells
   const double bar_w = 22, group_gap = 28;
   const std::size_t na = spec.algos.size(), ns = spec.scenarios.size();
   const double group_w = bar_w * static_cast<double>(na) + group_gap;
-  const double width = std::max(left + right + group_w * static_cast<double>(ns), 360.0);
+  const double width = std::max(left + right + group_w * static_cast<double>(ns), 440.0);
   const double height = 260, plot_h = height - top - bottom;
   auto y = [&](double pct) { return top + (100.0 - pct) / 100.0 * plot_h; };
   std::ostringstream o;
@@ -388,7 +388,7 @@ std::vector<Cell> aggregate(const CampaignSpec& spec, const std::vector<RunRecor
         if (r->timed) {
           ++c.timed_n;
           wall_sum += r->wall_s;
-          if (r->plans_accepted > 0) wall_ms.push_back(r->first_plan_wall_ms);
+          if (r->plans_accepted > 0 && r->first_plan_wall_ms > 0.0) wall_ms.push_back(r->first_plan_wall_ms);  // 0: not measured
         }
       }
       c.tf_n = static_cast<std::uint32_t>(c.tf_values.size());
@@ -413,6 +413,7 @@ std::vector<Cell> aggregate(const CampaignSpec& spec, const std::vector<RunRecor
       c.first_feasible_eval_median = median(ffe);
       c.replans_mean = c.runs ? replans / c.runs : 0.0;
       if (c.timed_n) c.run_wall_s_mean = wall_sum / c.timed_n;
+      c.first_plan_timed_n = static_cast<std::uint32_t>(wall_ms.size());
       if (!wall_ms.empty()) {
         c.first_plan_wall_ms_median = median(wall_ms);
         c.first_plan_wall_ms_max = *std::max_element(wall_ms.begin(), wall_ms.end());
@@ -447,7 +448,8 @@ std::string timing_csv(const CampaignSpec& spec, const std::vector<Cell>& cells)
   o << "scenario,algorithm,runs_timed,first_plan_wall_ms_median,first_plan_wall_ms_max,run_wall_s_mean\n";
   for (const Cell& c : cells)
     o << csv_field(spec.scenarios[c.scenario].key) << ',' << csv_field(spec.algos[c.algo]) << ',' << c.timed_n << ','
-      << (c.timed_n ? f(c.first_plan_wall_ms_median, 3) : "") << ',' << (c.timed_n ? f(c.first_plan_wall_ms_max, 3) : "") << ','
+      << (c.first_plan_timed_n ? f(c.first_plan_wall_ms_median, 3) : "") << ','
+      << (c.first_plan_timed_n ? f(c.first_plan_wall_ms_max, 3) : "") << ','
       << (c.timed_n ? f(c.run_wall_s_mean, 4) : "") << '\n';
   return o.str();
 }
@@ -480,7 +482,7 @@ std::string aggregate_html(const CampaignSpec& spec, const std::vector<Cell>& ce
   o << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>Campaign aggregate</title>\n<style>\n"
        "body{font-family:sans-serif;margin:24px;color:#222}h1{font-size:22px}h2{font-size:17px;margin-top:28px}"
        "table{border-collapse:collapse;font-size:13px}th,td{border:1px solid #bbb;padding:3px 7px;text-align:right}"
-       "th{background:#eee}td.l{text-align:left}.figs{display:flex;flex-wrap:wrap;gap:18px}"
+       "th{background:#eee}td{white-space:nowrap}td.l{text-align:left}.figs{display:flex;flex-wrap:wrap;gap:18px}"
        "svg{border:1px solid #ddd}\n</style>\n</head>\n<body>\n";
   o << "<h1>Campaign aggregate</h1>\n<p>" << plot::escape_xml(campaign_line(spec)) << ".</p>\n";
   o << "<h2>Success rate</h2>\n" << success_svg(spec, cells);
@@ -511,8 +513,8 @@ bool collect_runs(const std::string& dir, const CampaignSpec& spec, std::vector<
     try {
       read_text(p.string(), text);
       const nlohmann::json j = nlohmann::json::parse(text);
-      const std::string label = std::to_string(j.at("shard").get<std::uint32_t>()) + "/" +
-                                std::to_string(j.at("count").get<std::uint32_t>());
+      (void)j.at("shard").get<std::uint32_t>();
+      const std::string label = p.stem().string();  // "shard-2-of-8": the file that claims the run
       for (const auto& g : j.at("runs")) {
         const std::uint64_t gi = g.get<std::uint64_t>();
         if (gi >= total) errors.push_back(p.filename().string() + ": run index " + std::to_string(gi) + " is beyond the campaign's " +
@@ -530,7 +532,7 @@ bool collect_runs(const std::string& dir, const CampaignSpec& spec, std::vector<
     if (w != writers.end() && w->second.size() > 1) {
       std::string by;
       for (const auto& l : w->second) by += (by.empty() ? "" : " and ") + l;
-      errors.push_back(name + ": written twice, by shards " + by);
+      errors.push_back(name + ": written twice, by " + by);
       continue;
     }
     RunRecord r;

@@ -45,6 +45,7 @@ struct Cell {  // one scenario x algorithm
   std::vector<double> tf_values;  // per met run, in run order (Fig. 16)
   // Wall time (not reproducible: aggregated apart, in timing.csv and the timing sections).
   std::uint32_t timed_n = 0;
+  std::uint32_t first_plan_timed_n = 0;  // runs with a plan and a measured first_plan_wall_ms (> 0)
   double first_plan_wall_ms_median = 0, first_plan_wall_ms_max = 0, run_wall_s_mean = 0;
 };
 

@@ -99,7 +99,10 @@ void Plot::axes(const std::string& xlabel, const std::string& ylabel, const std:
       << "text-anchor=\"middle\">" << esc(num(t, std::fabs(t) < 10 && t != std::floor(t) ? 1 : 0)) << "</text>\n";
   }
   if (ylog_) {
-    for (int d = static_cast<int>(std::ceil(y0_ - 1e-9)); d <= static_cast<int>(std::floor(y1_ + 1e-9)); ++d) {
+    const int d0 = static_cast<int>(std::ceil(y0_ - 1e-9)), d1 = static_cast<int>(std::floor(y1_ + 1e-9));
+    const int every = std::max(1, static_cast<int>(std::ceil((d1 - d0 + 1) / std::max(1.0, h_ / 20.0))));
+    for (int d = d0; d <= d1; ++d) {
+      if ((d - d0) % every != 0) continue;
       const double Y = py(std::pow(10.0, d));
       o << "<line x1=\"" << num(x_) << "\" y1=\"" << num(Y) << "\" x2=\"" << num(x_ + w_) << "\" y2=\"" << num(Y)
         << "\" class=\"grid\"/>\n<text x=\"" << num(x_ - 4) << "\" y=\"" << num(Y + 4) << "\" class=\"tick\" "

@@ -212,6 +212,14 @@ const std::vector<ObstacleRow>* frame_at(const std::vector<std::pair<double, std
   return best;
 }
 
+// Why a figure has no data: its log is missing, or the run produced none.
+std::string no_data(const RunData& d, const std::string& file, const std::string& what) {
+  const bool missing = std::find(d.missing.begin(), d.missing.end(), file) != d.missing.end();
+  const std::string text = missing ? "no " + what + ": " + file + " missing"
+                                   : "no " + what + " in this run (outcome: " + jstr(d.summary, "outcome") + ")";
+  return "<text x=\"20\" y=\"30\" class=\"nodata\">" + esc(text) + "</text>\n";
+}
+
 // --- the map (Fig. 9, 11, 13, 15) -----------------------------------------------------------
 
 struct MapFrame {  // world (north, east) metres -> px in a panel
@@ -270,13 +278,16 @@ struct MapPanelOptions {
   bool labels = true;
 };
 
-std::vector<double> col_until(const CsvTable& t, const std::string& name, double t_max) {
+// Column `name` up to time t_max (all when < 0), every `stride`-th row and the last one.
+std::vector<double> col_until(const CsvTable& t, const std::string& name, double t_max, std::size_t stride = 1) {
   std::vector<double> v;
   const int c = t.col(name), ct = t.col("t_s");
-  for (std::size_t r = 0; r < t.size(); ++r) {
+  std::size_t r = 0;
+  for (; r < t.size(); ++r) {
     if (t_max >= 0.0 && t.num(r, ct) > t_max) break;
-    v.push_back(t.num(r, c));
+    if (r % stride == 0) v.push_back(t.num(r, c));
   }
+  if (r > 0 && (r - 1) % stride != 0) v.push_back(t.num(r - 1, c));
   return v;
 }
 
@@ -350,7 +361,7 @@ void draw_map_panel(SvgDoc& doc, const RunData& d, const MapFrame& m, const MapP
 
   // The leader's pattern.
   if (d.leader.size() > 0) {
-    std::vector<double> ln = col_until(d.leader, "north_m", t), le = col_until(d.leader, "east_m", t);
+    std::vector<double> ln = col_until(d.leader, "north_m", t, 8), le = col_until(d.leader, "east_m", t, 8);
     polyline_px(o, m, ln, le, "stroke:#555;stroke-width:1;stroke-dasharray:4,3", "leader", SIZE_MAX, "leader");
   }
 
@@ -370,7 +381,8 @@ void draw_map_panel(SvgDoc& doc, const RunData& d, const MapFrame& m, const MapP
       polyline_px(o, m, path.north, path.east, "stroke:" + colour + ";stroke-width:1;opacity:0.75", tip);
     } else if (path.t_s <= t + 1e-6) {
       if (p == flown_plan) polyline_px(o, m, path.north, path.east, "stroke:" + colour + ";stroke-width:2.2", tip);
-      else polyline_px(o, m, path.north, path.east, "stroke:#999;stroke-width:0.8;opacity:0.6", tip);
+      else if (p == d.plans.begin()->first)  // the initial plan, for comparison (Fig. 11 b, c)
+        polyline_px(o, m, path.north, path.east, "stroke:#e07b00;stroke-width:1;stroke-dasharray:4,3", tip);
     }
     ++idx;
   }
@@ -393,7 +405,9 @@ void draw_map_panel(SvgDoc& doc, const RunData& d, const MapFrame& m, const MapP
   }
 
   // The flown path (truth), the start and the rendezvous point.
-  const std::vector<double> fn = col_until(d.follower, "north_m", t), fe = col_until(d.follower, "east_m", t);
+  const std::size_t stride = t < 0.0 ? 1 : 4;  // the time steps are small: one point per 2 s
+  const std::vector<double> fn = col_until(d.follower, "north_m", t, stride),
+                            fe = col_until(d.follower, "east_m", t, stride);
   polyline_px(o, m, fn, fe, "stroke:#b0171f;stroke-width:2.2", "flown path (truth)");
   if (t >= 0.0 && !fn.empty()) {
     const double X = m.px(fe.back()), Y = m.py(fn.back());
@@ -463,7 +477,7 @@ std::string figure_map_steps(const RunData& d) {
   SvgDoc doc("fig-map-steps", per_row * (pw + gap) + gap, rows * (ph + top + 10) + 10,
              "time steps: the current field, obstacles and plan at each current snapshot");
   if (n == 0) {
-    doc.out() << "<text x=\"20\" y=\"30\" class=\"nodata\">no current snapshots (currents.csv missing or empty)</text>\n";
+    doc.out() << no_data(d, "currents.csv", "current snapshots");
     return doc.str();
   }
   doc.out() << land_defs(d, "land-shape-steps");
@@ -501,9 +515,9 @@ std::string figure_convergence(const RunData& d) {
     x.cost.push_back(c.num(r, cc));
     x.viol.push_back(c.num(r, cv));
   }
-  SvgDoc doc("fig-convergence", 1120, 330, "cost and constraint violation per iteration for each accepted plan");
+  SvgDoc doc("fig-convergence", 1120, s.empty() ? 50 : 330, "cost and constraint violation per iteration for each accepted plan");
   if (s.empty()) {
-    doc.out() << "<text x=\"20\" y=\"30\" class=\"nodata\">no convergence records (convergence.csv missing or empty)</text>\n";
+    doc.out() << no_data(d, "convergence.csv", "convergence records (no accepted plan)");
     return doc.str();
   }
   double it_max = 1.0, cmin = 1e30, cmax = 0.0, vmax = 0.0;
@@ -517,7 +531,7 @@ std::string figure_convergence(const RunData& d) {
     for (double v : x.viol) vmax = std::max(vmax, v);
   }
   if (!(cmax > 0.0)) cmin = kLogFloor, cmax = 1.0;
-  const double c_lo = std::pow(10.0, std::floor(std::log10(std::max(cmin, kLogFloor))));
+  const double c_lo = std::pow(10.0, std::floor(std::log10(std::max(cmin, 1e-12))));
   const double c_hi = std::pow(10.0, std::ceil(std::log10(cmax)));
   const double v_hi = std::pow(10.0, std::ceil(std::log10(std::max(vmax, 10.0 * kLogFloor))));
   Plot pc(doc, 70, 30, 460, 240, 0.0, it_max, c_lo, c_hi, true);
@@ -560,6 +574,16 @@ struct StateSpec {
   bool flip;              // depth: down is down
 };
 
+// Breaks a heading line where it wraps through +-180 deg (a NaN between the two samples).
+void break_wraps(std::vector<double>& xs, std::vector<double>& ys) {
+  for (std::size_t j = 1; j < ys.size(); ++j)
+    if (std::isfinite(ys[j]) && std::isfinite(ys[j - 1]) && std::fabs(ys[j] - ys[j - 1]) > 180.0) {
+      ys.insert(ys.begin() + static_cast<long>(j), std::nan(""));
+      xs.insert(xs.begin() + static_cast<long>(j), std::nan(""));
+      ++j;
+    }
+}
+
 std::string figure_states(const RunData& d) {
   const json lim = d.meta.value("limits", json::object());
   const double umax = jnum(lim, "u_max_mps"), vmax = jnum(lim, "v_max_mps"), thmax = jnum(lim, "theta_max_rad") * kDeg,
@@ -575,10 +599,10 @@ std::string figure_states(const RunData& d) {
       {"depth_m", "depth (m)", 1.0, dmin, dmax, true},
   };
   const double ph = 112.0, gap = 46.0, top = 26.0;
-  SvgDoc doc("fig-states", 1120, top + specs.size() * (ph + gap) + 20,
+  SvgDoc doc("fig-states", 1120, d.states.size() == 0 ? 50 : top + specs.size() * (ph + gap) + 20,
              "planned and flown state histories against the vehicle limits");
   if (d.states.size() == 0) {
-    doc.out() << "<text x=\"20\" y=\"30\" class=\"nodata\">no planned states (states.csv missing or empty)</text>\n";
+    doc.out() << no_data(d, "states.csv", "planned states (no accepted plan)");
     return doc.str();
   }
   // Planned samples by plan, and the acceptance times (a plan is flown until the next one).
@@ -637,9 +661,14 @@ std::string figure_states(const RunData& d) {
         if (std::string(sp.col) == "psi_rad") v = std::remainder(v, 360.0);
         ys.push_back(v);
       }
+      if (std::string(sp.col) == "psi_rad") break_wraps(xs, ys);
       p.line(xs, ys, "stroke:#e07b00;stroke-width:1.2;stroke-dasharray:5,3", "initial plan (whole horizon)");
     }
-    p.line(ft, fv, "stroke:#444;stroke-width:1", "flown (truth)");
+    {
+      std::vector<double> fx = ft, fy = fv;
+      if (std::string(sp.col) == "psi_rad") break_wraps(fx, fy);
+      p.line(fx, fy, "stroke:#444;stroke-width:1", "flown (truth)");
+    }
     // Each plan over the time it was the one being flown.
     for (std::size_t i = 0; i < order.size(); ++i) {
       const double a = accepted[order[i]], b = i + 1 < order.size() ? accepted[order[i + 1]] : t1;
@@ -655,9 +684,7 @@ std::string figure_states(const RunData& d) {
         if (std::string(sp.col) == "psi_rad") v = std::remainder(v, 360.0);
         ys.push_back(v);
       }
-      if (std::string(sp.col) == "psi_rad")  // break the line where the heading wraps
-        for (std::size_t j = 1; j < ys.size(); ++j)
-          if (std::fabs(ys[j] - ys[j - 1]) > 180.0) ys.insert(ys.begin() + static_cast<long>(j), nan), xs.insert(xs.begin() + static_cast<long>(j), nan), ++j;
+      if (std::string(sp.col) == "psi_rad") break_wraps(xs, ys);
       p.line(xs, ys, "stroke:" + sequence_colour(i, order.size()) + ";stroke-width:2",
              "plan " + std::to_string(order[i]) + ", flown from " + num(a, 1) + " s");
     }
@@ -800,17 +827,21 @@ void message_panel(SvgDoc& doc, const RunData& d, double y, double t0, double t1
     const double t = jnum(e, "time_s", std::nan(""));
     if (!(t >= t0 - 1e-6 && t <= t1 + 1e-6)) continue;
     p.marker(t, es.lane, es.shape, es.shape == '|' ? 14 : 9, es.style, event_tooltip(e));
-    if (zoom && es.label[0] != '\0' && p.px(t) - last_label_x[es.lane] > 48) {
-      o << "<text x=\"" << num(p.px(t) + 5) << "\" y=\"" << num(p.py(es.lane) - 7) << "\" class=\"evlabel\">" << es.label
-        << "</text>\n";
-      last_label_x[es.lane] = p.px(t);
+    if (zoom && es.label[0] != '\0') {
+      std::string label = es.label;
+      const double tx = jnum(e, "transmissions", 1.0);
+      if (jstr(e, "type") == "message_acked" && tx > 1.0) label += " after " + num(tx, 0) + " transmissions";
+      const bool crowded = p.px(t) - last_label_x[es.lane] < 60.0;  // then below the marker
+      o << "<text x=\"" << num(p.px(t) + 5) << "\" y=\"" << num(p.py(es.lane) + (crowded ? 14 : -7))
+        << "\" class=\"evlabel\">" << esc(label) << "</text>\n";
+      if (!crowded) last_label_x[es.lane] = p.px(t);
     }
   }
   p.end_clip();
 }
 
 std::string figure_messages(const RunData& d) {
-  SvgDoc doc("fig-messages", 1120, 440, "message timeline: requests, proceed and cancel, losses, retries, acks");
+  SvgDoc doc("fig-messages", 1120, 470, "message timeline: requests, proceed and cancel, losses, retries, acks");
   message_panel(doc, d, 24, 0.0, d.end_s, false, "whole mission");
   // The zoom: the first two minutes after the first request (where the handshake happens).
   double tq = jnum(d.meta, "request_time_s", 0.0);
@@ -822,9 +853,11 @@ std::string figure_messages(const RunData& d) {
   const double z0 = std::max(0.0, tq - 5.0), z1 = std::min(d.end_s, z0 + 120.0);
   message_panel(doc, d, 24 + 6 * 26 + 62, z0, z1, true,
                 "zoom: " + num(z0, 0) + " s to " + num(z1, 0) + " s (the handshake after the first request)");
-  doc.out() << "<text x=\"150\" y=\"432\" class=\"legend\">frames: blue dot = sent and delivered (bar: in flight), red "
-               "cross = lost; ▲ green proceed, ▲ red cancel, ▲ orange retry, ● blue ack, ■ yellow request; planner: "
-               "green = plan accepted, grey = re-plan rejected</text>\n";
+  doc.out() << "<text x=\"150\" y=\"446\" class=\"legend\">frames: blue dot = sent and delivered (bar: in flight), red "
+               "cross = lost (a lost frame followed by another of the same sender is the link's retry)</text>\n"
+               "<text x=\"150\" y=\"461\" class=\"legend\">events: ■ yellow request, ▲ green proceed, ▲ red cancel, "
+               "▲ orange retry, ● blue ack, ✕ dark red given up; planner: green = plan accepted, grey = re-plan rejected"
+               "</text>\n";
   return doc.str();
 }
 
@@ -1030,7 +1063,7 @@ bool render_report(const std::string& dir, std::string& html, std::string& error
   o << "<p>Time steps: the truth current field every " << num(jnum(d.meta, "current_snapshot_period_s", 300.0), 0)
     << " s (it changes every " << num(jnum(d.meta, "current_update_period_s", 0.0), 0)
     << " s, Eq. 22), the obstacles' 2-sigma boundaries then (filled; dotted black: the firmware's own track), the plan "
-       "being flown then (colour; earlier plans grey), the path flown so far and the follower (▲).</p>\n"
+       "being flown then (colour), the initial plan (thin dashed orange), the path flown so far and the follower (▲).</p>\n"
     << figure_map_steps(d);
 
   o << "<h2>Convergence: cost and constraint violation per iteration (paper Fig. 10, 12, 14, 17)</h2>\n"
@@ -1065,10 +1098,14 @@ bool render_report(const std::string& dir, std::string& html, std::string& error
   o << "<p class=\"note\" id=\"report-check\">self-check: pending</p>\n</main>\n<script>\n(function(){\n  var ids=[";
   for (std::size_t i = 0; i < report_element_ids().size(); ++i)
     o << (i ? "," : "") << '"' << report_element_ids()[i] << '"';
-  o << "];\n  var bad=[];\n  ids.forEach(function(id){var e=document.getElementById(id);\n"
-       "    if(!e||e.querySelectorAll('.data').length===0)bad.push(id);});\n"
+  // Missing or blank figure: "missing:<ids>"; a figure that exists but has no data series
+  // (e.g. no plan was ever accepted) is listed in data-report-empty.
+  o << "];\n  var bad=[],empty=[];\n  ids.forEach(function(id){var e=document.getElementById(id);\n"
+       "    if(!e||e.childElementCount===0)bad.push(id);else if(e.querySelectorAll('.data').length===0)empty.push(id);});\n"
        "  var ok=bad.length===0;\n  document.body.setAttribute('data-report-check',ok?'ok':'missing:'+bad.join(','));\n"
-       "  document.getElementById('report-check').textContent='self-check: '+(ok?'every figure present':'missing '+bad.join(', '));\n"
+       "  document.body.setAttribute('data-report-empty',empty.join(','));\n"
+       "  document.getElementById('report-check').textContent='self-check: '+(ok?'every figure present':'missing '+"
+       "bad.join(', '))+(empty.length?'; without data: '+empty.join(', '):'; every figure has data');\n"
        "})();\n</script>\n</body>\n</html>\n";
   html = o.str();
   return true;

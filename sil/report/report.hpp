@@ -7,8 +7,9 @@
 
 namespace rdv::sil::report {
 
-// The figure and table ids the page always contains; its inline self-check sets
-// <body data-report-check="ok"> only when each exists and holds data.
+// The figure and table ids the page always contains. Its inline self-check sets
+// <body data-report-check="ok"> when each exists and is not blank, and lists in
+// data-report-empty those without a data series (e.g. convergence when no plan was accepted).
 const std::vector<std::string>& report_element_ids();
 
 // Renders the page for the run in `dir`. False (and `error`) when summary.json or follower.csv

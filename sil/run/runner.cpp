@@ -7,6 +7,7 @@
 #include <memory>
 #include <sstream>
 
+#include "firmware/comms/authenticator.hpp"
 #include "firmware/comms/link.hpp"
 #include "firmware/plan/bspline.hpp"
 #include "firmware/world/coast_map.hpp"
@@ -79,6 +80,7 @@ struct World {
   std::unique_ptr<RunLog> log;
   std::unique_ptr<app::VehicleApp> app;
   std::unique_ptr<comms::Link> leader_link;
+  comms::SipHashAuthenticator follower_auth, leader_auth;
 };
 
 Eigen::Vector3d current_at(const World& w, double n, double e, double d) {
@@ -315,6 +317,14 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
   cfg.mission.loiter_radius_m = static_cast<float>(s.follower.loiter_radius_m);
   cfg.guidance.speed_mps = s.firmware.planner.limits.speed_mps;
   cfg.tracker.max_range_m = static_cast<float>(s.sonar.max_range_m + 100.0);
+  if (!s.link_key_hex.empty()) {
+    if (w->follower_auth.set_key_hex(s.link_key_hex.c_str(), s.link_key_hex.size()) != Status::Ok ||
+        w->leader_auth.set_key_hex(s.link_key_hex.c_str(), s.link_key_hex.size()) != Status::Ok) {
+      error = s.file + ": modem.link_key: refused (all-zero or malformed key)";
+      return sum;
+    }
+    cfg.link.authenticator = &w->follower_auth;
+  }
   w->app = std::make_unique<app::VehicleApp>(app::VehicleHal{w->clock, *w->nav, *w->sonar, *w->hadcp, *w->follower_modem,
                                                              w->autopilot, *w->log, w->data});
   if (const Status st = w->app->init(cfg); st != Status::Ok) {
@@ -324,6 +334,8 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
   w->leader_link = std::make_unique<comms::Link>(*w->leader_modem);
   comms::LinkConfig leader_cfg = s.firmware.link;
   leader_cfg.own_id = kLeaderId;
+  leader_cfg.store = nullptr;
+  if (!s.link_key_hex.empty()) leader_cfg.authenticator = &w->leader_auth;
   (void)w->leader_link->configure(leader_cfg);
 
   // --- logs -------------------------------------------------------------------------------------

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "firmware/comms/siphash.hpp"
 #include "firmware/core/rng.hpp"
 #include "sil/run/json_fields.hpp"
 
@@ -134,6 +135,9 @@ LoadResult load_scenario(const std::string& path) {
   } catch (const nlohmann::json::parse_error& e) {
     out.error = path + ": not valid JSON (byte " + std::to_string(e.byte) + "): " + e.what();
     return out;
+  } catch (const nlohmann::json::exception& e) {  // e.g. out_of_range 406: a number overflows double
+    out.error = path + ": not valid JSON: " + e.what();
+    return out;
   }
   try {
     Scenario s;
@@ -220,6 +224,13 @@ LoadResult load_scenario(const std::string& path) {
     s.firmware.link.retry_interval_us =
         static_cast<hal::TimeUs>(mo.number("retry_interval_s", 20.0, 1.0, 3600.0) * 1e6);
     s.firmware.link.max_retries = static_cast<std::uint8_t>(mo.integer("max_retries", s.firmware.link.max_retries, 0, 255));
+    // Keys are configuration, never in source: the scenario carries the pre-shared key.
+    s.link_key_hex = mo.text("link_key", "");
+    if (!s.link_key_hex.empty()) {
+      comms::SipHashKey k;
+      if (comms::siphash_key_from_hex(s.link_key_hex.c_str(), s.link_key_hex.size(), k) != Status::Ok)
+        throw ScenarioError("modem.link_key", "must be 32 hexadecimal digits (a 128-bit key)");
+    }
     mo.finish();
 
     read_planner(top.object("planner"), s);

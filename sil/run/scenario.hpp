@@ -67,6 +67,7 @@ struct Scenario {
   sim::ModemChannelParams modem;
   app::AppConfig firmware;  // planner (algorithm, budget), limits, weights, mission, link, tracker
   std::string algorithm = "de";
+  std::string link_key_hex;  // 32 hex digits: the pre-shared SipHash-2-4 key of both vehicles (issue 7)
 };
 
 struct LoadResult {

@@ -12,13 +12,14 @@ endif()
 set(RDV_FUZZ_SMOKE_SECONDS 20 CACHE STRING "Duration of each fuzz smoke test, seconds")
 add_custom_target(rdv_fuzz_all)
 
-# rdv_add_fuzzer(<name> SOURCES ... LIBS ... [DICT file]): a libFuzzer executable and its smoke
-# test (with the libFuzzer dictionary DICT, if given, of the input format's words). The
+# rdv_add_fuzzer(<name> SOURCES ... LIBS ... [DICT file] [MAX_LEN bytes]): a libFuzzer executable
+# and its smoke test (with the dictionary DICT of the input format's words, and inputs of at most
+# MAX_LEN bytes, if given). The
 # smoke run reads corpus/<name>/ (never written) and keeps what it finds in the build tree;
 # any crash, leak, timeout or sanitizer report makes libFuzzer exit non-zero (the test fails),
 # leaving the reproducer as artifacts/<name>-crash-<sha1> in the build tree.
 function(rdv_add_fuzzer name)
-  cmake_parse_arguments(F "" "DICT" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(F "" "DICT;MAX_LEN" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${F_SOURCES})
   target_link_libraries(${name} PRIVATE ${F_LIBS})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
@@ -28,9 +29,12 @@ function(rdv_add_fuzzer name)
   set(_work ${CMAKE_CURRENT_BINARY_DIR}/work/${name})
   set(_seeds ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
   file(MAKE_DIRECTORY ${_work}/corpus ${_work}/artifacts)
-  set(_dict "")
+  set(_dict "")  # extra libFuzzer flags
   if(F_DICT)
     set(_dict -dict=${CMAKE_CURRENT_SOURCE_DIR}/${F_DICT})
+  endif()
+  if(F_MAX_LEN)
+    list(APPEND _dict -max_len=${F_MAX_LEN})
   endif()
   add_test(NAME fuzz.${name}
     COMMAND ${name} -max_total_time=${RDV_FUZZ_SMOKE_SECONDS} -rss_limit_mb=2048 -timeout=10
@@ -41,8 +45,9 @@ function(rdv_add_fuzzer name)
     TIMEOUT 300 FAIL_REGULAR_EXPRESSION "ERROR: (AddressSanitizer|LeakSanitizer|libFuzzer)|runtime error:")
 endfunction()
 
-rdv_add_fuzzer(fuzz_frame_decoder SOURCES fuzz_frame_decoder.cpp LIBS rdv_fw_comms)
-rdv_add_fuzzer(fuzz_hadcp_sonar SOURCES fuzz_hadcp_sonar.cpp LIBS rdv_fw_world_current rdv_fw_world_obstacles)
+rdv_add_fuzzer(fuzz_frame_decoder SOURCES fuzz_frame_decoder.cpp LIBS rdv_fw_comms MAX_LEN 512)
+rdv_add_fuzzer(fuzz_hadcp_sonar SOURCES fuzz_hadcp_sonar.cpp LIBS rdv_fw_world_current rdv_fw_world_obstacles
+               MAX_LEN 2048)
 if(RDV_BUILD_SIL)
   rdv_add_fuzzer(fuzz_scenario_parser SOURCES fuzz_scenario_parser.cpp LIBS rdv_sil_run DICT scenario.dict)
   rdv_add_fuzzer(fuzz_map_loader SOURCES fuzz_map_loader.cpp LIBS rdv_sil_maps DICT map.dict)

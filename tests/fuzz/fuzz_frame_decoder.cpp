@@ -33,7 +33,7 @@ using namespace rdv::comms;
 namespace {
 
 constexpr std::uint8_t kOwnId = 2;
-constexpr std::size_t kMaxFrames = 64;  // frames per input (8 KB max_len would be 256)
+constexpr std::size_t kMaxFrames = 16;  // frames per input: fills every queue (rx 8, tx 4, ack 4) and the peer table
 
 // A modem fed from the fuzz input. Transmitted frames are checked by the caller's hook.
 class FuzzModem final : public hal::Modem {

@@ -5,16 +5,19 @@
 // Input (fuzz_support.hpp ByteReader; floats are in-range, special (NaN, inf, max, ...) or raw):
 //   header: flags (bit 0: forecast grid from the input, else the fixed 12 x 12 x 5 grid) and, if
 //           set, nx ny nz (raw bytes), spacing_xy spacing_z origin_n origin_e origin_d u v w
-//   then up to 64 records: kind (bit 0: sonar, else HADCP; bit 1: advance_to before it), the
+//   then up to 16 records: kind (bit 0: sonar, else HADCP; bit 1: advance_to before it), the
 //           NavEstimate (time, n, e, d, heading, pitch, 3 velocities, sigma, valid), then either
 //           a HadcpProfile (time, beam heading, depth, count (raw, may exceed 32), cells) or a
 //           SonarScan (time, count (raw), contacts). Times are "previous + int16 ms" unless the
 //           time's mode byte is >= 0xF0 (then a raw int64, negative and huge values included).
-// Properties (FUZZ_CHECK), after every call: every grid node and every sample is finite; every
-// track's state, covariance and radius, and every forecast, is finite; each profile/scan is
+// Properties (FUZZ_CHECK): every grid node is finite after the last profile, and every sample
+// after each; after every call, every track's state, covariance and radius, and every forecast,
+// is finite; each profile/scan is
 // counted once (used or rejected), and no cell or contact of an accepted one goes uncounted.
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 
 #include "firmware/world/current_field.hpp"
 #include "firmware/world/obstacle_forecast.hpp"
@@ -27,7 +30,7 @@ using rdv::fuzz::ByteReader;
 
 namespace {
 
-constexpr std::size_t kMaxRecords = 64;
+constexpr std::size_t kMaxRecords = 16;  // one full scan fills the track table; more only costs time
 constexpr std::size_t kGridNodes = cap::kCurrentMaxNodesXY * cap::kCurrentMaxNodesXY * cap::kCurrentMaxLayers;
 
 // Large objects: static (CurrentField is ~171 KB).
@@ -35,6 +38,16 @@ world::CurrentField g_field;
 world::ObstacleTracker g_tracker;
 float g_u[kGridNodes], g_v[kGridNodes], g_w[kGridNodes];
 world::ObstacleForecast g_forecasts[cap::kMaxTracks];
+
+// RDV_FUZZ_TRACE=1 prints every record and the tracker after it (to read a reproducer).
+const bool g_trace = std::getenv("RDV_FUZZ_TRACE") != nullptr;
+
+void trace_nav(const hal::NavEstimate& n) {
+  if (!g_trace) return;
+  std::printf("nav t=%lld n=%.9g e=%.9g d=%.9g hdg=%.9g pitch=%.9g sigma=%.9g valid=%d\n",
+              static_cast<long long>(n.time_us), n.north_m, n.east_m, n.depth_m, static_cast<double>(n.heading_rad),
+              static_cast<double>(n.pitch_rad), static_cast<double>(n.position_sigma_m), n.valid ? 1 : 0);
+}
 
 hal::TimeUs read_time(ByteReader& in, hal::TimeUs previous) {
   const std::uint8_t mode = in.u8();
@@ -102,7 +115,9 @@ void init_field(ByteReader& in, bool from_input) {
   (void)g_field.init(f);
 }
 
-void check_field(const hal::HadcpProfile& p, const hal::NavEstimate& nav) {
+// Every node, once per input after the last profile (a NaN stored by any profile would stay:
+// blending a NaN node gives NaN).
+void check_grid() {
   if (!g_field.ready()) return;
   for (std::uint16_t k = 0; k < g_field.nz(); ++k)
     for (std::uint16_t j = 0; j < g_field.ny(); ++j)
@@ -110,6 +125,11 @@ void check_field(const hal::HadcpProfile& p, const hal::NavEstimate& nav) {
         const Vec3f x = g_field.node(i, j, k);
         FUZZ_CHECK(fuzz::finite(x.x()) && fuzz::finite(x.y()) && fuzz::finite(x.z()));
       }
+}
+
+// After each profile: the field sampled where the profile was taken, and elsewhere.
+void check_field(const hal::HadcpProfile& p, const hal::NavEstimate& nav) {
+  if (!g_field.ready()) return;
   const float pts[3][3] = {{static_cast<float>(nav.north_m), static_cast<float>(nav.east_m), p.depth_m},
                            {p.cells[0].range_m, p.beam_heading_rad, p.depth_m},
                            {1000.0f, 1000.0f, 30.0f}};
@@ -154,6 +174,10 @@ void hadcp_record(ByteReader& in, const hal::NavEstimate& nav) {
   }
   const world::CurrentFieldStats before = g_field.stats();
   const Status s = g_field.assimilate(p, nav);
+  if (g_trace) {
+    std::printf("profile t=%lld beam=%.9g depth=%.9g count=%u -> %s\n", static_cast<long long>(p.time_us),
+                static_cast<double>(p.beam_heading_rad), static_cast<double>(p.depth_m), p.count, to_string(s));
+  }
   const world::CurrentFieldStats& after = g_field.stats();
   FUZZ_CHECK((after.profiles_used - before.profiles_used) + (after.profiles_rejected - before.profiles_rejected) <= 1);
   if (s == Status::Ok || s == Status::Empty) {
@@ -179,6 +203,21 @@ void sonar_record(ByteReader& in, const hal::NavEstimate& nav) {
   }
   const world::ObstacleTrackerStats b = g_tracker.stats();
   const Status s = g_tracker.update(scan, nav);
+  if (g_trace) {
+    std::printf("scan t=%lld count=%u -> %s\n", static_cast<long long>(scan.time_us), scan.count, to_string(s));
+    for (std::size_t c = 0; c < n; ++c) {
+      const hal::SonarContact& k = scan.contacts[c];
+      std::printf("  contact r=%.9g b=%.9g el=%.9g rad=%.9g\n", static_cast<double>(k.range_m),
+                  static_cast<double>(k.bearing_rad), static_cast<double>(k.elevation_rad), static_cast<double>(k.radius_m));
+    }
+    for (std::size_t i = 0; i < g_tracker.track_count(); ++i) {
+      const world::ObstacleTrack& t = g_tracker.track(i);
+      std::printf("  track %zu id=%u hits=%u x=(%.6g %.6g %.6g | %.6g %.6g %.6g) P00=%.6g P33=%.6g t=%lld\n", i, t.id,
+                  t.hits, static_cast<double>(t.x[0]), static_cast<double>(t.x[1]), static_cast<double>(t.x[2]),
+                  static_cast<double>(t.x[3]), static_cast<double>(t.x[4]), static_cast<double>(t.x[5]),
+                  static_cast<double>(t.P(0, 0)), static_cast<double>(t.P(3, 3)), static_cast<long long>(t.time_us));
+    }
+  }
   const world::ObstacleTrackerStats& a = g_tracker.stats();
   FUZZ_CHECK((a.scans_used - b.scans_used) + (a.scans_rejected - b.scans_rejected) == 1);
   if (s == Status::Ok) {
@@ -196,6 +235,7 @@ void sonar_record(ByteReader& in, const hal::NavEstimate& nav) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (g_trace) std::setvbuf(stdout, nullptr, _IONBF, 0);
   ByteReader in(data, size);
   const std::uint8_t flags = in.u8();
   init_field(in, (flags & 1u) != 0);
@@ -206,6 +246,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::uint8_t kind = in.u8();
     const hal::NavEstimate nav = read_nav(in, t);
     t = nav.time_us;
+    trace_nav(nav);
     if ((kind & 2u) != 0) {
       (void)g_tracker.advance_to(nav.time_us);
       check_tracker();
@@ -216,5 +257,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       hadcp_record(in, nav);
     }
   }
+  if (g_field.stats().profiles_used > 0) check_grid();
   return 0;
 }

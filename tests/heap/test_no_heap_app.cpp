@@ -1,4 +1,4 @@
-// Zero heap allocations in the whole vehicle firmware after init: the real VehicleApp (map and
+// Zero heap allocations in the whole vehicle firmware, init included: the real VehicleApp (map and
 // distance field, current estimate with HADCP updates, obstacle tracking, comms link, mission,
 // guidance and full plans and re-plans with each of the four optimizers) runs thousands of
 // scheduler frames against allocation-free HAL fakes while the process-wide counter is armed.
@@ -218,7 +218,14 @@ RunResult run_mission(plan::Algorithm a) {
   g_nav.est.east_m = 100.0;
   g_nav.est.valid = true;
   g_ap.sp = hal::AutopilotSetpoint{};
-  CHECK(g_app.init(config_for(a)) == Status::Ok);  // init may touch the C library: not counted
+  // Init is counted too: the map's distance field, the forecast copy, the planner's basis and
+  // every table are built in static storage.
+  test::alloc_counter_arm();
+  const Status init = g_app.init(config_for(a));
+  test::alloc_counter_pause();
+  const std::size_t init_allocations = test::alloc_count();
+  CHECK(init == Status::Ok);
+  LONGS_EQUAL(0, init_allocations);
   comms::RendezvousRequest req;
   req.request_id = 7;
   req.north_m = 850.0;

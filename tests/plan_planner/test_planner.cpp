@@ -184,5 +184,5 @@ TEST(ReplanMonitor, ReportsTheMostUrgentReason) {
   in.path_feasible = true;
   in.cross_track_m = 0.0f;
   CHECK(m.check(in) == ReplanReason::None);
-  STRCMP_EQUAL("obstacle change", to_string(ReplanReason::ObstacleChange));
+  STRCMP_EQUAL("obstacle_change", to_string(ReplanReason::ObstacleChange));  // one token: logs are key=value
 }

@@ -87,10 +87,10 @@ cp "$work/broken/shards/shard-1-of-3.json" "$work/broken/shards/shard-1-of-1.jso
 if timeout $T "$sim" merge "$work/broken" > "$work/broken.log" 2>&1; then fail "merge accepted a broken directory"; fi
 cat "$work/broken.log"
 grep -q 'tiny/pso/000 (global index 1): missing' "$work/broken.log" || fail "missing run not named"
-grep -q 'tiny/de/000 (global index 0): written twice, by shards 1/1 and 1/3' "$work/broken.log" ||
+grep -q 'tiny/de/000 (global index 0): written twice, by shard-1-of-1 and shard-1-of-3' "$work/broken.log" ||
   fail "twice-written run not named"
 echo "== (d) a different campaign into the same directory is refused"
-if timeout $T "$sim" campaign "${common[@]}" --base-seed 12 --out "$work/local" --no-progress > "$work/other.log" 2>&1; then
+if timeout $T "$sim" campaign --scenarios "$scenario" --algos de,pso --runs 3 --base-seed 12 --out "$work/local" --no-progress > "$work/other.log" 2>&1; then
   fail "a different campaign was accepted in an existing directory"
 fi
 grep -q 'holds another campaign' "$work/other.log" || fail "no reason given"

@@ -290,7 +290,7 @@ TEST(CampaignMerge, MissingTwiceAndForeignRunsAreErrorsNamingTheRun) {
   CHECK_FALSE(collect_runs(dir, spec, recs, errors));
   LONGS_EQUAL(4, errors.size());
   CHECK(any_error_contains(errors, "scenB/pso/002 (global index 10): missing"));
-  CHECK(any_error_contains(errors, "scenA/de/001 (global index 3): written twice, by shards 1/1 and 2/2"));
+  CHECK(any_error_contains(errors, "scenA/de/001 (global index 3): written twice, by shard-1-of-1 and shard-2-of-2"));
   CHECK(any_error_contains(errors, "scenA/pso/001 (global index 2): seed 12345"));
   CHECK(any_error_contains(errors, "runs/scenA/pso/003: not a run index"));
 }

@@ -6,7 +6,9 @@ if(RDV_BUILD_SIL)
     LIBS rdv_sil_report rdv_sil_run rdv_sil_maps rdv_sil_ocean_currents LABELS sil report)
   target_compile_definitions(test_sil_report PRIVATE RDV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              RDV_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}")
-  # Each group runs one ~1800 s mission (a few seconds); Chromium is bounded by `timeout 120`.
+  # ReportRun runs the mission once (a few seconds) for the other groups; Chromium is bounded by
+  # `timeout 120` per launch.
+  set_tests_properties(test_sil_report.ReportRun PROPERTIES FIXTURES_SETUP sil_report_run TIMEOUT 300)
   set_tests_properties(test_sil_report.ReportLogs test_sil_report.ReportHtml test_sil_report.ReportChromium
-    PROPERTIES TIMEOUT 400)
+    PROPERTIES FIXTURES_REQUIRED sil_report_run TIMEOUT 300)
 endif()

@@ -23,6 +23,7 @@
 #include "sil/run/scenario.hpp"
 
 #include <CppUTest/TestHarness.h>
+#include <CppUTest/MemoryLeakWarningPlugin.h>
 
 namespace fs = std::filesystem;
 using rdv::sil::report::CsvTable;
@@ -43,12 +44,10 @@ CsvTable csv(const std::string& path) {
   return t;
 }
 
-// One real run per test group (each group is its own process under CTest), in its own directory.
-std::string run_dir(const std::string& group) {
-  static std::map<std::string, std::string> done;
-  auto it = done.find(group);
-  if (it != done.end()) return it->second;
-  const std::string dir = std::string(RDV_TEST_TMP_DIR) + "/run_" + group;
+std::string shared_dir() { return std::string(RDV_TEST_TMP_DIR) + "/run_scenario4"; }
+
+// Runs scenario 4 into `dir` and writes its report.
+void run_into(const std::string& dir) {
   fs::remove_all(dir);
   rdv::sil::run::LoadResult loaded = rdv::sil::run::load_scenario(std::string(RDV_SOURCE_DIR) + "/scenarios/scenario4.json");
   if (!loaded.scenario) FAIL(loaded.error.c_str());
@@ -59,7 +58,15 @@ std::string run_dir(const std::string& group) {
   const rdv::sil::run::RunSummary s = rdv::sil::run::run_mission(*loaded.scenario, opt, error);
   if (s.outcome == "init_failed") FAIL(error.c_str());
   if (!rdv::sil::report::write_report(dir, error)) FAIL(error.c_str());
-  done[group] = dir;
+}
+
+// The run the groups share: made by the ReportRun group (the CTest fixture that runs first);
+// made here when a group runs alone outside CTest.
+std::string run_dir() {
+  static bool checked = false;
+  const std::string dir = shared_dir();
+  if (!checked && (!fs::exists(dir + "/report.html") || !fs::exists(dir + "/summary.json"))) run_into(dir);
+  checked = true;
   return dir;
 }
 
@@ -126,14 +133,31 @@ int run_chromium(const std::string& args, const std::string& out, const std::str
   return rc;
 }
 
+// Host-side SIL code keeps function-local statics (allocated on first use, like the run cached
+// here); CppUTest's leak check would call them leaks. Leaks are LeakSanitizer's job (host-asan).
+struct SilGroup : public Utest {
+  void setup() override { MemoryLeakWarningPlugin::saveAndDisableNewDeleteOverloads(); }
+  void teardown() override { MemoryLeakWarningPlugin::restoreNewDeleteOverloads(); }
+};
+
 }  // namespace
 
-TEST_GROUP(ReportLogs){};
+TEST_GROUP_BASE(ReportRun, SilGroup){};
+
+// The fixture: one real mission (scenario 4, its seed) and its report, for the other groups.
+TEST(ReportRun, MissionAndReport) {
+  run_into(shared_dir());
+  for (const char* f : {"summary.json", "report.html", "report_meta.json", "convergence.csv", "states.csv",
+                        "plan_summary.csv", "currents.csv", "flown_states.csv", "land.csv"})
+    if (!fs::exists(shared_dir() + "/" + f)) FAIL((std::string("missing ") + f).c_str());
+}
+
+TEST_GROUP_BASE(ReportLogs, SilGroup){};
 
 // Every accepted plan has its optimizer records; they end where the plan was accepted: the same
 // evaluation count, the plan's cost and a zero violation (only feasible plans are accepted).
 TEST(ReportLogs, ConvergenceRecordsEndAtTheAcceptedPlan) {
-  const std::string dir = run_dir("logs");
+  const std::string dir = run_dir();
   const CsvTable conv = csv(dir + "/convergence.csv"), ps = csv(dir + "/plan_summary.csv"), plans = csv(dir + "/plans.csv");
   std::set<int> plan_ids;
   for (std::size_t r = 0; r < plans.size(); ++r) plan_ids.insert(static_cast<int>(plans.num(r, plans.col("plan"))));
@@ -167,7 +191,7 @@ TEST(ReportLogs, ConvergenceRecordsEndAtTheAcceptedPlan) {
 // the ground speed of each segment is its length over its time; |(u, v, w)| is the ground speed
 // (the body frame is a rotation), the SIL re-evaluation finds every accepted plan feasible.
 TEST(ReportLogs, PlannedStatesAgreeWithThePathGeometry) {
-  const std::string dir = run_dir("logs");
+  const std::string dir = run_dir();
   const CsvTable st = csv(dir + "/states.csv"), plans = csv(dir + "/plans.csv"), ps = csv(dir + "/plan_summary.csv");
   LONGS_EQUAL(plans.size(), st.size());
   const int sn = st.col("north_m"), se = st.col("east_m"), sd = st.col("depth_m"), stt = st.col("time_s");
@@ -192,13 +216,24 @@ TEST(ReportLogs, PlannedStatesAgreeWithThePathGeometry) {
     }
   }
   CHECK(segments > st.size() / 2);
-  for (std::size_t r = 0; r < ps.size(); ++r) CHECK(ps.num(r, ps.col("sil_violation")) >= 0.0);
+  // The SIL copy of the cost reproduces the planner's own evaluation: the last sample arrives at
+  // the plan's tf, and the path is feasible (the tracker may have moved in between, rarely).
+  std::map<int, double> last_time;
+  for (std::size_t r = 0; r < st.size(); ++r) last_time[static_cast<int>(st.num(r, sp))] = st.num(r, stt);
+  std::size_t feasible = 0;
+  for (std::size_t r = 0; r < ps.size(); ++r) {
+    const int p = static_cast<int>(ps.num(r, ps.col("plan")));
+    DOUBLES_EQUAL(ps.num(r, ps.col("tf_s")), last_time[p] - ps.num(r, ps.col("t0_s")), 0.03);
+    CHECK(ps.num(r, ps.col("sil_violation")) >= 0.0);
+    feasible += ps.num(r, ps.col("sil_violation")) == 0.0 ? 1 : 0;
+  }
+  CHECK(feasible * 10 >= ps.size() * 9);
 }
 
 // Flown states: |(u, v, w)| from the body-frame rotation equals the truth ground speed logged
 // in follower.csv at the same instants.
 TEST(ReportLogs, FlownStatesMatchTheTruthSpeeds) {
-  const std::string dir = run_dir("logs");
+  const std::string dir = run_dir();
   const CsvTable fl = csv(dir + "/flown_states.csv"), fo = csv(dir + "/follower.csv");
   LONGS_EQUAL(fo.size(), fl.size());
   for (std::size_t r = 0; r < fl.size(); ++r) {
@@ -214,10 +249,10 @@ TEST(ReportLogs, FlownStatesMatchTheTruthSpeeds) {
 // The current snapshots are the truth field: a separately built field with the scenario's
 // parameters (sized to the map, as the runner does) gives the same velocities.
 TEST(ReportLogs, CurrentSnapshotsAreTheTruthField) {
-  const std::string dir = run_dir("logs");
+  const std::string dir = run_dir();
   const CsvTable cur = csv(dir + "/currents.csv");
   rdv::sil::run::LoadResult loaded = rdv::sil::run::load_scenario(std::string(RDV_SOURCE_DIR) + "/scenarios/scenario4.json");
-  CHECK(loaded.scenario.has_value());
+  if (!loaded.scenario) FAIL(loaded.error.c_str());
   const rdv::sil::run::Scenario& s = *loaded.scenario;
   rdv::sil::maps::Loaded<rdv::sil::maps::LoadedMap> map = rdv::sil::maps::load_map(std::string(RDV_SOURCE_DIR) + "/" + s.map.file);
   CHECK(map.ok());
@@ -244,7 +279,7 @@ TEST(ReportLogs, CurrentSnapshotsAreTheTruthField) {
 
 // land.csv covers exactly the land cells of the map file.
 TEST(ReportLogs, LandRunsCoverTheMapsLandCells) {
-  const std::string dir = run_dir("logs");
+  const std::string dir = run_dir();
   const CsvTable land = csv(dir + "/land.csv");
   rdv::sil::maps::Loaded<rdv::sil::maps::LoadedMap> map =
       rdv::sil::maps::load_map(std::string(RDV_SOURCE_DIR) + "/sil/data/maps/no_oygarden_skerries.pgm");
@@ -266,11 +301,11 @@ TEST(ReportLogs, LandRunsCoverTheMapsLandCells) {
   DOUBLES_EQUAL(static_cast<double>(land_cells), covered, 0.5);
 }
 
-TEST_GROUP(ReportHtml){};
+TEST_GROUP_BASE(ReportHtml, SilGroup){};
 
 // One file, balanced markup, every figure id, and nothing the browser would fetch.
 TEST(ReportHtml, SelfContainedPageWithEveryFigure) {
-  const std::string dir = run_dir("html");
+  const std::string dir = run_dir();
   const std::string html = slurp(dir + "/report.html");
   CHECK(html.size() > 10000);
   CHECK(!fs::exists(dir + "/report.html.tmp"));
@@ -313,7 +348,7 @@ TEST(ReportHtml, NoRunNoReport) {
 // Only summary.json and follower.csv: the page still renders, names the missing logs, and its
 // self-check would report the figures without data.
 TEST(ReportHtml, MissingLogsAreNamed) {
-  const std::string src = run_dir("html");
+  const std::string src = run_dir();
   const std::string dir = std::string(RDV_TEST_TMP_DIR) + "/partial_run";
   fs::remove_all(dir);
   fs::create_directories(dir);
@@ -322,33 +357,35 @@ TEST(ReportHtml, MissingLogsAreNamed) {
   std::string html, error;
   CHECK(rdv::sil::report::render_report(dir, html, error));
   CHECK(html.find("convergence.csv") != std::string::npos);
-  CHECK(html.find("no convergence records") != std::string::npos);
+  CHECK(html.find("no convergence records (no accepted plan): convergence.csv missing") != std::string::npos);
   const std::string why = unbalanced(html);
   if (!why.empty()) FAIL(why.c_str());
 }
 
-TEST_GROUP(ReportChromium){};
+TEST_GROUP_BASE(ReportChromium, SilGroup){};
 
 // The browser loads the page from disk with no network: the self-check script found every
 // figure with data, and the console logged no error.
 TEST(ReportChromium, LoadsWithEveryFigureAndNoConsoleError) {
-  const std::string dir = run_dir("chromium");
+  const std::string dir = run_dir();
   if (!fs::exists(chromium())) FAIL(("no " + chromium() + ": install Debian's chromium (scripts/packages.d/report.list)").c_str());
   const std::string dom = dir + "/dom.html", err = dir + "/chromium.err";
   const int rc = run_chromium("--dump-dom file://" + fs::absolute(dir + "/report.html").string(), dom, err);
   LONGS_EQUAL(0, rc);
   const std::string d = slurp(dom), e = slurp(err);
   if (d.find("data-report-check=\"ok\"") == std::string::npos) FAIL(("self-check not ok: " + d.substr(0, 400)).c_str());
-  CHECK(d.find("self-check: every figure present") != std::string::npos);
+  CHECK(d.find("data-report-empty=\"\"") != std::string::npos);  // every figure has data
+  CHECK(d.find("self-check: every figure present; every figure has data") != std::string::npos);
   for (const std::string& id : rdv::sil::report::report_element_ids())
     CHECK(d.find("id=\"" + id + "\"") != std::string::npos);
-  for (const char* bad : {"Uncaught", "ERROR:CONSOLE", ":CONSOLE(", "SyntaxError", "ReferenceError", "TypeError"})
+  // The page writes nothing to the console: any console line (":CONSOLE") is an error or a warning.
+  for (const char* bad : {"Uncaught", ":CONSOLE", "SyntaxError", "ReferenceError", "TypeError"})
     if (e.find(bad) != std::string::npos) FAIL((std::string("console error in chromium log: ") + bad).c_str());
 }
 
 // A screenshot of the page: a PNG of the requested size (Chromium laid the page out and drew it).
 TEST(ReportChromium, Screenshot) {
-  const std::string dir = run_dir("chromium");
+  const std::string dir = run_dir();
   if (!fs::exists(chromium())) FAIL(("no " + chromium()).c_str());
   const std::string png = dir + "/report.png";
   fs::remove(png);
