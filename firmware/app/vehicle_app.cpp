@@ -1,7 +1,6 @@
 #include "firmware/app/vehicle_app.hpp"
 
 #include <cmath>
-#include <cstring>
 
 #include "firmware/core/text.hpp"
 

@@ -102,7 +102,6 @@ class VehicleApp {
   hal::NavEstimate nav_{};
   hal::AutopilotSetpoint setpoint_{};
   std::uint32_t sensor_rejections_ = 0;
-  std::uint32_t persisted_counter_ = 0;
   bool ready_ = false;
   sched::Scheduler<VehicleApp, 8> scheduler_;
 };
