@@ -9,11 +9,11 @@
 //           NavEstimate (time, n, e, d, heading, pitch, 3 velocities, sigma, valid), then either
 //           a HadcpProfile (time, beam heading, depth, count (raw, may exceed 32), cells) or a
 //           SonarScan (time, count (raw), contacts). Times are "previous + int16 ms" unless the
-//           time's mode byte is >= 0xF0 (then a raw int64, negative and huge values included).
+//           time's mode byte is >= 0xF0 (then 8 raw bytes: any 64-bit time).
 // Properties (FUZZ_CHECK): every grid node is finite after the last profile, and every sample
 // after each; after every call, every track's state, covariance and radius, and every forecast,
-// is finite; each profile/scan is
-// counted once (used or rejected), and no cell or contact of an accepted one goes uncounted.
+// is finite; each profile/scan is counted once (used or rejected), and no cell or contact of an
+// accepted one goes uncounted.
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>

@@ -6,9 +6,9 @@ if(RDV_BUILD_SIL)
     LIBS rdv_sil_report rdv_sil_run rdv_sil_maps rdv_sil_ocean_currents LABELS sil report)
   target_compile_definitions(test_sil_report PRIVATE RDV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              RDV_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}")
-  # ReportRun runs the mission once (a few seconds) for the other groups; Chromium is bounded by
-  # `timeout 120` per launch.
-  set_tests_properties(test_sil_report.ReportRun PROPERTIES FIXTURES_SETUP sil_report_run TIMEOUT 300)
+  # ReportRun runs the mission once for the other groups (a few seconds; minutes under ASan on a
+  # loaded machine); each Chromium launch is bounded by `timeout 120`.
+  set_tests_properties(test_sil_report.ReportRun PROPERTIES FIXTURES_SETUP sil_report_run TIMEOUT 1800)
   set_tests_properties(test_sil_report.ReportLogs test_sil_report.ReportHtml test_sil_report.ReportChromium
     PROPERTIES FIXTURES_REQUIRED sil_report_run TIMEOUT 300)
 endif()
