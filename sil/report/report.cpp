@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -200,16 +199,17 @@ bool load(const std::string& dir, RunData& d, std::string& error) {
   return true;
 }
 
-// The frame of `frames` at or just before t (nullptr if none).
+// The frame of `frames` at or just before t, if it is at most max_age_s older (nullptr if none).
 const std::vector<ObstacleRow>* frame_at(const std::vector<std::pair<double, std::vector<ObstacleRow>>>& frames,
                                          double t, double max_age_s) {
-  const std::vector<ObstacleRow>* best = nullptr;
+  const std::pair<double, std::vector<ObstacleRow>>* best = nullptr;
   for (const auto& f : frames) {
-    if (f.first <= t + 1e-6) best = &f.second;
+    if (f.first <= t + 1e-6) best = &f;
     else break;
   }
-  if (best == nullptr && !frames.empty() && frames.front().first - t < max_age_s) best = &frames.front().second;
-  return best;
+  if (best == nullptr && !frames.empty() && frames.front().first - t <= max_age_s) best = &frames.front();
+  if (best == nullptr || t - best->first > max_age_s) return nullptr;
+  return &best->second;
 }
 
 // Why a figure has no data: its log is missing, or the run produced none.
@@ -351,8 +351,8 @@ void draw_map_panel(SvgDoc& doc, const RunData& d, const MapFrame& m, const MapP
             << "\" class=\"maplabel\">" << r.id << "</text>\n";
       }
     if (t >= 0.0) {  // what the firmware tracks at that time (its own 2-sigma forecast)
-      const std::vector<ObstacleRow>* tracks = frame_at(d.track_frames, t, 4.0);
-      if (tracks != nullptr && !d.track_frames.empty() && std::fabs(d.track_frames.front().first - t) < 1e9)
+      const std::vector<ObstacleRow>* tracks = frame_at(d.track_frames, t, 4.0);  // logged every 2 s
+      if (tracks != nullptr)
         for (const ObstacleRow& r : *tracks)
           o << "<circle cx=\"" << num(m.px(r.east)) << "\" cy=\"" << num(m.py(r.north)) << "\" r=\""
             << num(m.len(r.boundary)) << "\" class=\"track\"><title>firmware track " << r.id << "</title></circle>\n";
@@ -974,19 +974,18 @@ std::string table_messages(const RunData& d) {
 }
 
 std::string table_plans(const RunData& d) {
-  // The reason of each accepted re-plan, from the events (accepted in the same frame).
-  std::vector<std::pair<double, std::string>> reasons;
-  for (const json& e : d.events)
-    if (jstr(e, "type") == "replan_accepted") reasons.push_back({jnum(e, "time_s", 0.0), jstr(e, "reason")});
+  // Why each plan was made: the mission logs one plan_accepted / replan_accepted event per
+  // accepted plan, in order (at its next tick, so not at the same time as the runner sees it).
+  std::vector<std::string> reasons;
+  for (const json& e : d.events) {
+    const std::string type = jstr(e, "type");
+    if (type == "plan_accepted") reasons.push_back("first plan of request " + num(jnum(e, "request", 0.0), 0));
+    else if (type == "replan_accepted") reasons.push_back(jstr(e, "reason"));
+  }
   const CsvTable& t = d.plan_summary;
   std::vector<std::vector<std::string>> extra;
-  const int ct = t.col("t_s");
-  for (std::size_t r = 0; r < t.size(); ++r) {
-    std::string why = r == 0 ? "initial" : "";
-    for (const auto& [tt, re] : reasons)
-      if (std::fabs(tt - t.num(r, ct)) < 0.026) why = re;
-    extra.push_back({why});
-  }
+  for (std::size_t r = 0; r < t.size(); ++r)
+    extra.push_back({reasons.size() == t.size() ? reasons[r] : std::string()});
   return table_from_csv("table-plans", t, {"reason"}, extra);
 }
 

@@ -50,7 +50,7 @@ void ReportLogs::open(const std::string& dir, const run::Scenario& s, const maps
   f_->states.open(dir + "/states.csv");
   f_->states << "t_s,plan,episode,sample,time_s,north_m,east_m,depth_m,u_mps,v_mps,w_mps,theta_rad,psi_rad,r_radps,"
                 "ground_speed_mps\n";
-  f_->plan_summary.open(dir + "/plan_summary.csv");
+  f_->plan_summary.open(dir + "/plan_summary.csv");  // min_obstacle_clearance_m empty: no obstacle tracked
   f_->plan_summary << "t_s,plan,episode,t0_s,tf_s,cost,violation,evaluations,first_feasible_eval,warm_started,"
                       "records,record_stride,min_coast_clearance_m,min_obstacle_clearance_m,sil_violation\n";
   f_->currents.open(dir + "/currents.csv");
@@ -162,7 +162,8 @@ void ReportLogs::plan_accepted(double t_s, std::size_t plan_index, const app::Ve
                    << (cur.first_feasible_evaluation == 0xffffffffu ? -1 : static_cast<long long>(cur.first_feasible_evaluation))
                    << ',' << (cur.warm_started ? 1 : 0) << ',' << (records_ok ? opt.records() : 0) << ','
                    << opt.record_stride() << ',' << fx(static_cast<double>(b.min_coast_clearance_m), 1) << ','
-                   << fx(static_cast<double>(b.min_obstacle_clearance_m), 1) << ',' << gx(static_cast<double>(sil_violation))
+                   << (b.min_obstacle_clearance_m < 1e29f ? fx(static_cast<double>(b.min_obstacle_clearance_m), 1) : "")
+                   << ',' << gx(static_cast<double>(sil_violation))
                    << '\n';
 }
 
