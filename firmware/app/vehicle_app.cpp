@@ -190,9 +190,10 @@ void VehicleApp::log_event(const mission::MissionEvent& e) {
   switch (e.type) {
     case mission::MissionEventType::PlanAccepted:
     case mission::MissionEventType::ReplanAccepted:
+    case mission::MissionEventType::AvoidanceAccepted:
       line.put(" tf=").put_fixed(e.value_a, 1).put(" cost=").put_fixed(e.value_b, 6);
       line.put(" first_feasible_eval=").put_u64(e.evaluations);
-      if (e.type == mission::MissionEventType::ReplanAccepted)
+      if (e.type != mission::MissionEventType::PlanAccepted)
         line.put(" reason=").put(plan::to_string(static_cast<plan::ReplanReason>(e.code)));
       break;
     case mission::MissionEventType::PlanFailed:
@@ -220,6 +221,10 @@ void VehicleApp::log_event(const mission::MissionEvent& e) {
       break;
     case mission::MissionEventType::ModemSilence:
       line.put(" silent_s=").put_fixed(e.value_a, 1);
+      break;
+    case mission::MissionEventType::LoiterMoved:
+    case mission::MissionEventType::LoiterHold:
+      line.put(" north=").put_fixed(e.value_a, 1).put(" east=").put_fixed(e.value_b, 1);
       break;
   }
   hal_.log.write(hal::LogLevel::Info, "event", line.c_str());

@@ -31,6 +31,9 @@ const char* to_string(MissionEventType t) {
     case MissionEventType::Met: return "rendezvous";
     case MissionEventType::ModemSilence: return "modem_silence";
     case MissionEventType::Failsafe: return "failsafe";
+    case MissionEventType::AvoidanceAccepted: return "avoidance_accepted";
+    case MissionEventType::LoiterMoved: return "loiter_moved";
+    case MissionEventType::LoiterHold: return "loiter_hold";
   }
   return "?";
 }
@@ -65,11 +68,15 @@ Status Mission::configure(const MissionConfig& config) {
   path_feasible_ = true;
   last_check_collision_ = last_check_obstacle_m_ = 0.0f;
   replans_ = 0;
+  escalate_ = false;
   last_reason_ = plan::ReplanReason::None;
   obstacle_count_ = 0;
   outbox_.clear();
   events_.clear();
   monitor_.planned_with(plan::ReplanInputs{});
+  loiter_centre_ = config.loiter_centre_m;
+  loiter_holding_ = false;
+  last_loiter_check_s_ = -1e9f;
   guidance_.loiter(config.loiter_centre_m, config.loiter_radius_m);
   configured_ = true;
   return Status::Ok;
@@ -188,7 +195,62 @@ void Mission::go_loiter(const Vec3f& pos) {
   state_ = MissionState::Loiter;
   replanning_ = false;
   planner_.clear_current();
-  guidance_.loiter(Vec3f(pos.x(), pos.y(), config_.loiter_centre_m.z()), config_.loiter_radius_m);
+  loiter_centre_ = Vec3f(pos.x(), pos.y(), config_.loiter_centre_m.z());
+  loiter_holding_ = false;
+  last_loiter_check_s_ = -1e9f;
+  guidance_.loiter(loiter_centre_, config_.loiter_radius_m);
+}
+
+// The loiter circle is flown without a plan, so nothing else keeps it clear of obstacles (a
+// campaign run collided with a drifting obstacle on its circle before the first request): every
+// check interval, each tracked obstacle's forecast over the next kLoiterLookS is compared with
+// the circle, and a circle that passes within the obstacle's boundary + point_clearance_m is
+// moved directly away from it until the whole circle is clear; if the moved circle would not be
+// clear of the coast or leaves the volume, the vehicle holds where it is instead.
+void Mission::keep_loiter_clear(const Vec3f& pos, float now_s) {
+  constexpr float kLoiterLookS = 60.0f;
+  constexpr float kLoiterStepS = 10.0f;
+  constexpr int kMaxMoves = 4;
+  if (now_s - last_loiter_check_s_ < config_.check_interval_s || !tracker_.ready()) return;
+  last_loiter_check_s_ = now_s;
+  obstacle_count_ = tracker_.forecasts(obstacles_, cap::kMaxTracks);
+  const float radius = config_.loiter_radius_m;
+  Vec3f centre = loiter_holding_ ? Vec3f(pos.x(), pos.y(), loiter_centre_.z()) : loiter_centre_;
+  bool moved = false;
+  for (int move = 0; move < kMaxMoves; ++move) {
+    bool conflict = false;
+    for (std::size_t i = 0; i < obstacle_count_ && !conflict; ++i) {
+      const world::ObstacleForecast& o = obstacles_[i];
+      for (float dt = 0.0f; dt <= kLoiterLookS && !conflict; dt += kLoiterStepS) {
+        const Vec3f c = o.centre_at(now_s + dt);
+        const float keep = o.boundary_at(now_s + dt) + config_.point_clearance_m;
+        const float dn = centre.x() - c.x(), de = centre.y() - c.y();
+        const float d = std::sqrt(dn * dn + de * de);
+        if (std::fabs(d - radius) >= keep && !(d < radius && loiter_holding_)) continue;
+        // Move the centre away from the obstacle so the circle clears it by `keep` (+1 m).
+        const float un = d > 1e-3f ? dn / d : 1.0f, ue = d > 1e-3f ? de / d : 0.0f;
+        centre.x() = c.x() + un * (radius + keep + 1.0f);
+        centre.y() = c.y() + ue * (radius + keep + 1.0f);
+        conflict = true;
+      }
+    }
+    if (!conflict) break;
+    moved = true;
+  }
+  if (!moved) return;
+  const bool inside = centre.x() - radius >= config_.volume_min_m.x() && centre.x() + radius <= config_.volume_max_m.x() &&
+                      centre.y() - radius >= config_.volume_min_m.y() && centre.y() + radius <= config_.volume_max_m.y();
+  const bool coast_clear = !coast_.ready() || coast_.clearance_m(centre.x(), centre.y()) >= radius + config_.point_clearance_m;
+  if (inside && coast_clear) {
+    loiter_centre_ = centre;
+    loiter_holding_ = false;
+    guidance_.loiter(loiter_centre_, radius);
+    emit(MissionEventType::LoiterMoved, now_s, centre.x(), centre.y());
+  } else if (!loiter_holding_) {
+    loiter_holding_ = true;
+    guidance_.hold(Vec3f(pos.x(), pos.y(), loiter_centre_.z()));
+    emit(MissionEventType::LoiterHold, now_s, pos.x(), pos.y());
+  }
 }
 
 void Mission::tick(const hal::NavEstimate& nav, float now_s) {
@@ -237,6 +299,8 @@ void Mission::tick(const hal::NavEstimate& nav, float now_s) {
 
   switch (state_) {
     case MissionState::Loiter:
+      keep_loiter_clear(pos, now_s);
+      break;
     case MissionState::Met:
     case MissionState::Failsafe:
       break;
@@ -268,10 +332,26 @@ void Mission::tick(const hal::NavEstimate& nav, float now_s) {
                static_cast<std::uint8_t>(last_reason_), p.first_feasible_evaluation);
           follow_current_path();
           path_feasible_ = true;
+          escalate_ = false;
           if (last_reason_ == plan::ReplanReason::NewRendezvous) send_proceed(pos, now_s);
         } else {
           emit(MissionEventType::ReplanRejected, now_s, planner_.last_candidate().breakdown.tf_s,
                planner_.last_candidate().breakdown.total, static_cast<std::uint8_t>(last_reason_));
+          // The path being flown is predicted to collide and no feasible path was found: a
+          // collision-free path that is only late is taken over the path that collides.
+          if (last_reason_ == plan::ReplanReason::PredictedViolation && !path_feasible_ &&
+              planner_.accept_candidate_for_safety() == Status::Ok) {
+            const plan::Plan& p = planner_.current();
+            emit(MissionEventType::AvoidanceAccepted, now_s, p.breakdown.tf_s, p.breakdown.total,
+                 static_cast<std::uint8_t>(last_reason_), p.first_feasible_evaluation);
+            follow_current_path();
+            path_feasible_ = true;
+            escalate_ = false;
+            break;
+          }
+          // The warm start stayed near the path being flown and found nothing feasible: the next
+          // attempt starts cold with the first plan's budget (a wider search), not the same again.
+          escalate_ = true;
           if (last_reason_ == plan::ReplanReason::NewRendezvous) {
             // The path being flown leads to the old point: it no longer serves the request.
             send_cancel(comms::CancelReason::NoFeasiblePath, pos, now_s);
@@ -310,7 +390,8 @@ void Mission::tick(const hal::NavEstimate& nav, float now_s) {
           ++replans_;
           emit(MissionEventType::ReplanStarted, now_s, last_check_collision_, last_check_obstacle_m_,
                static_cast<std::uint8_t>(reason));
-          start_plan(pos, now_s, true, config_.replan_iterations);
+          start_plan(pos, now_s, !escalate_, escalate_ ? config_.plan_iterations : config_.replan_iterations);
+          escalate_ = false;
           replanning_ = true;
         }
       }

@@ -45,6 +45,9 @@ enum class MissionEventType : std::uint8_t {
   Met,
   ModemSilence,
   Failsafe,
+  AvoidanceAccepted,  // no feasible re-plan, but a collision-free late one replaced a colliding path
+  LoiterMoved,      // the loiter circle moved clear of a tracked obstacle: value_a/b = new centre N/E
+  LoiterHold,       // no clear circle (coast): holding position instead
 };
 const char* to_string(MissionEventType t);
 
@@ -111,6 +114,7 @@ class Mission {
   void start_plan(const Vec3f& pos, float now_s, bool warm, std::uint16_t iterations);
   void follow_current_path();
   void go_loiter(const Vec3f& pos);
+  void keep_loiter_clear(const Vec3f& pos, float now_s);
   plan::ReplanInputs inputs(float cross_track_m, bool feasible) const;
 
   plan::Planner& planner_;
@@ -128,6 +132,10 @@ class Mission {
   std::uint16_t refused_request_id_ = 0xffffu;  // do not re-plan a request already refused
   std::uint32_t rendezvous_version_ = 0;
   bool replanning_ = false;
+  bool escalate_ = false;
+  Vec3f loiter_centre_ = Vec3f::Zero();  // the circle guidance flies while loitering
+  bool loiter_holding_ = false;
+  float last_loiter_check_s_ = -1e9f;  // the last re-plan was rejected: the next one is a cold, full-budget plan
   float last_replan_s_ = -1e9f;
   float last_check_s_ = -1e9f;
   float last_heard_s_ = 0.0f;

@@ -28,7 +28,7 @@ inline bool box_apart(const Vec3f& c, float reach, const Vec3f& lo, const Vec3f&
 // non-negative (each float operation of sigma_at is then monotone), which the culling relies on.
 inline bool boundary_monotone(const world::ObstacleForecast& ob) {
   return ob.sigma0_m >= 0.0f && ob.sigma_v_mps >= 0.0f && ob.sigma_growth_m2_per_s >= 0.0f &&
-         ob.accel_psd_m2_per_s3 >= 0.0f;
+         ob.accel_psd_m2_per_s3 >= 0.0f && ob.horizon_s >= 0.0f;  // the held forecast never shrinks either
 }
 inline bool finite3(const Vec3f& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
 inline float sq(float v) { return v * v; }

@@ -158,6 +158,18 @@ void Planner::finish() {
   }
 }
 
+Status Planner::accept_candidate_for_safety() {
+  if (!configured_ || planning()) return Status::NotReady;
+  const CostBreakdown& b = candidate_.breakdown;
+  if (candidate_.control_count == 0 || candidate_.episode != episode_) return Status::Empty;
+  if (!std::isfinite(b.total) || b.collision > 0.0f || b.surge > 0.0f || b.sway > 0.0f || b.pitch > 0.0f ||
+      b.yaw_rate > 0.0f || b.unflyable_segments > 0)
+    return Status::Infeasible;
+  current_ = candidate_;
+  current_.valid = true;
+  return Status::Ok;
+}
+
 Result<CostBreakdown> Planner::check_current(float now_s, const WorldView& world) {
   if (!configured_) return Status::NotReady;
   if (!current_.valid) return Status::Empty;

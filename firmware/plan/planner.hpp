@@ -75,6 +75,11 @@ class Planner {
   Result<CostBreakdown> check_current(float now_s, const WorldView& world);
   // Samples the accepted path (positions, times and states in `world`) for guidance and plots.
   Result<CostBreakdown> sample_current(const WorldView& world, TrajectoryHistory& out);
+  // Adopts the last episode's best path although it is not feasible, when what it breaks is only
+  // the time window (Eq. 12): no collision, no state bound, nothing unflyable. The mission's
+  // choice when the path being flown is predicted to collide: safety before punctuality.
+  // Infeasible when the candidate breaks anything else, NotReady while planning.
+  Status accept_candidate_for_safety();
   // Drops the accepted path (e.g. after a cancel).
   void clear_current() { current_.valid = false; }
 

@@ -23,16 +23,30 @@ struct ObstacleForecast {
   // above): 1-sigma velocity uncertainty at t0_s, and white-acceleration spectral density.
   float sigma_v_mps = 0.0f;
   float accel_psd_m2_per_s3 = 0.0f;
+  // Receding forecast horizon: beyond t0 + horizon_s the centre and the uncertainty are held at
+  // their values there. A constant-velocity forecast of a freshly confirmed track (velocity
+  // sigma ~1 m/s) is a sphere kilometres wide 20 minutes out, which would make every path
+  // "collide" with it; the near future, where collisions happen, is unchanged, and the forecast
+  // slides forward with every sonar update and path check (docs/ocean-obstacles.md).
+  float horizon_s = 1.0e9f;
+
+  float elapsed(float t_s) const {
+    const float dt = t_s > t0_s ? t_s - t0_s : 0.0f;
+    return dt < horizon_s ? dt : horizon_s;
+  }
 
   // Predicted centre at mission time t_s (constant-velocity model).
-  Vec3f centre_at(float t_s) const { return position_m + velocity_mps * (t_s - t0_s); }
+  Vec3f centre_at(float t_s) const {
+    const float dt = t_s < t0_s ? t_s - t0_s : elapsed(t_s);  // before t0: plain extrapolation
+    return position_m + velocity_mps * dt;
+  }
   // 1-sigma position uncertainty at t_s, dt = t - t0 (clamped at 0):
   //   sigma(dt)^2 = (sigma0 + sigma_v dt)^2 + q dt + a dt^3 / 3.
   // For a constant-velocity Kalman filter whose position and velocity covariances have largest
   // eigenvalues <= sigma0^2 and sigma_v^2, this bounds the predicted variance in every
   // direction (Cauchy-Schwarz on the cross term), so the boundary is conservative.
   float sigma_at(float t_s) const {
-    const float dt = t_s > t0_s ? t_s - t0_s : 0.0f;
+    const float dt = elapsed(t_s);
     const float s = sigma0_m + sigma_v_mps * dt;
     return fm::sqrtf(s * s + sigma_growth_m2_per_s * dt + accel_psd_m2_per_s3 * dt * dt * dt / 3.0f);
   }

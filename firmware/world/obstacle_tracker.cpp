@@ -71,6 +71,8 @@ Status ObstacleTracker::init(const ObstacleTrackerConfig& c, const OperatingVolu
   }
   if (!finite(c.pos_random_walk_m2_per_s) || !finite(c.accel_psd_m2_per_s3)) return Status::NotFinite;
   if (c.pos_random_walk_m2_per_s < 0.0f || c.accel_psd_m2_per_s3 < 0.0f) return Status::InvalidArgument;
+  if (!finite(c.forecast_horizon_s)) return Status::NotFinite;
+  if (!(c.forecast_horizon_s > 0.0f)) return Status::InvalidArgument;
   if (c.radius_smoothing > 1.0f || c.confirm_hits < 1) return Status::InvalidArgument;
   const float bounds[] = {v.north_min_m, v.north_max_m, v.east_min_m, v.east_max_m, v.depth_min_m, v.depth_max_m};
   for (float b : bounds)
@@ -145,6 +147,7 @@ ObstacleForecast ObstacleTracker::forecast_of(const ObstacleTrack& t) const {
   f.sigma_v_mps = fm::sqrtf(max_eig_bound(t.P.bottomRightCorner<3, 3>()));
   f.sigma_growth_m2_per_s = config_.pos_random_walk_m2_per_s;
   f.accel_psd_m2_per_s3 = config_.accel_psd_m2_per_s3;
+  f.horizon_s = config_.forecast_horizon_s;
   return f;
 }
 

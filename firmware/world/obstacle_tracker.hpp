@@ -47,6 +47,9 @@ struct ObstacleTrackerConfig {
   std::uint8_t confirm_hits = 3;
   float tentative_stale_s = 5.0f;       // a tentative track unseen this long is dropped
   float stale_s = 120.0f;               // a confirmed track unseen this long is dropped
+  // Forecasts hold their centre and uncertainty beyond this look-ahead (ObstacleForecast::
+  // horizon_s). 120 s is 300 m of path at 2.5 m/s, beyond the sonar's reach, and six path checks.
+  float forecast_horizon_s = 120.0f;
 };
 
 // Everything rejected or dropped is counted here, never silently lost.

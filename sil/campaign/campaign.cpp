@@ -188,6 +188,31 @@ int run_child(const run::Scenario& base, const std::string& algo, std::uint64_t 
   return 0;
 }
 
+// The summary of a run the watchdog killed: outcome "hang", nothing else known.
+bool write_hang_summary(const std::string& dir, const std::string& scenario, const std::string& algo, std::uint64_t seed,
+                        double timeout_s, std::string& error) {
+  nlohmann::json j;
+  j["scenario"] = scenario;
+  j["algorithm"] = algo;
+  j["seed"] = seed;
+  j["outcome"] = "hang";
+  j["success"] = false;
+  j["tf_s"] = -1.0;
+  j["arrival_error_s"] = 0.0;
+  j["min_coast_clearance_m"] = 1e9;
+  j["min_obstacle_clearance_m"] = 1e9;
+  j["collisions"] = 0;
+  j["replans"] = 0;
+  j["plans_accepted"] = 0;
+  j["first_feasible_eval"] = 0;
+  j["cancel_reason"] = "";
+  j["hang_after_wall_s"] = timeout_s;
+  std::error_code ec;
+  fs::remove_all(dir, ec);  // whatever the killed run left (it writes summary.json last)
+  fs::create_directories(dir, ec);
+  return write_file_atomic(dir + "/summary.json", j.dump(2) + "\n", error);
+}
+
 }  // namespace
 
 std::uint64_t fnv1a64(const std::string& bytes) {
@@ -284,6 +309,7 @@ std::string manifest_json(const CampaignSpec& spec) {
   for (const ScenarioEntry& e : spec.scenarios) {
     nlohmann::ordered_json x;
     x["key"] = e.key;
+    x["seed_key"] = seed_identity(e);
     x["name"] = e.name;
     x["file"] = e.file;
     char h[24];
@@ -297,7 +323,7 @@ std::string manifest_json(const CampaignSpec& spec) {
   j["scenarios"] = sc;
   j["total_runs"] = spec.total();
   j["global_index"] = "(scenario * runs + run_index) * algos + algo; shard i/N runs g % N == i - 1";
-  j["run_seed"] = "splitmix64(splitmix64(base_seed ^ fnv1a64(key)) + 0x9E3779B97F4A7C15 * (run_index + 1))";
+  j["run_seed"] = "splitmix64(splitmix64(base_seed ^ fnv1a64(seed_key)) + 0x9E3779B97F4A7C15 * (run_index + 1))";
   return j.dump(2) + "\n";
 }
 
@@ -315,6 +341,7 @@ bool parse_manifest(const std::string& text, CampaignSpec& spec, std::string& er
     for (const auto& x : j.at("scenarios")) {
       ScenarioEntry e;
       e.key = x.at("key").get<std::string>();
+      e.seed_key = x.value("seed_key", e.key);
       e.name = x.at("name").get<std::string>();
       e.file = x.at("file").get<std::string>();
       e.file_hash = std::stoull(x.at("file_fnv1a64").get<std::string>(), nullptr, 16);
@@ -353,7 +380,7 @@ bool same_campaign(const CampaignSpec& a, const CampaignSpec& b) {
     return false;
   for (std::size_t i = 0; i < a.scenarios.size(); ++i) {
     const ScenarioEntry &x = a.scenarios[i], &y = b.scenarios[i];
-    if (x.key != y.key || x.file_hash != y.file_hash) return false;
+    if (x.key != y.key || seed_identity(x) != seed_identity(y) || x.file_hash != y.file_hash) return false;
   }
   return true;
 }
@@ -412,6 +439,7 @@ int run_campaign(const CampaignOptions& o) {
     }
     ScenarioEntry e;
     e.key = fs::path(file).stem().string();
+    e.seed_key = lr.scenario->instance_key.empty() ? e.key : lr.scenario->instance_key;
     e.file = file;
     e.name = lr.scenario->name;
     std::string bytes;
@@ -492,7 +520,7 @@ int run_campaign(const CampaignOptions& o) {
     if (o.resume) {
       const RunId id = run_at(spec, g);
       const SummaryCheck c = read_summary_check(run_dir(o.out, spec, id));
-      if (c.present && c.seed == run_seed(spec.base_seed, spec.scenarios[id.scenario].key, id.index) &&
+      if (c.present && c.seed == run_seed(spec.base_seed, seed_identity(spec.scenarios[id.scenario]), id.index) &&
           fs::exists(run_dir(o.out, spec, id) + "/timing.json")) {
         recorded.push_back(g);
         continue;
@@ -517,6 +545,8 @@ int run_campaign(const CampaignOptions& o) {
 
   Progress progress(todo.size(), o.progress);
   std::map<pid_t, std::uint64_t> running;
+  std::map<pid_t, std::chrono::steady_clock::time_point> started;
+  std::set<pid_t> hung;  // killed by the watchdog
   std::size_t next = 0;
   std::uint64_t done = 0, not_met = 0, errors = 0;
   std::vector<std::uint64_t> failed;
@@ -527,7 +557,7 @@ int run_campaign(const CampaignOptions& o) {
     while (g_stop == 0 && running.size() < jobs && next < todo.size()) {
       const std::uint64_t g = todo[next++];
       const RunId id = run_at(spec, g);
-      const std::uint64_t seed = run_seed(spec.base_seed, spec.scenarios[id.scenario].key, id.index);
+      const std::uint64_t seed = run_seed(spec.base_seed, seed_identity(spec.scenarios[id.scenario]), id.index);
       const std::string dir = run_dir(o.out, spec, id);
       std::fflush(nullptr);
       const pid_t pid = fork();
@@ -545,6 +575,14 @@ int run_campaign(const CampaignOptions& o) {
         _exit(code);
       }
       running[pid] = g;
+      started[pid] = std::chrono::steady_clock::now();
+    }
+    for (const auto& [rp, t0] : started) {  // the watchdog
+      if (!hung.count(rp) &&
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > o.run_timeout_s) {
+        kill(rp, SIGKILL);
+        hung.insert(rp);
+      }
     }
     int status = 0;
     const pid_t pid = waitpid(-1, &status, WNOHANG);
@@ -553,9 +591,25 @@ int run_campaign(const CampaignOptions& o) {
       if (it == running.end()) continue;
       const std::uint64_t g = it->second;
       running.erase(it);
+      started.erase(pid);
       const RunId id = run_at(spec, g);
       ++done;
-      if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+      if (hung.erase(pid) > 0) {  // recorded as a result: the run did not finish in time
+        char timeout_text[32];
+        std::snprintf(timeout_text, sizeof timeout_text, "%g", o.run_timeout_s);
+        const std::uint64_t seed = run_seed(spec.base_seed, seed_identity(spec.scenarios[id.scenario]), id.index);
+        if (write_hang_summary(run_dir(o.out, spec, id), spec.scenarios[id.scenario].name, spec.algos[id.algo], seed,
+                               o.run_timeout_s, err)) {
+          recorded.push_back(g);
+          ++not_met;
+          progress.note("rdv-sim campaign: run " + run_name(spec, id) + " (seed " + std::to_string(seed) +
+                        ") still running after " + timeout_text + " s: killed, recorded as a hang");
+        } else {
+          ++errors;
+          failed.push_back(g);
+          progress.note("rdv-sim campaign: " + err);
+        }
+      } else if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
         recorded.push_back(g);
         if (!read_summary_check(run_dir(o.out, spec, id)).success) ++not_met;
       } else {
@@ -564,7 +618,7 @@ int run_campaign(const CampaignOptions& o) {
         const std::string why = WIFEXITED(status) ? "exit code " + std::to_string(WEXITSTATUS(status))
                                                   : "killed by signal " + std::to_string(WTERMSIG(status));
         progress.note("rdv-sim campaign: run " + run_name(spec, id) + " (global index " + std::to_string(g) + ", seed " +
-                      std::to_string(run_seed(spec.base_seed, spec.scenarios[id.scenario].key, id.index)) + ") failed: " +
+                      std::to_string(run_seed(spec.base_seed, seed_identity(spec.scenarios[id.scenario]), id.index)) + ") failed: " +
                       why);
       }
       progress.update(done, not_met, errors, done == todo.size());

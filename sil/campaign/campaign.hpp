@@ -11,7 +11,8 @@
 namespace rdv::sil::campaign {
 
 struct ScenarioEntry {
-  std::string key;   // directory name and seed identity: the file's stem ("scenario4")
+  std::string key;   // directory name: the file's stem ("scenario4")
+  std::string seed_key;  // seed identity: the scenario's "instance_key" if it has one, else `key`
   std::string file;  // the scenario file as resolved when the campaign started
   std::string name;  // the scenario's own name (summary.json "scenario")
   std::uint64_t file_hash = 0;  // FNV-1a of the file's bytes: shards must run the same file
@@ -31,9 +32,11 @@ struct RunId {
   std::uint32_t index = 0;  // run index, 0-based
 };
 
-// The run seed: splitmix64 of (base seed, FNV-1a of the scenario key, run index). The algorithm
+// The run seed: splitmix64 of (base seed, FNV-1a of the scenario's seed key, run index). The algorithm
 // is deliberately not an input: every algorithm meets the same instance for a given run index.
 std::uint64_t run_seed(std::uint64_t base_seed, const std::string& scenario_key, std::uint32_t run_index);
+// The key a scenario's run seeds come from (seed_key, or key when it has none).
+inline const std::string& seed_identity(const ScenarioEntry& e) { return e.seed_key.empty() ? e.key : e.seed_key; }
 std::uint64_t fnv1a64(const std::string& bytes);
 
 // The global index orders runs scenario-major, then run index, then algorithm:
@@ -83,6 +86,9 @@ struct CampaignOptions {
   bool resume = false;     // skip runs whose summary.json is already there with the right seed
   bool merge = true;       // merge at the end when not sharded
   bool progress = true;
+  // Watchdog: a run still going after this many wall seconds is killed and recorded as outcome
+  // "hang" (a firmware frame that never returns must not stall the campaign, and it is a result).
+  double run_timeout_s = 1800.0;
 };
 
 // Runs the campaign's share; returns the process exit code (0 all runs written, 1 run errors or

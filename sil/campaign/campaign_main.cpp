@@ -35,6 +35,9 @@ void CampaignCommands::add(CLI::App& app) {
   c->add_option("--scenario-dir", campaign_.scenario_dir, "where numbered scenarios are found")->capture_default_str();
   c->add_flag("--keep-logs", campaign_.keep_logs, "keep every run's full logs (CSV, JSON lines, SVG), not only summary.json");
   c->add_flag("--resume", campaign_.resume, "skip runs already written with the right seed (a requeued or interrupted shard)");
+  c->add_option("--run-timeout", campaign_.run_timeout_s,
+                "wall seconds after which a run is killed and recorded as outcome \"hang\"")
+      ->check(CLI::PositiveNumber)->capture_default_str();
   c->add_flag("--no-merge", no_merge_, "do not merge at the end (unsharded campaigns merge by default)");
   c->add_flag("--no-progress", no_progress_, "no progress output on stderr");
 

@@ -66,6 +66,7 @@ std::string outcomes_text(const Cell& c) {
   add("failsafe", c.failsafe);
   add("timeout", c.timeout);
   add("collision", c.collision_runs);
+  add("hang", c.hang);
   add("other", c.other);
   return s.empty() ? "-" : s;
 }
@@ -76,7 +77,8 @@ struct Row {  // one table row's text cells, shared by Markdown and HTML
 const std::vector<std::string> kHeader = {"scenario", "algorithm", "runs", "success", "outcomes", "Tr (s)", "tf mean ± sd (s)",
                                           "tf − Tr mean (s)", "coast clearance min / median (m)",
                                           "obstacle clearance min / median (m)", "evaluations to first feasible (median)",
-                                          "re-plans (mean)", "collisions", "cancels"};
+                                          "re-plans (mean)", "along-track current median (m/s)",
+                                          "over ground / through water (median)", "collisions", "cancels"};
 std::vector<Row> table_rows(const CampaignSpec& spec, const std::vector<Cell>& cells) {
   std::vector<Row> rows;
   for (const Cell& c : cells) {
@@ -95,6 +97,8 @@ std::vector<Row> table_rows(const CampaignSpec& spec, const std::vector<Cell>& c
     r.cells.push_back(c.has_obstacles ? f(c.obstacle_min_m, 1) + " / " + f(c.obstacle_median_m, 1) : "-");
     r.cells.push_back(c.planned_n ? f(c.first_feasible_eval_median, 0) : "-");
     r.cells.push_back(f(c.replans_mean, 1));
+    r.cells.push_back(c.transit_n ? f(c.along_current_median_mps, 3) : "-");
+    r.cells.push_back(c.transit_n ? f(c.ground_over_water_median, 3) : "-");
     r.cells.push_back(std::to_string(c.collisions));
     r.cells.push_back(std::to_string(c.cancels));
     rows.push_back(r);
@@ -314,6 +318,28 @@ bool load_record(const std::string& dir, RunRecord& r, std::string& why) {
     r.plans_accepted = j.at("plans_accepted").get<std::uint32_t>();
     r.first_feasible_eval = j.at("first_feasible_eval").get<std::uint32_t>();
     r.cancel_reason = j.at("cancel_reason").get<std::string>();
+    if (j.contains("transit_s")) {
+      r.transit_s = j.at("transit_s").get<double>();
+      r.water_distance_m = j.at("water_distance_m").get<double>();
+      r.ground_distance_m = j.at("ground_distance_m").get<double>();
+      r.along_track_current_mps = j.at("along_track_current_mps").get<double>();
+    }
+    if (j.contains("link")) {
+      const nlohmann::json& l = j.at("link");
+      r.link_bad_crc = l.at("bad_crc").get<std::uint64_t>();
+      r.link_bad_tag = l.at("bad_tag").get<std::uint64_t>();
+      r.link_replays = l.at("duplicates").get<std::uint64_t>() + l.at("stale").get<std::uint64_t>();
+    }
+    if (j.contains("faults")) {
+      const nlohmann::json& fj = j.at("faults");
+      r.faults = true;
+      r.forged_injected = fj.at("forged_injected").get<std::uint64_t>();
+      r.forged_accepted = fj.at("forged_accepted").get<std::uint64_t>();
+      r.replayed_injected = fj.at("replayed_injected").get<std::uint64_t>();
+      r.replayed_accepted = fj.at("replayed_accepted").get<std::uint64_t>();
+      r.corrupted = fj.at("corrupted").get<std::uint64_t>();
+      r.nan_values = fj.at("nan_values").get<std::uint64_t>();
+    }
   } catch (const std::exception& e) {
     why = std::string("summary.json is not a run summary: ") + e.what();
     return false;
@@ -361,7 +387,7 @@ std::vector<Cell> aggregate(const CampaignSpec& spec, const std::vector<RunRecor
       Cell c;
       c.scenario = s;
       c.algo = a;
-      std::vector<double> coast, obst, ffe, wall_ms;
+      std::vector<double> coast, obst, ffe, wall_ms, along, water, ratio;
       double replans = 0.0, tf_sum = 0.0, err_sum = 0.0, wall_sum = 0.0;
       for (const RunRecord* r : sorted) {
         if (r->id.scenario != s || r->id.algo != a) continue;
@@ -373,7 +399,18 @@ std::vector<Cell> aggregate(const CampaignSpec& spec, const std::vector<RunRecor
         else if (r->outcome == "failsafe") ++c.failsafe;
         else if (r->outcome == "timeout") ++c.timeout;
         else if (r->outcome == "collision") ++c.collision_runs;
+        else if (r->outcome == "hang") ++c.hang;
         else ++c.other;
+        if (r->faults) ++c.fault_runs;
+        c.forged_injected += r->forged_injected;
+        c.forged_accepted += r->forged_accepted;
+        c.replayed_injected += r->replayed_injected;
+        c.replayed_accepted += r->replayed_accepted;
+        c.corrupted += r->corrupted;
+        c.nan_values += r->nan_values;
+        c.link_bad_crc += r->link_bad_crc;
+        c.link_bad_tag += r->link_bad_tag;
+        c.link_replays += r->link_replays;
         if (r->tf_s >= 0.0) {
           c.tf_values.push_back(r->tf_s);
           tf_sum += r->tf_s;
@@ -383,6 +420,11 @@ std::vector<Cell> aggregate(const CampaignSpec& spec, const std::vector<RunRecor
         if (r->min_obstacle_clearance_m < kNoClearance) obst.push_back(r->min_obstacle_clearance_m);
         if (r->plans_accepted > 0) ffe.push_back(static_cast<double>(r->first_feasible_eval));
         replans += r->replans;
+        if (r->transit_s > 0.0) {
+          along.push_back(r->along_track_current_mps);
+          water.push_back(r->water_distance_m);
+          if (r->water_distance_m > 0.0) ratio.push_back(r->ground_distance_m / r->water_distance_m);
+        }
         c.collisions += r->collisions;
         if (!r->cancel_reason.empty()) ++c.cancels;
         if (r->timed) {
@@ -412,6 +454,10 @@ std::vector<Cell> aggregate(const CampaignSpec& spec, const std::vector<RunRecor
       c.planned_n = static_cast<std::uint32_t>(ffe.size());
       c.first_feasible_eval_median = median(ffe);
       c.replans_mean = c.runs ? replans / c.runs : 0.0;
+      c.transit_n = static_cast<std::uint32_t>(along.size());
+      c.along_current_median_mps = median(along);
+      c.water_distance_median_m = median(water);
+      c.ground_over_water_median = median(ratio);
       if (c.timed_n) c.run_wall_s_mean = wall_sum / c.timed_n;
       c.first_plan_timed_n = static_cast<std::uint32_t>(wall_ms.size());
       if (!wall_ms.empty()) {
@@ -427,7 +473,8 @@ std::string aggregate_csv(const CampaignSpec& spec, const std::vector<Cell>& cel
   std::ostringstream o;
   o << "scenario,algorithm,runs,success,success_rate,met,met_late,cancelled,failsafe,timeout,collision_runs,tr_s,eps_s,"
        "tf_n,tf_mean_s,tf_std_s,tf_min_s,tf_max_s,arrival_error_mean_s,coast_clearance_min_m,coast_clearance_median_m,"
-       "obstacle_clearance_min_m,obstacle_clearance_median_m,first_feasible_eval_median,replans_mean,collisions,cancels\n";
+       "obstacle_clearance_min_m,obstacle_clearance_median_m,first_feasible_eval_median,replans_mean,collisions,cancels,"
+       "transit_n,along_track_current_median_mps,water_distance_median_m,ground_over_water_median\n";
   for (const Cell& c : cells) {
     const ScenarioEntry& sc = spec.scenarios[c.scenario];
     o << csv_field(sc.key) << ',' << csv_field(spec.algos[c.algo]) << ',' << c.runs << ',' << c.success << ','
@@ -438,8 +485,44 @@ std::string aggregate_csv(const CampaignSpec& spec, const std::vector<Cell>& cel
       << (c.tf_n ? f(c.arrival_error_mean_s, 3) : "") << ',' << (c.has_coast ? f(c.coast_min_m, 3) : "") << ','
       << (c.has_coast ? f(c.coast_median_m, 3) : "") << ',' << (c.has_obstacles ? f(c.obstacle_min_m, 3) : "") << ','
       << (c.has_obstacles ? f(c.obstacle_median_m, 3) : "") << ',' << (c.planned_n ? f(c.first_feasible_eval_median, 1) : "")
-      << ',' << f(c.replans_mean, 3) << ',' << c.collisions << ',' << c.cancels << '\n';
+      << ',' << f(c.replans_mean, 3) << ',' << c.collisions << ',' << c.cancels << ',' << c.transit_n << ','
+      << (c.transit_n ? f(c.along_current_median_mps, 4) : "") << ',' << (c.transit_n ? f(c.water_distance_median_m, 1) : "")
+      << ',' << (c.transit_n ? f(c.ground_over_water_median, 4) : "") << '\n';
   }
+  return o.str();
+}
+
+// Outcome classes of the fault campaign (docs/reliability.md): met (in the window, or late),
+// cancelled cleanly (a cancel sent and the follower loitering), aborted safely (failsafe, or the
+// mission ran out without meeting and without touching anything), collision, hang.
+const std::vector<std::string> kSafetyHeader = {"scenario", "algorithm", "runs", "met", "met late", "cancelled cleanly",
+                                                "aborted safely", "collision", "hang", "forged accepted / injected",
+                                                "replayed accepted / injected", "link refused: CRC / tag / replay"};
+std::vector<Row> safety_rows(const CampaignSpec& spec, const std::vector<Cell>& cells) {
+  std::vector<Row> rows;
+  for (const Cell& c : cells) {
+    Row r;
+    r.cells = {spec.scenarios[c.scenario].key, spec.algos[c.algo], std::to_string(c.runs), std::to_string(c.met),
+               std::to_string(c.met_late), std::to_string(c.cancelled), std::to_string(c.failsafe + c.timeout),
+               std::to_string(c.collision_runs), std::to_string(c.hang),
+               std::to_string(c.forged_accepted) + " / " + std::to_string(c.forged_injected),
+               std::to_string(c.replayed_accepted) + " / " + std::to_string(c.replayed_injected),
+               std::to_string(c.link_bad_crc) + " / " + std::to_string(c.link_bad_tag) + " / " + std::to_string(c.link_replays)};
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+std::string safety_csv(const CampaignSpec& spec, const std::vector<Cell>& cells) {
+  std::ostringstream o;
+  o << "scenario,algorithm,runs,fault_runs,met,met_late,cancelled,aborted_safely,collision_runs,hang,other,forged_injected,"
+       "forged_accepted,replayed_injected,replayed_accepted,corrupted,nan_values,link_bad_crc,link_bad_tag,link_replays\n";
+  for (const Cell& c : cells)
+    o << csv_field(spec.scenarios[c.scenario].key) << ',' << csv_field(spec.algos[c.algo]) << ',' << c.runs << ',' << c.fault_runs
+      << ',' << c.met << ',' << c.met_late << ',' << c.cancelled << ',' << (c.failsafe + c.timeout) << ',' << c.collision_runs
+      << ',' << c.hang << ',' << c.other << ',' << c.forged_injected << ',' << c.forged_accepted << ',' << c.replayed_injected
+      << ',' << c.replayed_accepted << ',' << c.corrupted << ',' << c.nan_values << ',' << c.link_bad_crc << ','
+      << c.link_bad_tag << ',' << c.link_replays << '\n';
   return o.str();
 }
 
@@ -471,6 +554,10 @@ std::string aggregate_md(const CampaignSpec& spec, const std::vector<Cell>& cell
   o << "tf: final rendezvous time (met time minus the first request), over the runs that met; success: met within Tr ± eps "
        "with no collision; clearances are truth distances (coast and obstacle surfaces) over the runs that had any.\n\n";
   o << md_table(kHeader, table_rows(spec, cells));
+  o << "\n## Safety\n\nOutcome classes (docs/reliability.md): aborted safely = failsafe or no rendezvous without contact; "
+       "forged and replayed frames are those the fault injector put on the follower's modem, and accepted means the "
+       "follower's link took them.\n\n";
+  o << md_table(kSafetyHeader, safety_rows(spec, cells));
   o << '\n' << kTimingBegin << "\n\n## Wall time (this machine; not reproducible)\n\n";
   o << md_table(kTimingHeader, timing_rows(spec, cells));
   o << '\n' << kTimingEnd << '\n';
@@ -491,6 +578,7 @@ std::string aggregate_html(const CampaignSpec& spec, const std::vector<Cell>& ce
        "green band is Tr ± eps, the dashed line Tr.</p>\n<div class=\"figs\">\n";
   for (std::size_t s = 0; s < spec.scenarios.size(); ++s) o << fig16_svg(spec, cells, s);
   o << "</div>\n<h2>Table</h2>\n" << html_table(kHeader, table_rows(spec, cells));
+  o << "<h2>Safety</h2>\n" << html_table(kSafetyHeader, safety_rows(spec, cells));
   o << kTimingBegin << "\n<h2>Wall time (this machine; not reproducible)</h2>\n" << html_table(kTimingHeader, timing_rows(spec, cells))
     << kTimingEnd << "\n</body>\n</html>\n";
   return o.str();
@@ -546,7 +634,7 @@ bool collect_runs(const std::string& dir, const CampaignSpec& spec, std::vector<
       errors.push_back(name + ": summary.json is there but no shard recorded the run (its shard did not finish)");
       continue;
     }
-    const std::uint64_t expect = run_seed(spec.base_seed, spec.scenarios[id.scenario].key, id.index);
+    const std::uint64_t expect = run_seed(spec.base_seed, seed_identity(spec.scenarios[id.scenario]), id.index);
     if (r.seed != expect) {
       errors.push_back(name + ": seed " + std::to_string(r.seed) + " but the manifest gives " + std::to_string(expect) +
                        " (written by another campaign)");
@@ -613,6 +701,7 @@ int run_merge(const MergeOptions& o) {
   for (const auto& [name, content] : std::vector<std::pair<std::string, std::string>>{
            {"aggregate.csv", aggregate_csv(spec, cells)},
            {"timing.csv", timing_csv(spec, cells)},
+           {"safety.csv", safety_csv(spec, cells)},
            {"aggregate.md", md},
            {"aggregate.html", aggregate_html(spec, cells)}}) {
     if (!write_file_atomic(o.dir + "/" + name, content, err)) {
@@ -621,7 +710,7 @@ int run_merge(const MergeOptions& o) {
     }
   }
   if (!o.quiet) std::printf("%s", md.c_str());
-  std::printf("rdv-sim merge: %llu runs checked (each exactly once); wrote %s/aggregate.{csv,md,html} and timing.csv\n",
+  std::printf("rdv-sim merge: %llu runs checked (each exactly once); wrote %s/aggregate.{csv,md,html}, safety.csv and timing.csv\n",
               static_cast<unsigned long long>(spec.total()), o.dir.c_str());
   return 0;
 }

@@ -154,9 +154,13 @@ bool match_extent(const std::string& v, std::string out[4]) {
 }  // namespace
 
 Loaded<GreyRaster> read_pgm(const std::string& path) {
-  using R = Loaded<GreyRaster>;
   std::string data, err;
-  if (!read_file(path, data, err)) return R::failure(err);
+  if (!read_file(path, data, err)) return Loaded<GreyRaster>::failure(err);
+  return parse_pgm(data, path);
+}
+
+Loaded<GreyRaster> parse_pgm(const std::string& data, const std::string& path) {
+  using R = Loaded<GreyRaster>;
   if (data.size() < 2 || data[0] != 'P' || data[1] != '5') {
     return R::failure(fail_msg(path, "bad magic '" + printable(data.substr(0, 2)) +
                                          "' (expected binary PGM 'P5')"));
@@ -220,9 +224,13 @@ std::string write_pgm(const std::string& path, const GreyRaster& raster, const s
 }
 
 Loaded<MapMetadata> read_metadata(const std::string& path) {
-  using R = Loaded<MapMetadata>;
   std::string data, err;
-  if (!read_file(path, data, err)) return R::failure(err);
+  if (!read_file(path, data, err)) return Loaded<MapMetadata>::failure(err);
+  return parse_metadata(data, path);
+}
+
+Loaded<MapMetadata> parse_metadata(const std::string& data, const std::string& path) {
+  using R = Loaded<MapMetadata>;
   MapMetadata m;
   bool have_size = false, have_proj = false, have_extent = false;
   std::istringstream in(data);
@@ -358,13 +366,12 @@ std::string metadata_path_for(const std::string& pgm_path) {
   return pgm_path + ".txt";
 }
 
-Loaded<LoadedMap> load_map(const std::string& pgm_path) {
+namespace {
+
+// The checks and conversion shared by load_map and load_map_data, once both files are parsed.
+Loaded<LoadedMap> assemble_map(const Loaded<GreyRaster>& pgm, const Loaded<MapMetadata>& meta,
+                               const std::string& pgm_path, const std::string& txt) {
   using R = Loaded<LoadedMap>;
-  auto pgm = read_pgm(pgm_path);
-  if (!pgm.ok()) return R::failure(pgm.error());
-  const std::string txt = metadata_path_for(pgm_path);
-  auto meta = read_metadata(txt);
-  if (!meta.ok()) return R::failure(meta.error());
   const GreyRaster& r = pgm.value();
   const MapMetadata& m = meta.value();
   if (r.cols != m.cols || r.rows != m.rows) {
@@ -390,6 +397,28 @@ Loaded<LoadedMap> load_map(const std::string& pgm_path) {
     out.water[i] = p == 255 ? 1u : 0u;
   }
   return R::success(std::move(out));
+}
+
+}  // namespace
+
+Loaded<LoadedMap> load_map(const std::string& pgm_path) {
+  using R = Loaded<LoadedMap>;
+  auto pgm = read_pgm(pgm_path);
+  if (!pgm.ok()) return R::failure(pgm.error());
+  const std::string txt = metadata_path_for(pgm_path);
+  auto meta = read_metadata(txt);
+  if (!meta.ok()) return R::failure(meta.error());
+  return assemble_map(pgm, meta, pgm_path, txt);
+}
+
+Loaded<LoadedMap> load_map_data(const std::string& pgm_bytes, const std::string& txt_text, const std::string& pgm_path) {
+  using R = Loaded<LoadedMap>;
+  auto pgm = parse_pgm(pgm_bytes, pgm_path);
+  if (!pgm.ok()) return R::failure(pgm.error());
+  const std::string txt = metadata_path_for(pgm_path);
+  auto meta = parse_metadata(txt_text, txt);
+  if (!meta.ok()) return R::failure(meta.error());
+  return assemble_map(pgm, meta, pgm_path, txt);
 }
 
 std::string default_data_dir() {

@@ -39,6 +39,8 @@ struct GreyRaster {
 // Reads a binary PGM: magic "P5", then width, height, maxval (must be 255), with '#' comments
 // allowed between header tokens, one whitespace byte, and exactly width*height raster bytes.
 Loaded<GreyRaster> read_pgm(const std::string& path);
+// The same from the file's bytes (read_pgm reads the file and calls this); `path` names it in errors.
+Loaded<GreyRaster> parse_pgm(const std::string& bytes, const std::string& path);
 // Writes a P5 PGM with an optional one-line comment. Returns "" or the error message.
 std::string write_pgm(const std::string& path, const GreyRaster& raster, const std::string& comment = "");
 
@@ -64,6 +66,8 @@ struct MapMetadata {
 //   UTM extent (outer pixel edges): E <a> .. <b>, N <c> .. <d>
 // Optional: name, water fraction. The extent must match size x cell within 1 % of a cell.
 Loaded<MapMetadata> read_metadata(const std::string& path);
+// The same from the file's text (read_metadata reads the file and calls this).
+Loaded<MapMetadata> parse_metadata(const std::string& text, const std::string& path);
 std::string write_metadata(const std::string& path, const MapMetadata& meta);
 
 // A loaded mask: the owning storage behind a hal::MapView.
@@ -85,6 +89,10 @@ struct LoadedMap {
 // Reads <stem>.pgm and the metadata <stem>.txt beside it, and checks they agree (raster size)
 // and that the mask holds only 0 (land) and 255 (water).
 Loaded<LoadedMap> load_map(const std::string& pgm_path);
+// The same from the two files' contents (load_map reads the files and calls this): `pgm_path`
+// names the raster in errors, and the metadata is named metadata_path_for(pgm_path). The
+// metadata text is parsed only when the raster is valid, as load_map reads it only then.
+Loaded<LoadedMap> load_map_data(const std::string& pgm_bytes, const std::string& txt_text, const std::string& pgm_path);
 
 // The metadata path beside a PGM: "dir/x.pgm" -> "dir/x.txt".
 std::string metadata_path_for(const std::string& pgm_path);

@@ -725,7 +725,7 @@ bool event_style(const json& e, EventStyle& out) {
     else out = {0, 'o', "fill:#bbb;stroke:#555", ""};
     return true;
   }
-  if (type == "plan_accepted" || type == "replan_accepted") {
+  if (type == "plan_accepted" || type == "replan_accepted" || type == "avoidance_accepted") {
     out = {4, '|', "stroke:#2ca02c;stroke-width:2", ""};
     return true;
   }
@@ -981,6 +981,7 @@ std::string table_plans(const RunData& d) {
     const std::string type = jstr(e, "type");
     if (type == "plan_accepted") reasons.push_back("first plan of request " + num(jnum(e, "request", 0.0), 0));
     else if (type == "replan_accepted") reasons.push_back(jstr(e, "reason"));
+    else if (type == "avoidance_accepted") reasons.push_back(jstr(e, "reason") + " (late but collision-free)");
   }
   const CsvTable& t = d.plan_summary;
   std::vector<std::vector<std::string>> extra;

@@ -1,7 +1,9 @@
 // sil/run/firmware_scope.hpp — hooks around the firmware's frames in the SIL loop. The
 // whole-mission heap test installs them to count allocations inside firmware frames only; the
 // SIL's own work done inside a frame (its log sink, which keeps lines) steps outside the scope.
+// That SIL work also runs with floating-point traps suspended (sil/run/fp_traps.hpp).
 #pragma once
+#include "sil/run/fp_traps.hpp"
 
 namespace rdv::sil::run {
 
@@ -27,6 +29,7 @@ class SilWorkInsideFirmwareFrame {
 
  private:
   bool was_inside_;
+  FpTrapPause fp_traps_paused_;  // no-op unless the frame runs with traps on
 };
 
 }  // namespace rdv::sil::run

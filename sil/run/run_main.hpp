@@ -2,18 +2,24 @@
 #pragma once
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
+
+#include "sil/run/fp_traps.hpp"
 
 namespace rdv::sil::run {
 
 struct RunCli {
   std::string scenario;
   std::string algo;   // empty: the scenario's
-  std::int64_t seed = -1;  // < 0: the scenario's
+  std::uint64_t seed = 0;
+  bool seed_given = false;  // false: the scenario's seed
   std::string out = "out/run";
   bool quiet = false;
   bool report = false;  // also write DIR/report.html (sil/report)
+  bool fp_traps = fp_traps_default();  // --fp-traps / --no-fp-traps; default on in Debug builds
+  std::vector<std::string> faults;  // --fault KEY=VALUE items (issue 7)
 };
 
 void add_run_command(CLI::App& app, RunCli& cli, CLI::App*& cmd);

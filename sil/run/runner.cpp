@@ -18,6 +18,7 @@
 #include "sil/report/run_logs.hpp"  // report logs (sil/report)
 #include "sil/run/firmware_scope.hpp"
 #include "sil/run/run_log.hpp"
+#include "sil/sim/faults.hpp"
 #include "sil/sim/sil_hal.hpp"
 #include "sil/src/sim_clock.hpp"
 
@@ -75,6 +76,13 @@ struct World {
   std::unique_ptr<sim::SilSonar> sonar;
   std::unique_ptr<sim::SilHadcp> hadcp;
   std::unique_ptr<sim::SilModem> follower_modem, leader_modem;
+  // Fault injection (issue 7): decorators between the SIL backends and the firmware; with no
+  // fault configured they pass everything through and draw nothing.
+  std::unique_ptr<sim::FaultContext> faults;
+  std::unique_ptr<sim::FaultyNavigation> faulty_nav;
+  std::unique_ptr<sim::FaultySonar> faulty_sonar;
+  std::unique_ptr<sim::FaultyHadcp> faulty_hadcp;
+  std::unique_ptr<sim::FaultyModem> faulty_modem;
   sim::SilAutopilot autopilot;
   sim::SilMissionData data;
   std::unique_ptr<RunLog> log;
@@ -194,6 +202,19 @@ std::string summary_json(const RunSummary& s) {
   j["sched_skips"] = s.sched_skips;
   j["frame_overruns"] = s.frame_overruns;
   j["sim_time_s"] = s.sim_time_s;
+  j["transit_s"] = s.transit_s;
+  j["water_distance_m"] = s.water_distance_m;
+  j["ground_distance_m"] = s.ground_distance_m;
+  j["along_track_current_mps"] = s.along_track_current_mps;
+  j["link"] = {{"bad_crc", s.link_bad_crc}, {"bad_tag", s.link_bad_tag}, {"duplicates", s.link_duplicates},
+               {"stale", s.link_stale}, {"rejected", s.link_rejected}, {"sensor_rejections", s.sensor_rejections}};
+  if (s.faults_configured) {
+    const sim::FaultCounters& f = s.faults;
+    j["faults"] = {{"corrupted", f.corrupted}, {"forged_injected", f.forged_injected}, {"forged_accepted", f.forged_accepted},
+                   {"replayed_injected", f.replayed_injected}, {"replayed_accepted", f.replayed_accepted},
+                   {"nan_values", f.nan_values}, {"hadcp_dropped", f.hadcp_dropped}, {"sonar_dropped", f.sonar_dropped},
+                   {"leader_frames_suppressed", f.leader_frames_suppressed}};
+  }
   return j.dump(2);
 }
 
@@ -283,7 +304,14 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
       g.depth_max_m = s.depth_max_m;
     }
     w->obstacles = std::make_unique<ObstacleTruth>(groups);
-    w->channel = std::make_unique<sim::ModemChannel>(s.modem, s.seed);
+    sim::ModemChannelParams mp = s.modem;
+    if (s.faults.modem_loss > 0.0) mp.extra_loss_probability = std::max(mp.extra_loss_probability, s.faults.modem_loss);
+    if (s.faults.burst_rate > 0.0) {  // bursts that lose every frame, of the given mean length
+      mp.p_good_to_bad = s.faults.burst_rate;
+      mp.p_bad_to_good = 1.0 / s.faults.burst_mean_frames;
+      mp.loss_in_bad = 1.0;
+    }
+    w->channel = std::make_unique<sim::ModemChannel>(mp, s.seed);
     w->nav = std::make_unique<sim::SilNavigation>(s.navigation, s.seed);
     w->sonar = std::make_unique<sim::SilSonar>(s.sonar, s.seed);
     w->hadcp = std::make_unique<sim::SilHadcp>(s.hadcp, s.seed);
@@ -300,6 +328,11 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
   w->follower = std::make_unique<sim::Follower>(fp, fs);
   w->follower_modem = std::make_unique<sim::SilModem>(*w->channel, sim::Endpoint::Follower, w->clock);
   w->leader_modem = std::make_unique<sim::SilModem>(*w->channel, sim::Endpoint::Leader, w->clock);
+  w->faults = std::make_unique<sim::FaultContext>(s.faults, s.seed);
+  w->faulty_nav = std::make_unique<sim::FaultyNavigation>(*w->nav, *w->faults);
+  w->faulty_sonar = std::make_unique<sim::FaultySonar>(*w->sonar, *w->faults);
+  w->faulty_hadcp = std::make_unique<sim::FaultyHadcp>(*w->hadcp, *w->faults);
+  w->faulty_modem = std::make_unique<sim::FaultyModem>(*w->follower_modem, *w->faults, kLeaderId, kFollowerId);
   w->data.set_map(view);
   w->data.set_forecast(w->forecast.view());
   w->log = std::make_unique<RunLog>(w->clock, opt.out_dir, opt.quiet);
@@ -317,6 +350,9 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
   cfg.mission.loiter_radius_m = static_cast<float>(s.follower.loiter_radius_m);
   cfg.guidance.speed_mps = s.firmware.planner.limits.speed_mps;
   cfg.tracker.max_range_m = static_cast<float>(s.sonar.max_range_m + 100.0);
+  if (s.faults.planner_budget_scale != 1.0)  // a busier CPU: fewer cost evaluations per slice
+    cfg.planner.evaluations_per_slice = std::max<std::uint32_t>(
+        1u, static_cast<std::uint32_t>(std::lround(cfg.planner.evaluations_per_slice * s.faults.planner_budget_scale)));
   if (!s.link_key_hex.empty()) {
     if (w->follower_auth.set_key_hex(s.link_key_hex.c_str(), s.link_key_hex.size()) != Status::Ok ||
         w->leader_auth.set_key_hex(s.link_key_hex.c_str(), s.link_key_hex.size()) != Status::Ok) {
@@ -325,12 +361,19 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
     }
     cfg.link.authenticator = &w->follower_auth;
   }
-  w->app = std::make_unique<app::VehicleApp>(app::VehicleHal{w->clock, *w->nav, *w->sonar, *w->hadcp, *w->follower_modem,
-                                                             w->autopilot, *w->log, w->data});
-  if (const Status st = w->app->init(cfg); st != Status::Ok) {
+  w->app = std::make_unique<app::VehicleApp>(app::VehicleHal{w->clock, *w->faulty_nav, *w->faulty_sonar, *w->faulty_hadcp,
+                                                             *w->faulty_modem, w->autopilot, *w->log, w->data});
+  Status init_status;
+  {
+    set_fp_trap_context("the firmware's init", 0);
+    const FpTrapScope traps(opt.fp_traps);  // the firmware's code only (sil/run/fp_traps.hpp)
+    init_status = w->app->init(cfg);
+  }
+  if (const Status st = init_status; st != Status::Ok) {
     error = s.file + ": firmware init refused the scenario: " + to_string(st) + " (see log.txt)";
     return sum;
   }
+  w->faulty_modem->watch(&w->app->link());
   w->leader_link = std::make_unique<comms::Link>(*w->leader_modem);
   comms::LinkConfig leader_cfg = s.firmware.link;
   leader_cfg.own_id = kLeaderId;
@@ -376,6 +419,9 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
   bool reply_received = false;
   double resend_at = -1.0;
   double current_tr_abs = tr_abs;
+  bool silence_logged = false;
+  double first_plan_wall_s = 0.0;
+  double along_integral = 0.0;  // integral of the along-track current over the transit (m)
   auto send_request = [&](const std::array<double, 3>& p, double tr) {
     comms::RendezvousRequest r;
     r.request_id = request_id;
@@ -428,18 +474,35 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
                                   {"range_m", std::round(rec.range_m)}});
       }
     }
-    // The leader: first request, heartbeats, a moved rendezvous, replies.
-    if (!request_sent && t >= s.rendezvous.request_time_s) {
+    // The leader: first request, heartbeats, a moved rendezvous, replies. A silent leader (fault)
+    // sends nothing and hears nothing from then on (its modem is dead).
+    const bool leader_silent = s.faults.leader_silent_s >= 0.0 && t >= s.faults.leader_silent_s;
+    if (leader_silent && !silence_logged) {
+      silence_logged = true;
+      w->log->event("fault", {{"type", "leader_silent"}});
+    }
+    if (leader_silent) {
+      if (!request_sent && t >= s.rendezvous.request_time_s) {
+        request_sent = true;
+        ++w->faults->counters().leader_frames_suppressed;
+      }
+      if (request_sent && t >= next_status_s) {
+        next_status_s += s.rendezvous.status_period_s;
+        ++w->faults->counters().leader_frames_suppressed;
+      }
+    }
+    if (leader_silent) {
+    } else if (!request_sent && t >= s.rendezvous.request_time_s) {
       request_sent = true;
       send_request(point, tr_abs);
     }
     // The leader keeps broadcasting the rendezvous until the follower answers (paper Sec. 2):
     // a request the link gave up on is sent again.
-    if (resend_at >= 0.0 && t >= resend_at && !reply_received) {
+    if (!leader_silent && resend_at >= 0.0 && t >= resend_at && !reply_received) {
       resend_at = -1.0;
       send_request(point, current_tr_abs);
     }
-    if (s.rendezvous.new_request_time_s >= 0.0 && !new_request_sent && t >= s.rendezvous.new_request_time_s) {
+    if (!leader_silent && s.rendezvous.new_request_time_s >= 0.0 && !new_request_sent && t >= s.rendezvous.new_request_time_s) {
       new_request_sent = true;
       ++request_id;
       point = s.rendezvous.new_point;
@@ -447,7 +510,7 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
       current_tr_abs = s.rendezvous.new_request_time_s + s.rendezvous.new_tr_s;
       send_request(point, current_tr_abs);
     }
-    if (request_sent && t >= next_status_s) {
+    if (!leader_silent && request_sent && t >= next_status_s) {
       next_status_s += s.rendezvous.status_period_s;
       comms::LeaderStatus st;
       st.north_m = ls.position_m.x();
@@ -458,7 +521,7 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
       st.fix_time_s = t;
       (void)w->leader_link->send(comms::Message::of(st), kFollowerId, t_us);
     }
-    w->leader_link->poll(t_us);
+    if (!leader_silent) w->leader_link->poll(t_us);
     comms::ReceivedMessage rx;
     while (w->leader_link->receive(rx)) {
       if (rx.message.type == comms::MessageType::Proceed || rx.message.type == comms::MessageType::Cancel)
@@ -483,10 +546,22 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
     {
       FirmwareFrameHooks& hooks = firmware_frame_hooks();
       set_inside_firmware_frame(true);
+      w->faults->set_time(t_us);
       if (hooks.enter != nullptr) hooks.enter();
-      w->app->run_frame();
+      set_fp_trap_context("a firmware frame", t_us);
+      const auto frame_wall0 = std::chrono::steady_clock::now();
+      {
+        const FpTrapScope traps(opt.fp_traps);
+        w->app->run_frame();
+      }
+      // Wall time to the first plan: the firmware's own frames from the request's arrival to the
+      // first accepted plan (the SIL's truth and logging are not counted). Not reproducible:
+      // reported in timing.json only.
+      if (sum.plans.empty() && w->app->mission().has_request())
+        first_plan_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - frame_wall0).count();
       if (hooks.leave != nullptr) hooks.leave();
       set_inside_firmware_frame(false);
+      w->faulty_modem->end_of_frame();
     }
 
     // Accepted plans, sampled with the firmware's own basis (read-only).
@@ -506,12 +581,26 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
         f_plans.row(fixed(t, 3), sum.plans.size(), cur.episode, k, "", fixed(pts[k].x(), 2), fixed(pts[k].y(), 2),
                     fixed(pts[k].z(), 2));
       }
-      if (sum.plans.empty()) sum.first_feasible_eval = cur.first_feasible_evaluation;
+      if (sum.plans.empty()) {
+        sum.first_feasible_eval = cur.first_feasible_evaluation;
+        sum.first_plan_wall_ms = first_plan_wall_s * 1e3;
+      }
       report_logs.plan_accepted(t, sum.plans.size(), *w->app);  // report logs: before push_back
       sum.plans.push_back(std::move(pr));
     }
     report_logs.frame(t, f, pose, w->currents.get());  // report logs
 
+    // Current use over the transit (truth): through-water and over-ground distance, and the
+    // current's component along the ground track, integrated over the frames in transit.
+    if (w->app->mission().state() == mission::MissionState::Transit) {
+      const Eigen::Vector3d c = current_at(*w, pose.position_m.x(), pose.position_m.y(), pose.position_m.z());
+      const Eigen::Vector2d g = pose.ground_velocity_mps.head<2>();
+      const double gs = g.norm();
+      sum.transit_s += dt;
+      sum.water_distance_m += pose.water_speed_mps * dt;
+      sum.ground_distance_m += gs * dt;
+      if (gs > 1e-6) along_integral += c.head<2>().dot(g / gs) * dt;
+    }
     // Truth clearances: the follower against the coast and every obstacle's physical sphere.
     const double coast = w->truth_coast->clearance_m(static_cast<float>(pose.position_m.x()), static_cast<float>(pose.position_m.y()));
     sum.min_coast_clearance_m = std::min(sum.min_coast_clearance_m, coast);
@@ -579,6 +668,7 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
     }
   }
   sum.sim_time_s = static_cast<double>(f) * dt;
+  if (sum.transit_s > 0.0) sum.along_track_current_mps = along_integral / sum.transit_s;
   report_logs.close(sum.sim_time_s);  // report logs
 
   // --- the verdict ------------------------------------------------------------------------------
@@ -599,6 +689,14 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
     sum.sched_skips += w->app->task_stats(i).skips;
   }
   sum.frame_overruns = w->app->frame_overruns();
+  sum.link_bad_crc = lc.corrupted();
+  sum.link_bad_tag = lc.forged();
+  sum.link_duplicates = lc.duplicates;
+  sum.link_stale = lc.stale;
+  sum.link_rejected = lc.rejected_total();
+  sum.sensor_rejections = w->app->sensor_rejections();
+  sum.faults_configured = s.faults.any();
+  sum.faults = w->faults->counters();
   if (sum.met_time_s >= 0.0) {
     sum.arrival_error_s = sum.met_time_s - tr_abs;
     sum.tf_s = sum.met_time_s - s.rendezvous.request_time_s;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "sil/run/fp_traps.hpp"
 #include "sil/run/scenario.hpp"
 
 namespace rdv::sil::run {
@@ -15,6 +16,7 @@ struct RunOptions {
   std::string out_dir;     // where logs go (created); empty: no files
   bool quiet = false;      // no per-event lines on stdout
   bool write_svg = true;
+  bool fp_traps = fp_traps_default();  // trap FE_INVALID/DIVBYZERO/OVERFLOW in firmware code (sil/run/fp_traps.hpp)
 };
 
 struct PathRecord {            // one accepted plan, sampled, for plots and exports
@@ -49,6 +51,16 @@ struct RunSummary {
   std::string cancel_reason;
   std::uint64_t frames_sent = 0, frames_lost = 0, retries = 0, given_up = 0;
   std::uint32_t sched_overruns = 0, sched_skips = 0, frame_overruns = 0;
+  // How the path used the current, over the transit (mission state transit, truth): the time,
+  // the distance through the water and over ground, and the mean current component along the
+  // ground track (positive: the current carried the vehicle along its way; paper Sec. 6 reads
+  // "making use of favourable current flows" from the figures, this measures it).
+  double transit_s = 0.0, water_distance_m = 0.0, ground_distance_m = 0.0, along_track_current_mps = 0.0;
+  // The follower link's refusals by reason (what the sea and any attacker caused).
+  std::uint32_t link_bad_crc = 0, link_bad_tag = 0, link_duplicates = 0, link_stale = 0, link_rejected = 0;
+  std::uint32_t sensor_rejections = 0;  // NaN navigation estimates the app refused
+  bool faults_configured = false;
+  sim::FaultCounters faults{};      // what was injected, and what the link accepted of it
   double sim_time_s = 0.0;
   double wall_s = 0.0;              // not written to files (not reproducible)
   std::vector<PathRecord> plans;

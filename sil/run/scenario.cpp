@@ -98,7 +98,100 @@ void read_limits(Fields f, Scenario& s) {
   f.finish();
 }
 
+sim::FaultWindow window(Fields& f, const std::string& key, const sim::FaultWindow& def) {
+  const std::vector<double> v = f.numbers_or(key, {def.start_s, def.duration_s}, -1.0, 1e6);
+  if (v.size() != 2) throw ScenarioError(f.path().empty() ? key : f.path() + "." + key, "must be [start_s, duration_s]");
+  return sim::FaultWindow{v[0], v[1]};
+}
+
+// The "faults" object (docs/reliability.md, "Fault injection"). Defaults are the current values,
+// so the CLI's --fault items override a scenario's faults one field at a time.
+void read_faults(Fields f, sim::FaultParams& p) {
+  p.modem_loss = f.number("modem_loss", p.modem_loss, 0.0, 0.95);
+  p.burst_rate = f.number("burst_rate", p.burst_rate, 0.0, 1.0);
+  p.burst_mean_frames = f.number("burst_mean_frames", p.burst_mean_frames, 1.0, 1000.0);
+  p.corrupt_probability = f.number("corrupt_probability", p.corrupt_probability, 0.0, 1.0);
+  p.forged_period_s = f.number("forged_period_s", p.forged_period_s, 0.0, 86400.0);
+  p.replay_period_s = f.number("replay_period_s", p.replay_period_s, 0.0, 86400.0);
+  p.attack_start_s = f.number("attack_start_s", p.attack_start_s, 0.0, 86400.0);
+  p.leader_silent_s = f.number("leader_silent_s", p.leader_silent_s, -1.0, 86400.0);
+  p.hadcp_dropout = window(f, "hadcp_dropout", p.hadcp_dropout);
+  p.sonar_dropout = window(f, "sonar_dropout", p.sonar_dropout);
+  p.nan_probability = f.number("nan_probability", p.nan_probability, 0.0, 1.0);
+  p.nav_jump_time_s = f.number("nav_jump_time_s", p.nav_jump_time_s, -1.0, 86400.0);
+  const std::vector<double> jump = f.numbers_or("nav_jump_m", {p.nav_jump_m[0], p.nav_jump_m[1]}, -1e4, 1e4);
+  if (jump.size() != 2) throw ScenarioError(f.path().empty() ? "nav_jump_m" : f.path() + ".nav_jump_m", "must be [north_m, east_m]");
+  p.nav_jump_m = {jump[0], jump[1]};
+  p.nav_jump_duration_s = f.number("nav_jump_duration_s", p.nav_jump_duration_s, -1.0, 86400.0);
+  p.planner_budget_scale = f.number("planner_budget_scale", p.planner_budget_scale, 0.01, 1.0);
+  f.finish();
+}
+
+// A scenario may start from another: {"base": "../scenario4.json", ...} is the base file with
+// this file's fields merged over it (RFC 7386 JSON merge patch). Paths are relative to the file
+// that names them; bases may chain, at most kMaxBaseDepth deep.
+constexpr int kMaxBaseDepth = 4;
+bool resolve_base(nlohmann::json& j, const std::string& path, int depth, std::string& error) {
+  if (!j.is_object() || !j.contains("base")) return true;
+  if (!j["base"].is_string()) {
+    error = path + ": base: must be a string (the path of the base scenario)";
+    return false;
+  }
+  if (depth >= kMaxBaseDepth) {
+    error = path + ": base: more than " + std::to_string(kMaxBaseDepth) + " levels of base scenarios (a cycle?)";
+    return false;
+  }
+  std::filesystem::path base = j["base"].get<std::string>();
+  if (base.is_relative()) base = std::filesystem::path(path).parent_path() / base;
+  std::ifstream in(base, std::ios::binary);
+  if (!in) {
+    error = path + ": base: cannot open " + base.string();
+    return false;
+  }
+  nlohmann::json b;
+  try {
+    b = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    error = base.string() + ": not valid JSON: " + e.what();
+    return false;
+  }
+  if (!b.is_object()) {
+    error = base.string() + ": the scenario must be a JSON object";
+    return false;
+  }
+  if (!resolve_base(b, base.string(), depth + 1, error)) return false;
+  j.erase("base");
+  b.merge_patch(j);
+  j = std::move(b);
+  return true;
+}
+
 }  // namespace
+
+bool apply_fault_options(Scenario& s, const std::vector<std::string>& items, std::string& error) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const std::string& item : items) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      error = "--fault " + item + ": expected KEY=VALUE (for example modem_loss=0.6)";
+      return false;
+    }
+    const std::string key = item.substr(0, eq);
+    try {
+      j[key] = nlohmann::json::parse(item.substr(eq + 1));
+    } catch (const nlohmann::json::exception&) {
+      error = "--fault " + key + ": the value is not a number or a JSON array: " + item.substr(eq + 1);
+      return false;
+    }
+  }
+  try {
+    read_faults(Fields(j, "--fault"), s.faults);
+  } catch (const ScenarioError& e) {
+    error = e.field_path + ": " + e.why;
+    return false;
+  }
+  return true;
+}
 
 bool set_algorithm(Scenario& s, const std::string& name) {
   using plan::Algorithm;
@@ -123,15 +216,22 @@ void reseed(Scenario& s, std::uint64_t seed) {
 }
 
 LoadResult load_scenario(const std::string& path) {
-  LoadResult out;
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) {
+    LoadResult out;
     out.error = path + ": cannot open the file";
     return out;
   }
+  std::ostringstream text;
+  text << in.rdbuf();
+  return load_scenario_text(text.str(), path);
+}
+
+LoadResult load_scenario_text(const std::string& text, const std::string& path) {
+  LoadResult out;
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(in);
+    j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     out.error = path + ": not valid JSON (byte " + std::to_string(e.byte) + "): " + e.what();
     return out;
@@ -139,12 +239,14 @@ LoadResult load_scenario(const std::string& path) {
     out.error = path + ": not valid JSON: " + e.what();
     return out;
   }
+  if (!resolve_base(j, path, 0, out.error)) return out;
   try {
     Scenario s;
     s.file = path;
     Fields top(j, "");
     s.name = top.text("name", std::filesystem::path(path).stem().string());
     s.description = top.text("description", "");
+    s.instance_key = top.text("instance_key", "");
     s.seed = top.seed("seed", 1);
     s.duration_s = top.number("duration_s", s.duration_s, 1.0, 86400.0);
     s.depth_max_m = top.number("depth_max_m", s.depth_max_m, 1.0, 1000.0);
@@ -235,6 +337,7 @@ LoadResult load_scenario(const std::string& path) {
 
     read_planner(top.object("planner"), s);
     read_limits(top.object("limits"), s);
+    read_faults(top.object("faults"), s.faults);
     top.finish();
 
     if (!set_algorithm(s, s.algorithm)) throw ScenarioError("planner.algorithm", "unknown");

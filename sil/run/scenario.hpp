@@ -11,6 +11,7 @@
 #include "firmware/app/vehicle_app.hpp"
 #include "sil/ocean/currents_truth.hpp"
 #include "sil/ocean/obstacles_truth.hpp"
+#include "sil/sim/faults.hpp"
 #include "sil/sim/modem_channel.hpp"
 #include "sil/sim/sensors.hpp"
 #include "sil/sim/vehicles.hpp"
@@ -51,6 +52,9 @@ struct Scenario {
   std::string file;         // where it was read from
   std::string name;
   std::string description;
+  // Campaigns derive run seeds from this key instead of the file's name when set, so variants of
+  // a scenario (the fault files) meet the same instances as the scenario itself.
+  std::string instance_key;
   std::uint64_t seed = 1;   // base seed: every component seed is derived from it unless given
   double duration_s = 2400.0;
   double depth_max_m = 200.0;  // operating volume depth (MODEL.md allows 1000 m)
@@ -68,6 +72,7 @@ struct Scenario {
   app::AppConfig firmware;  // planner (algorithm, budget), limits, weights, mission, link, tracker
   std::string algorithm = "de";
   std::string link_key_hex;  // 32 hex digits: the pre-shared SipHash-2-4 key of both vehicles (issue 7)
+  sim::FaultParams faults;   // injected faults (issue 7; docs/reliability.md); none by default
 };
 
 struct LoadResult {
@@ -76,8 +81,14 @@ struct LoadResult {
 };
 
 LoadResult load_scenario(const std::string& path);
+// The same from the file's text; `path` names it in errors and resolves relative map files.
+LoadResult load_scenario_text(const std::string& text, const std::string& path);
 // Re-derives every component seed from `seed` (the CLI's --seed).
 void reseed(Scenario& s, std::uint64_t seed);
 bool set_algorithm(Scenario& s, const std::string& name);
+// `rdv-sim run --fault KEY=VALUE`: the same fields as the scenario's "faults" object, read by the
+// same strict reader (VALUE is JSON: a number, or an array such as [600,120]). Returns false
+// with "--fault KEY: reason" on a bad item.
+bool apply_fault_options(Scenario& s, const std::vector<std::string>& items, std::string& error);
 
 }  // namespace rdv::sil::run

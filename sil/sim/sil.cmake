@@ -6,7 +6,8 @@ add_library(rdv_sil_sim STATIC
   sim/vehicles.cpp
   sim/sensors.cpp
   sim/modem_channel.cpp
-  sim/sil_hal.cpp)
+  sim/sil_hal.cpp
+  sim/faults.cpp)
 target_include_directories(rdv_sil_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rdv_sil_sim PUBLIC rdv_sil rdv_firmware rdv::eigen)
 target_compile_options(rdv_sil_sim PRIVATE -Wall -Wextra -Wshadow)

@@ -20,7 +20,7 @@ add_custom_target(rdv_fuzz_all)
 # leaving the reproducer as artifacts/<name>-crash-<sha1> in the build tree.
 function(rdv_add_fuzzer name)
   cmake_parse_arguments(F "" "DICT;MAX_LEN" "SOURCES;LIBS" ${ARGN})
-  add_executable(${name} ${F_SOURCES})
+  add_executable(${name} ${F_SOURCES} asan_options.cpp)
   target_link_libraries(${name} PRIVATE ${F_LIBS})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)

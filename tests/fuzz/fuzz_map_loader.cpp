@@ -1,6 +1,8 @@
 // tests/fuzz/fuzz_map_loader.cpp — libFuzzer target for the coast-mask loader (sil/maps/
 // map_loader.hpp): the binary PGM reader, the metadata reader and load_map, which checks that
-// the two agree. The loader takes paths, so each input is written to two private temporary files.
+// the two agree. The parsers are called on the input's bytes in memory (parse_pgm, parse_metadata,
+// load_map_data): read_pgm, read_metadata and load_map are thin wrappers that read the file(s)
+// and call them, so this is the same code without two file writes and three reads per input.
 //
 // Input: "<pgm bytes>" kSplit "<metadata bytes>"; without the separator both files get the
 // whole input (so each parser sees every input). Seeds: tests/fuzz/corpus/fuzz_map_loader/.
@@ -32,12 +34,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     pgm_n = at;
     txt_off = at + kSplitLen;
   }
-  const std::string pgm_path = rdv::fuzz::write_temp("map", ".pgm", data, pgm_n);
+  const std::string pgm_bytes = s.substr(0, pgm_n);
+  const std::string txt_text = s.substr(txt_off);
+  const std::string pgm_path = "fuzz/map.pgm";  // names the inputs in errors; never opened
   const std::string txt_path = metadata_path_for(pgm_path);
-  FUZZ_CHECK(txt_path == pgm_path.substr(0, pgm_path.size() - 4) + ".txt");
-  (void)rdv::fuzz::write_temp("map", ".txt", data + txt_off, size - txt_off);
+  FUZZ_CHECK(txt_path == "fuzz/map.txt");
 
-  const Loaded<GreyRaster> pgm = read_pgm(pgm_path);
+  const Loaded<GreyRaster> pgm = parse_pgm(pgm_bytes, pgm_path);
   if (pgm.ok()) {
     const GreyRaster& r = pgm.value();
     FUZZ_CHECK(r.rows > 0 && r.cols > 0);
@@ -46,7 +49,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     FUZZ_CHECK(pgm.error().rfind(pgm_path + ": ", 0) == 0);
   }
 
-  const Loaded<MapMetadata> meta = read_metadata(txt_path);
+  const Loaded<MapMetadata> meta = parse_metadata(txt_text, txt_path);
   if (meta.ok()) {
     const MapMetadata& m = meta.value();
     FUZZ_CHECK(m.rows > 0 && m.cols > 0);
@@ -60,8 +63,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     FUZZ_CHECK(meta.error().rfind(txt_path + ": ", 0) == 0);
   }
 
-  const Loaded<LoadedMap> map = load_map(pgm_path);
+  const Loaded<LoadedMap> map = load_map_data(pgm_bytes, txt_text, pgm_path);
   FUZZ_CHECK(!map.ok() || (pgm.ok() && meta.ok()));
+  // load_map_data fails with the raster's error, then the metadata's, before its own checks.
+  if (!pgm.ok()) FUZZ_CHECK(map.error() == pgm.error());
+  if (pgm.ok() && !meta.ok()) FUZZ_CHECK(map.error() == meta.error());
   if (map.ok()) {
     const LoadedMap& m = map.value();
     const GreyRaster& r = pgm.value();

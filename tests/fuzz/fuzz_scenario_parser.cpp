@@ -1,7 +1,7 @@
 // tests/fuzz/fuzz_scenario_parser.cpp — libFuzzer target for the SIL scenario file parser
-// (sil/run/scenario.hpp, load_scenario). The loader takes a path, so each input is written to a
-// private temporary file (tmpfs when there is one) and loaded from there.
-// Properties (FUZZ_CHECK): load_scenario never throws or crashes; it returns exactly one of a
+// (sil/run/scenario.hpp). Each input is parsed in memory by load_scenario_text, the parser that
+// load_scenario calls once it has read the file (so no temporary file per input).
+// Properties (FUZZ_CHECK): load_scenario_text never throws or crashes; it returns exactly one of a
 // scenario or an error, and the error names the file ("<file>: ..."); an accepted scenario
 // survives reseed and set_algorithm with its own algorithm.
 #include <cstddef>
@@ -13,8 +13,9 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace rdv::sil::run;
-  const std::string path = rdv::fuzz::write_temp("scenario", ".json", data, size);
-  LoadResult r = load_scenario(path);
+  // A path with a directory, as a real one has: relative map files resolve against it.
+  static const std::string path = "fuzz/scenario.json";
+  LoadResult r = load_scenario_text(std::string(reinterpret_cast<const char*>(data), size), path);
   FUZZ_CHECK(r.scenario.has_value() != !r.error.empty());
   if (!r.scenario) {
     FUZZ_CHECK(r.error.rfind(path + ": ", 0) == 0);

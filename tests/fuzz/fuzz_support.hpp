@@ -12,8 +12,6 @@
 #include <string>
 #include <vector>
 
-#include <unistd.h>
-
 // A broken property is a crash for libFuzzer: print what and where, then abort.
 #define FUZZ_CHECK(cond)                                                                     \
   do {                                                                                       \
@@ -114,28 +112,5 @@ class ByteWriter {
 
 inline bool finite(float v) { return std::isfinite(v); }
 inline bool finite(double v) { return std::isfinite(v); }
-
-// Writes `size` bytes to a file private to this process (tmpfs when there is one), for the
-// loaders that only take a path. Returns the path.
-inline std::string write_temp(const char* tag, const char* ext, const std::uint8_t* data, std::size_t size) {
-  static std::string dir;
-  if (dir.empty()) {
-    const char* t = std::getenv("TMPDIR");
-    std::FILE* probe = std::fopen("/dev/shm/.rdv_fuzz_probe", "wb");
-    if (probe != nullptr) {
-      std::fclose(probe);
-      std::remove("/dev/shm/.rdv_fuzz_probe");
-      dir = "/dev/shm";
-    } else {
-      dir = (t != nullptr && *t != '\0') ? t : "/tmp";
-    }
-  }
-  const std::string path = dir + "/rdv_fuzz_" + tag + "_" + std::to_string(static_cast<long>(::getpid())) + ext;
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  FUZZ_CHECK(f != nullptr);
-  if (size > 0) FUZZ_CHECK(std::fwrite(data, 1, size, f) == size);
-  FUZZ_CHECK(std::fclose(f) == 0);
-  return path;
-}
 
 }  // namespace rdv::fuzz

@@ -58,6 +58,15 @@ for i in 000 001 002; do
 done
 [[ $(grep -h '"seed"' "$work/local/runs/tiny/de/"*/summary.json | sort -u | wc -l) -eq 3 ]] || fail "run seeds repeat"
 
+# Current use over the transit: a transit happened, the along-track current is within the
+# scenario's peak speed (0.5 m/s), and ground distance = water distance + the current's share.
+python3 - "$work/local/runs/tiny/de/000/summary.json" <<'PY' || fail "transit current figures out of range"
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j["transit_s"] > 100, j["transit_s"]
+assert abs(j["along_track_current_mps"]) <= 0.5, j["along_track_current_mps"]
+assert abs(j["ground_distance_m"] - j["water_distance_m"]) <= 0.5 * j["transit_s"] + 1, j
+PY
 echo "== (b) 3 concurrent shards into one directory, then merge"
 pids=()
 for i in 1 2 3; do
@@ -94,4 +103,11 @@ if timeout $T "$sim" campaign --scenarios "$scenario" --algos de,pso --runs 3 --
   fail "a different campaign was accepted in an existing directory"
 fi
 grep -q 'holds another campaign' "$work/other.log" || fail "no reason given"
+echo "== (e) the watchdog: a run over --run-timeout is killed and recorded as a hang, not lost"
+timeout $T "$sim" campaign --scenarios "$scenario" --algos de --runs 1 --run-timeout 0.05 --out "$work/hang" --no-progress \
+  > "$work/hang.log" 2>&1 || { cat "$work/hang.log"; fail "a campaign with a hung run must still complete and merge"; }
+grep -q 'recorded as a hang' "$work/hang.log" || { cat "$work/hang.log"; fail "the hang was not reported"; }
+grep -q '"outcome": "hang"' "$work/hang/runs/tiny/de/000/summary.json" || fail "no hang summary"
+awk -F, 'NR == 2 && $10 != 1 { exit 1 }' "$work/hang/safety.csv" || fail "safety.csv does not count the hang"
+grep -q 'hang 1' "$work/hang/aggregate.md" || fail "aggregate.md does not list the hang"
 echo "PASS"

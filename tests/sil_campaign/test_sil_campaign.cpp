@@ -266,8 +266,8 @@ TEST(CampaignMerge, StatisticsMatchHandComputedValues) {
   DOUBLES_EQUAL(0.0, p.tf_std_s, 1e-12);
   const std::string csv = aggregate_csv(spec, cells);
   CHECK(csv.find("\nscenA,de,3,1,0.3333,1,1,1,0,0,0,500.000,150.000,2,590.000,155.563,480.000,700.000,90.000,80.000,120.000,"
-                 "12.500,21.250,200.0,3.667,1,1\n") != std::string::npos);
-  CHECK(csv.find("\nscenA,pso,3,3,1.0000,3,0,0,0,0,0,500.000,150.000,3,500.000,0.000,500.000,500.000,0.000,,,,,10.0,2.000,0,0\n") !=
+                 "12.500,21.250,200.0,3.667,1,1,0,,,\n") != std::string::npos);
+  CHECK(csv.find("\nscenA,pso,3,3,1.0000,3,0,0,0,0,0,500.000,150.000,3,500.000,0.000,500.000,500.000,0.000,,,,,10.0,2.000,0,0,0,,,\n") !=
         std::string::npos);
   const std::string html = aggregate_html(spec, cells);
   CHECK(html.find("<script") == std::string::npos);  // self-contained: nothing fetched

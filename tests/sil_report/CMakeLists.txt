@@ -11,4 +11,8 @@ if(RDV_BUILD_SIL)
   set_tests_properties(test_sil_report.ReportRun PROPERTIES FIXTURES_SETUP sil_report_run TIMEOUT 1800)
   set_tests_properties(test_sil_report.ReportLogs test_sil_report.ReportHtml test_sil_report.ReportChromium
     PROPERTIES FIXTURES_REQUIRED sil_report_run TIMEOUT 300)
+  # `slow` too: under ASan the mission alone takes minutes of CPU (1258 s on a loaded 2-core CI
+  # clone), so host-asan skips the report; the host preset runs all four groups.
+  set_tests_properties(test_sil_report.ReportRun test_sil_report.ReportLogs test_sil_report.ReportHtml
+    test_sil_report.ReportChromium PROPERTIES LABELS "sil;report;slow")
 endif()

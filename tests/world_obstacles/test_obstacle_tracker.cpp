@@ -245,6 +245,47 @@ TEST(ObstacleUncertainty, ForecastFormulaReducesToTheRandomWalk) {
   DOUBLES_EQUAL(16.0, f.boundary_at(50.0f), 1e-5);  // the past is clamped to t0
 }
 
+TEST(ObstacleUncertainty, ForecastIsHeldBeyondItsHorizon) {
+  ObstacleForecast f;
+  f.position_m = Vec3f(100.0f, 200.0f, 30.0f);
+  f.velocity_mps = Vec3f(1.0f, -0.5f, 0.0f);
+  f.radius_m = 10.0f;
+  f.sigma0_m = 3.0f;
+  f.sigma_v_mps = 0.8f;
+  f.sigma_growth_m2_per_s = 0.05f;
+  f.accel_psd_m2_per_s3 = 1e-4f;
+  f.t0_s = 100.0f;
+  f.horizon_s = 120.0f;
+  auto sigma = [](double dt) {  // the closed form, written out
+    const double s = 3.0 + 0.8 * dt;
+    return std::sqrt(s * s + 0.05 * dt + 1e-4 * dt * dt * dt / 3.0);
+  };
+  DOUBLES_EQUAL(sigma(60.0), f.sigma_at(160.0f), 1e-3);  // inside the horizon: unchanged
+  DOUBLES_EQUAL(160.0, f.centre_at(160.0f).x(), 1e-3);
+  for (float t : {220.0f, 500.0f, 1900.0f}) {            // beyond: held at t0 + 120 s
+    DOUBLES_EQUAL(sigma(120.0), f.sigma_at(t), 1e-3);
+    DOUBLES_EQUAL(220.0, f.centre_at(t).x(), 1e-3);
+    DOUBLES_EQUAL(140.0, f.centre_at(t).y(), 1e-3);
+  }
+  // Without the horizon the same track 1800 s out would be about 3 km across.
+  f.horizon_s = 1e9f;
+  CHECK(f.boundary_at(1900.0f) > 2900.0f);
+  // The tracker hands its configured horizon to every forecast.
+  ObstacleTrackerConfig cfg;
+  cfg.forecast_horizon_s = 77.0f;
+  init_default(cfg);
+  const Vec3d truth(1150.0, 980.0, 110.0);
+  for (int k = 0; k < 5; ++k) {
+    const auto nav = nav_at(1000, 1000, 100, 0.1f, 0.0f, us(k));
+    update_ok(scan_of({contact_for(truth, nav, 6.0, nullptr)}, us(k)), nav);
+  }
+  DOUBLES_EQUAL(77.0, only_forecast().horizon_s, 0.0);
+  cfg.forecast_horizon_s = 0.0f;
+  CHECK(g_tracker.init(cfg, OperatingVolume{}) == Status::InvalidArgument);
+  cfg.forecast_horizon_s = kNaN;
+  CHECK(g_tracker.init(cfg, OperatingVolume{}) == Status::NotFinite);
+}
+
 // ---------------------------------------------------------------------------------------------
 TEST_GROUP(ObstacleLifecycle){void setup() override { init_default(); }};
 
