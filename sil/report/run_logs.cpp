@@ -176,8 +176,10 @@ void ReportLogs::frame(double t_s, std::uint64_t frame, const sim::VehiclePose& 
       for (int j = 0; j < kCurrentGrid; ++j) {
         const double n = (i + 0.5) * dn, e = (j + 0.5) * de;
         const CurrentVelocity c = currents->velocity(n, e, pose.position_m.z());
-        f_->currents << fx(next_snapshot_s_, 1) << ',' << fx(n, 1) << ',' << fx(e, 1) << ','
-                     << fx(pose.position_m.z(), 1) << ',' << fx(c.u_mps, 4) << ',' << fx(c.v_mps, 4) << '\n';
+        // Position and depth to 1 mm: near a vortex core the field changes by ~1e-4 m/s over a few
+        // centimetres, and a reader re-sampling it (test_sil_report) needs the point used.
+        f_->currents << fx(next_snapshot_s_, 1) << ',' << fx(n, 3) << ',' << fx(e, 3) << ','
+                     << fx(pose.position_m.z(), 3) << ',' << fx(c.u_mps, 4) << ',' << fx(c.v_mps, 4) << '\n';
       }
     next_snapshot_s_ += kCurrentSnapshotPeriodS;
   }

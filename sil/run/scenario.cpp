@@ -143,6 +143,11 @@ bool resolve_base(nlohmann::json& j, const std::string& path, int depth, std::st
   }
   std::filesystem::path base = j["base"].get<std::string>();
   if (base.is_relative()) base = std::filesystem::path(path).parent_path() / base;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(base, ec)) {  // never a FIFO, a device or a directory (it could block)
+    error = path + ": base: cannot open " + base.string() + " (not a regular file)";
+    return false;
+  }
   std::ifstream in(base, std::ios::binary);
   if (!in) {
     error = path + ": base: cannot open " + base.string();

@@ -331,6 +331,9 @@ TEST(FaultScenario, ErrorsNameTheFieldAndTheFile) {
   const std::string nobase = write_temp("fault_nobase.json", R"({"base": "does_not_exist.json"})");
   r = run::load_scenario(nobase);
   CHECK_TEXT(r.error.find("base: cannot open") != std::string::npos, r.error.c_str());
+  const std::string dev = write_temp("fault_dev.json", R"({"base": "/dev/stdin"})");  // would block
+  r = run::load_scenario(dev);
+  CHECK_TEXT(r.error.find("not a regular file") != std::string::npos, r.error.c_str());
   const std::string loop = write_temp("fault_loop.json", R"({"base": "fault_loop.json"})");
   r = run::load_scenario(loop);
   CHECK_TEXT(r.error.find("levels of base") != std::string::npos, r.error.c_str());

@@ -272,8 +272,9 @@ TEST(ReportLogs, CurrentSnapshotsAreTheTruthField) {
   for (std::size_t r = 0; r < cur.size(); r += 7) {
     field.advance_to(cur.num(r, 0));
     const rdv::sil::CurrentVelocity c = field.velocity(cur.num(r, 1), cur.num(r, 2), cur.num(r, 3));
-    DOUBLES_EQUAL(c.u_mps, cur.num(r, 4), 1e-4);
-    DOUBLES_EQUAL(c.v_mps, cur.num(r, 5), 1e-4);
+    const std::string where = "currents.csv row " + std::to_string(r) + " (t " + std::to_string(cur.num(r, 0)) + " s)";
+    DOUBLES_EQUAL_TEXT(c.u_mps, cur.num(r, 4), 1e-4, where.c_str());
+    DOUBLES_EQUAL_TEXT(c.v_mps, cur.num(r, 5), 1e-4, where.c_str());
   }
 }
 
