@@ -6,6 +6,7 @@
 #include <fstream>
 #include <memory>
 #include <sstream>
+#include <thread>
 
 #include "firmware/comms/authenticator.hpp"
 #include "firmware/comms/link.hpp"
@@ -420,6 +421,7 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
   double resend_at = -1.0;
   double current_tr_abs = tr_abs;
   bool silence_logged = false;
+  bool stall_done = false;  // the host stall fault happens once
   double first_plan_wall_s = 0.0;
   double along_integral = 0.0;  // integral of the along-track current over the transit (m)
   auto send_request = [&](const std::array<double, 3>& p, double tr) {
@@ -540,6 +542,15 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
         w->log->event("leader", {{"type", "message_given_up"}, {"message", comms::to_string(outcome.type)}});
         if (outcome.type == comms::MessageType::RendezvousRequest) resend_at = t + 30.0;
       }
+    }
+
+    // The host stall (fault): the process stops making progress, as a wedged vehicle computer
+    // would. Everything logged so far is flushed first, so the watchdog's kill loses nothing.
+    if (s.faults.host_stall_s >= 0.0 && t >= s.faults.host_stall_s && !stall_done) {
+      stall_done = true;
+      w->log->event("fault", {{"type", "host_stall"}, {"wall_s", s.faults.host_stall_wall_s}});
+      w->log->flush();
+      std::this_thread::sleep_for(std::chrono::duration<double>(s.faults.host_stall_wall_s));
     }
 
     // One scheduler frame of the unchanged firmware.

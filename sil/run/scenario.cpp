@@ -124,6 +124,8 @@ void read_faults(Fields f, sim::FaultParams& p) {
   p.nav_jump_m = {jump[0], jump[1]};
   p.nav_jump_duration_s = f.number("nav_jump_duration_s", p.nav_jump_duration_s, -1.0, 86400.0);
   p.planner_budget_scale = f.number("planner_budget_scale", p.planner_budget_scale, 0.01, 1.0);
+  p.host_stall_s = f.number("host_stall_s", p.host_stall_s, -1.0, 86400.0);
+  p.host_stall_wall_s = f.number("host_stall_wall_s", p.host_stall_wall_s, 0.001, 86400.0);
   f.finish();
 }
 

@@ -14,7 +14,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 bool FaultParams::any() const {
   return modem_loss > 0.0 || burst_rate > 0.0 || corrupt_probability > 0.0 || forged_period_s > 0.0 ||
          replay_period_s > 0.0 || leader_silent_s >= 0.0 || hadcp_dropout.configured() || sonar_dropout.configured() ||
-         nan_probability > 0.0 || nav_jump_time_s >= 0.0 || planner_budget_scale != 1.0;
+         nan_probability > 0.0 || nav_jump_time_s >= 0.0 || planner_budget_scale != 1.0 || host_stall_s >= 0.0;
 }
 
 // ---- modem ------------------------------------------------------------------------------------

@@ -52,6 +52,12 @@ struct FaultParams {
   double nav_jump_duration_s = -1.0;  // < 0: the offset stays; else it is corrected after this long
   // --- the CPU -------------------------------------------------------------------------------
   double planner_budget_scale = 1.0;  // evaluations per scheduler slice x this (0.5: a busier CPU)
+  // --- the host ------------------------------------------------------------------------------
+  // >= 0: at this simulated time the SIL process stops making progress for host_stall_wall_s of
+  // wall-clock time (a wedged vehicle computer or a deadlocked driver). It exists so the
+  // campaign's watchdog (--run-timeout) can be tested on any machine speed.
+  double host_stall_s = -1.0;
+  double host_stall_wall_s = 3600.0;
 
   bool any() const;
 };

@@ -104,10 +104,15 @@ if timeout $T "$sim" campaign --scenarios "$scenario" --algos de,pso --runs 3 --
 fi
 grep -q 'holds another campaign' "$work/other.log" || fail "no reason given"
 echo "== (e) the watchdog: a run over --run-timeout is killed and recorded as a hang, not lost"
-timeout $T "$sim" campaign --scenarios "$scenario" --algos de --runs 1 --run-timeout 0.05 --out "$work/hang" --no-progress \
+# The run stalls (fault host_stall_s: the process sleeps 60 s of wall time at t = 5 s), so it
+# overruns the 1 s timeout on any machine, however fast.
+stall="$work/stall.json"
+printf '{"base": "%s", "name": "stall", "instance_key": "tiny", "faults": {"host_stall_s": 5, "host_stall_wall_s": 60}}\n' \
+  "$(realpath "$scenario")" > "$stall"
+timeout $T "$sim" campaign --scenarios "$stall" --algos de --runs 1 --run-timeout 1 --out "$work/hang" --no-progress \
   > "$work/hang.log" 2>&1 || { cat "$work/hang.log"; fail "a campaign with a hung run must still complete and merge"; }
 grep -q 'recorded as a hang' "$work/hang.log" || { cat "$work/hang.log"; fail "the hang was not reported"; }
-grep -q '"outcome": "hang"' "$work/hang/runs/tiny/de/000/summary.json" || fail "no hang summary"
+grep -q '"outcome": "hang"' "$work/hang/runs/stall/de/000/summary.json" || fail "no hang summary"
 awk -F, 'NR == 2 && $10 != 1 { exit 1 }' "$work/hang/safety.csv" || fail "safety.csv does not count the hang"
 grep -q 'hang 1' "$work/hang/aggregate.md" || fail "aggregate.md does not list the hang"
 echo "PASS"

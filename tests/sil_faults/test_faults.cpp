@@ -352,6 +352,14 @@ TEST(FaultScenario, CommandLineItemsUseTheSameReader) {
   CHECK_TEXT(err.find("--fault.sonar_dropuot") != std::string::npos, err.c_str());
   CHECK_FALSE(run::apply_fault_options(s, {"modem_loss=lots"}, err));
   CHECK_TEXT(err.find("not a number") != std::string::npos, err.c_str());
+  // The host stall (the watchdog's test fault): off by default, a stall of zero wall time refused.
+  run::Scenario h;
+  CHECK_FALSE(h.faults.any());
+  CHECK(run::apply_fault_options(h, {"host_stall_s=5"}, err));
+  CHECK(h.faults.any());
+  DOUBLES_EQUAL(3600.0, h.faults.host_stall_wall_s, 0.0);
+  CHECK_FALSE(run::apply_fault_options(h, {"host_stall_wall_s=0"}, err));
+  CHECK_TEXT(err.find("--fault.host_stall_wall_s") != std::string::npos, err.c_str());
 }
 
 TEST(FaultScenario, ShippedFaultFilesLoad) {
