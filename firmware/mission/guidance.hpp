@@ -40,6 +40,7 @@ class Guidance {
   float progress() const { return progress_; }
   float remaining_m() const { return remaining_m_; }
   const Vec3f& target_m() const { return target_m_; }
+  float hold_radius_m() const { return config_.hold_radius_m; }
 
  private:
   // Heading that makes good the ground direction `dir` (unit, horizontal) against current c.

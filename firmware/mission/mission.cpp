@@ -34,6 +34,7 @@ const char* to_string(MissionEventType t) {
     case MissionEventType::AvoidanceAccepted: return "avoidance_accepted";
     case MissionEventType::LoiterMoved: return "loiter_moved";
     case MissionEventType::LoiterHold: return "loiter_hold";
+    case MissionEventType::EvadeHold: return "evade_hold";
   }
   return "?";
 }
@@ -52,6 +53,7 @@ Status Mission::configure(const MissionConfig& config) {
   for (int a = 0; a < 3; ++a)
     if (!(config.volume_max_m[a] > config.volume_min_m[a])) return Status::InvalidArgument;
   if (!(config.arrive_radius_m > 0.0f) || !(config.loiter_radius_m > 0.0f) || !(config.modem_silence_s > 0.0f) ||
+      !std::isfinite(config.evade_distance_m) ||
       config.plan_iterations == 0 || config.replan_iterations == 0)
     return Status::InvalidArgument;
   config_ = config;
@@ -77,6 +79,8 @@ Status Mission::configure(const MissionConfig& config) {
   loiter_centre_ = config.loiter_centre_m;
   loiter_holding_ = false;
   last_loiter_check_s_ = -1e9f;
+  evading_ = false;
+  last_evade_check_s_ = -1e9f;
   guidance_.loiter(config.loiter_centre_m, config.loiter_radius_m);
   configured_ = true;
   return Status::Ok;
@@ -194,6 +198,7 @@ void Mission::follow_current_path() {
 void Mission::go_loiter(const Vec3f& pos) {
   state_ = MissionState::Loiter;
   replanning_ = false;
+  evading_ = false;
   planner_.clear_current();
   loiter_centre_ = Vec3f(pos.x(), pos.y(), config_.loiter_centre_m.z());
   loiter_holding_ = false;
@@ -201,32 +206,26 @@ void Mission::go_loiter(const Vec3f& pos) {
   guidance_.loiter(loiter_centre_, config_.loiter_radius_m);
 }
 
-// The loiter circle is flown without a plan, so nothing else keeps it clear of obstacles (a
-// campaign run collided with a drifting obstacle on its circle before the first request): every
-// check interval, each tracked obstacle's forecast over the next kLoiterLookS is compared with
-// the circle, and a circle that passes within the obstacle's boundary + point_clearance_m is
-// moved directly away from it until the whole circle is clear; if the moved circle would not be
-// clear of the coast or leaves the volume, the vehicle holds where it is instead.
-void Mission::keep_loiter_clear(const Vec3f& pos, float now_s) {
-  constexpr float kLoiterLookS = 60.0f;
-  constexpr float kLoiterStepS = 10.0f;
+// Moves `centre` straight away from each tracked obstacle whose forecast over the next
+// kClearLookS (every kClearStepS) comes within its 2-sigma boundary + point_clearance_m of the
+// circle of `radius` around it: of the ring only (`disc` false: an obstacle inside a loiter circle
+// that does not reach the ring is no conflict) or of the whole disc. At most kMaxMoves moves;
+// true when the centre moved.
+bool Mission::move_clear(Vec3f& centre, float radius, float now_s, bool disc) const {
+  constexpr float kClearLookS = 60.0f;
+  constexpr float kClearStepS = 10.0f;
   constexpr int kMaxMoves = 4;
-  if (now_s - last_loiter_check_s_ < config_.check_interval_s || !tracker_.ready()) return;
-  last_loiter_check_s_ = now_s;
-  obstacle_count_ = tracker_.forecasts(obstacles_, cap::kMaxTracks);
-  const float radius = config_.loiter_radius_m;
-  Vec3f centre = loiter_holding_ ? Vec3f(pos.x(), pos.y(), loiter_centre_.z()) : loiter_centre_;
   bool moved = false;
   for (int move = 0; move < kMaxMoves; ++move) {
     bool conflict = false;
     for (std::size_t i = 0; i < obstacle_count_ && !conflict; ++i) {
       const world::ObstacleForecast& o = obstacles_[i];
-      for (float dt = 0.0f; dt <= kLoiterLookS && !conflict; dt += kLoiterStepS) {
+      for (float dt = 0.0f; dt <= kClearLookS && !conflict; dt += kClearStepS) {
         const Vec3f c = o.centre_at(now_s + dt);
         const float keep = o.boundary_at(now_s + dt) + config_.point_clearance_m;
         const float dn = centre.x() - c.x(), de = centre.y() - c.y();
         const float d = std::sqrt(dn * dn + de * de);
-        if (std::fabs(d - radius) >= keep && !(d < radius && loiter_holding_)) continue;
+        if (disc ? d >= radius + keep : std::fabs(d - radius) >= keep) continue;
         // Move the centre away from the obstacle so the circle clears it by `keep` (+1 m).
         const float un = d > 1e-3f ? dn / d : 1.0f, ue = d > 1e-3f ? de / d : 0.0f;
         centre.x() = c.x() + un * (radius + keep + 1.0f);
@@ -237,11 +236,31 @@ void Mission::keep_loiter_clear(const Vec3f& pos, float now_s) {
     if (!conflict) break;
     moved = true;
   }
-  if (!moved) return;
+  return moved;
+}
+
+// A circle of `radius` around `centre` lies in the operating volume and clear of the coast.
+bool Mission::placeable(const Vec3f& centre, float radius) const {
   const bool inside = centre.x() - radius >= config_.volume_min_m.x() && centre.x() + radius <= config_.volume_max_m.x() &&
                       centre.y() - radius >= config_.volume_min_m.y() && centre.y() + radius <= config_.volume_max_m.y();
-  const bool coast_clear = !coast_.ready() || coast_.clearance_m(centre.x(), centre.y()) >= radius + config_.point_clearance_m;
-  if (inside && coast_clear) {
+  return inside && (!coast_.ready() || coast_.clearance_m(centre.x(), centre.y()) >= radius + config_.point_clearance_m);
+}
+
+// The loiter circle is flown without a plan, so nothing else keeps it clear of obstacles (a
+// campaign run collided with a drifting obstacle on its circle before the first request): every
+// check interval, each tracked obstacle's forecast is compared with the circle (move_clear), and
+// a circle that passes within the obstacle's boundary + point_clearance_m is moved directly away
+// from it until the whole circle is clear; if the moved circle would not be clear of the coast or
+// leaves the volume, the vehicle holds where it is instead.
+void Mission::keep_loiter_clear(const Vec3f& pos, float now_s) {
+  if (now_s - last_loiter_check_s_ < config_.check_interval_s || !tracker_.ready()) return;
+  last_loiter_check_s_ = now_s;
+  obstacle_count_ = tracker_.forecasts(obstacles_, cap::kMaxTracks);
+  const float radius = config_.loiter_radius_m;
+  // Holding (a circle of the loiter radius around the vehicle): any obstacle inside is a conflict.
+  Vec3f centre = loiter_holding_ ? Vec3f(pos.x(), pos.y(), loiter_centre_.z()) : loiter_centre_;
+  if (!move_clear(centre, radius, now_s, loiter_holding_)) return;
+  if (placeable(centre, radius)) {
     loiter_centre_ = centre;
     loiter_holding_ = false;
     guidance_.loiter(loiter_centre_, radius);
@@ -251,6 +270,44 @@ void Mission::keep_loiter_clear(const Vec3f& pos, float now_s) {
     guidance_.hold(Vec3f(pos.x(), pos.y(), loiter_centre_.z()));
     emit(MissionEventType::LoiterHold, now_s, pos.x(), pos.y());
   }
+}
+
+// The evade hold. The path being flown is predicted to collide, the re-plan was refused and its
+// best path was not collision-free either (no avoidance path): flying on is flying into the
+// obstacle (the paper campaign's four remaining contacts, all FA, late in the transit, kept such a
+// path for up to 350 s). When a tracked obstacle's keep-out zone (2-sigma boundary +
+// point_clearance_m) is within evade_distance_m of the vehicle, it stops following the path and
+// holds on a circle clear of every tracked obstacle over the next minute (move_clear, the whole
+// disc); re-planning goes on from there, cold and with the full budget, and the first accepted
+// re-plan (or avoidance path) resumes the transit. Past Tr + eps the usual failsafe applies.
+// Returns true when the vehicle is (now) holding clear.
+bool Mission::evade(const Vec3f& pos, float now_s) {
+  if (!tracker_.ready() || config_.evade_distance_m < 0.0f) return false;
+  obstacle_count_ = tracker_.forecasts(obstacles_, cap::kMaxTracks);
+  const float radius = guidance_.hold_radius_m();
+  if (!evading_) {
+    bool near = false;
+    for (std::size_t i = 0; i < obstacle_count_ && !near; ++i) {
+      const Vec3f c = obstacles_[i].centre_at(now_s);
+      const float dn = pos.x() - c.x(), de = pos.y() - c.y();
+      const float zone = obstacles_[i].boundary_at(now_s) + config_.point_clearance_m;
+      near = std::sqrt(dn * dn + de * de) - zone < config_.evade_distance_m;
+    }
+    if (!near) return false;
+  }
+  Vec3f centre = evading_ ? evade_centre_ : Vec3f(pos.x(), pos.y(), pos.z());
+  const bool moved = move_clear(centre, radius, now_s, true);
+  // A point that cannot be placed (coast, volume): stop where the vehicle is, which at least
+  // does not fly on into the obstacle.
+  if (moved && !placeable(centre, radius)) centre = Vec3f(pos.x(), pos.y(), pos.z());
+  if (!evading_ || moved) {
+    evading_ = true;
+    evade_centre_ = centre;
+    guidance_.hold(evade_centre_);
+    emit(MissionEventType::EvadeHold, now_s, centre.x(), centre.y());
+  }
+  last_evade_check_s_ = now_s;
+  return true;
 }
 
 void Mission::tick(const hal::NavEstimate& nav, float now_s) {
@@ -333,6 +390,7 @@ void Mission::tick(const hal::NavEstimate& nav, float now_s) {
           follow_current_path();
           path_feasible_ = true;
           escalate_ = false;
+          evading_ = false;
           if (last_reason_ == plan::ReplanReason::NewRendezvous) send_proceed(pos, now_s);
         } else {
           emit(MissionEventType::ReplanRejected, now_s, planner_.last_candidate().breakdown.tf_s,
@@ -347,8 +405,11 @@ void Mission::tick(const hal::NavEstimate& nav, float now_s) {
             follow_current_path();
             path_feasible_ = true;
             escalate_ = false;
+            evading_ = false;
             break;
           }
+          // Not even a collision-free late path: near the obstacle, stop and hold clear of it.
+          if (last_reason_ == plan::ReplanReason::PredictedViolation && !path_feasible_) (void)evade(pos, now_s);
           // The warm start stayed near the path being flown and found nothing feasible: the next
           // attempt starts cold with the first plan's budget (a wider search), not the same again.
           escalate_ = true;
@@ -361,13 +422,17 @@ void Mission::tick(const hal::NavEstimate& nav, float now_s) {
           }
         }
       }
+      // Holding clear: follow a moving obstacle's forecast (the hold point moves away from it).
+      if (evading_ && now_s - last_evade_check_s_ >= config_.check_interval_s) (void)evade(pos, now_s);
       if ((pos - point_of(request_)).norm() < config_.arrive_radius_m) {
+        evading_ = false;
         emit(MissionEventType::Arrived, now_s, now_s - tr);
         state_ = MissionState::Waiting;
         guidance_.hold(point_of(request_));
         break;
       }
       if (now_s > tr + eps) {
+        evading_ = false;
         emit(MissionEventType::Failsafe, now_s, now_s - tr);
         send_cancel(comms::CancelReason::Other, pos, now_s);
         state_ = MissionState::Failsafe;

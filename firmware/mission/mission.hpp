@@ -48,6 +48,8 @@ enum class MissionEventType : std::uint8_t {
   AvoidanceAccepted,  // no feasible re-plan, but a collision-free late one replaced a colliding path
   LoiterMoved,      // the loiter circle moved clear of a tracked obstacle: value_a/b = new centre N/E
   LoiterHold,       // no clear circle (coast): holding position instead
+  EvadeHold,        // transit: the flown path collides, no path avoids it, an obstacle is near:
+                    // holding clear at value_a/b = N/E (re-planning goes on)
 };
 const char* to_string(MissionEventType t);
 
@@ -73,6 +75,7 @@ struct MissionConfig {
   float check_interval_s = 5.0f;     // how often the flown path is re-checked in the latest world
   std::uint16_t plan_iterations = 100;   // first plan: population x this evaluations
   std::uint16_t replan_iterations = 30;  // warm re-plans: population x this evaluations
+  float evade_distance_m = 100.0f;   // evade hold when an obstacle's zone is this close (40 s at 2.5 m/s); < 0: never
 };
 
 class Mission {
@@ -114,7 +117,10 @@ class Mission {
   void start_plan(const Vec3f& pos, float now_s, bool warm, std::uint16_t iterations);
   void follow_current_path();
   void go_loiter(const Vec3f& pos);
+  bool move_clear(Vec3f& centre, float radius, float now_s, bool disc) const;
+  bool placeable(const Vec3f& centre, float radius) const;
   void keep_loiter_clear(const Vec3f& pos, float now_s);
+  bool evade(const Vec3f& pos, float now_s);
   plan::ReplanInputs inputs(float cross_track_m, bool feasible) const;
 
   plan::Planner& planner_;
@@ -132,10 +138,13 @@ class Mission {
   std::uint16_t refused_request_id_ = 0xffffu;  // do not re-plan a request already refused
   std::uint32_t rendezvous_version_ = 0;
   bool replanning_ = false;
-  bool escalate_ = false;
+  bool escalate_ = false;  // the last re-plan was rejected: the next one is a cold, full-budget plan
   Vec3f loiter_centre_ = Vec3f::Zero();  // the circle guidance flies while loitering
   bool loiter_holding_ = false;
-  float last_loiter_check_s_ = -1e9f;  // the last re-plan was rejected: the next one is a cold, full-budget plan
+  float last_loiter_check_s_ = -1e9f;
+  bool evading_ = false;                 // transit, holding clear of an obstacle (evade)
+  Vec3f evade_centre_ = Vec3f::Zero();
+  float last_evade_check_s_ = -1e9f;
   float last_replan_s_ = -1e9f;
   float last_check_s_ = -1e9f;
   float last_heard_s_ = 0.0f;

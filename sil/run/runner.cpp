@@ -349,6 +349,7 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
   cfg.mission.loiter_centre_m = Vec3f(static_cast<float>(s.follower.start[0]), static_cast<float>(s.follower.start[1]),
                                       static_cast<float>(s.follower.start[2]));
   cfg.mission.loiter_radius_m = static_cast<float>(s.follower.loiter_radius_m);
+  cfg.mission.evade_distance_m = static_cast<float>(s.follower.evade_distance_m);
   cfg.guidance.speed_mps = s.firmware.planner.limits.speed_mps;
   cfg.tracker.max_range_m = static_cast<float>(s.sonar.max_range_m + 100.0);
   if (s.faults.planner_budget_scale != 1.0)  // a busier CPU: fewer cost evaluations per slice

@@ -274,6 +274,7 @@ LoadResult load_scenario_text(const std::string& text, const std::string& path) 
     s.follower.start = fo.has("start") ? vec3(fo, "start", kBig) : s.follower.start;
     s.follower.heading_deg = fo.number("heading_deg", 0.0, -360.0, 360.0);
     s.follower.loiter_radius_m = fo.number("loiter_radius_m", s.follower.loiter_radius_m, 5.0, 5000.0);
+    s.follower.evade_distance_m = fo.number("evade_distance_m", s.follower.evade_distance_m, -1.0, 5000.0);
     fo.finish();
 
     Fields le = top.object("leader");

@@ -5,7 +5,7 @@ if(RDV_BUILD_SIL)
   target_compile_definitions(test_missions PRIVATE RDV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     RDV_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
-  foreach(_g MissionScenarios MissionDeterminism MissionFaults MissionNoHeap)
+  foreach(_g MissionScenarios MissionDeterminism MissionFaults MissionEvadeHold MissionNoHeap)
     set_tests_properties(test_missions.${_g} PROPERTIES LABELS "sil;mission;slow")
   endforeach()
 endif()

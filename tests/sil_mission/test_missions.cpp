@@ -185,6 +185,27 @@ TEST(ScenarioFiles, ShippedScenariosLoad) {
   CHECK_FALSE(must_load(src("scenarios/scenario4.json")).map.open_water);
 }
 
+TEST_GROUP_BASE(MissionEvadeHold, SilGroup){};
+
+// The paper campaign's scenario 2, FA, run 18 (seed from out/campaign): every re-plan from
+// t = 1880 s on was refused and none avoided the tracked static obstacle, and the follower flew
+// its colliding path into it. With the evade hold (docs/mission.md) it holds clear and gives the
+// rendezvous up safely; with the rule off (-1) the same seed still collides, so this run does
+// exercise the rule.
+TEST(MissionEvadeHold, RefusedReplansNearAnObstacleHoldClearInsteadOfColliding) {
+  Scenario s = must_load(src("scenarios/scenario2.json"));
+  reseed(s, 9742345789206738137ull);
+  const RunSummary on = run_sil(s, tmp("evade_on"), "fa");
+  const std::string events = slurp(tmp("evade_on") + "/events.jsonl");
+  CHECK_TEXT(events.find("\"type\":\"evade_hold\"") != std::string::npos, "no evade_hold event: the run no longer reaches the rule");
+  CHECK_EQUAL(0, on.collisions);
+  CHECK_TEXT(on.min_obstacle_clearance_m > 0.0, std::to_string(on.min_obstacle_clearance_m).c_str());
+  CHECK_TEXT(on.outcome == "failsafe" || on.outcome == "met", on.outcome.c_str());
+  s.follower.evade_distance_m = -1.0;
+  const RunSummary off = run_sil(s, "", "fa");
+  CHECK_TEXT(off.collisions > 0, "with the rule off the run did not collide: pick a run that does");
+}
+
 TEST_GROUP_BASE(MissionNoHeap, SilGroup){};
 
 // The whole SIL mission: zero allocations inside the firmware's frames after init (the SIL's own
