@@ -225,6 +225,7 @@ void VehicleApp::log_event(const mission::MissionEvent& e) {
     case mission::MissionEventType::LoiterMoved:
     case mission::MissionEventType::LoiterHold:
     case mission::MissionEventType::EvadeHold:
+    case mission::MissionEventType::EvadeEnd:
       line.put(" north=").put_fixed(e.value_a, 1).put(" east=").put_fixed(e.value_b, 1);
       break;
   }

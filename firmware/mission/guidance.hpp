@@ -41,6 +41,7 @@ class Guidance {
   float remaining_m() const { return remaining_m_; }
   const Vec3f& target_m() const { return target_m_; }
   float hold_radius_m() const { return config_.hold_radius_m; }
+  float speed_mps() const { return config_.speed_mps; }
 
  private:
   // Heading that makes good the ground direction `dir` (unit, horizontal) against current c.

@@ -35,6 +35,7 @@ const char* to_string(MissionEventType t) {
     case MissionEventType::LoiterMoved: return "loiter_moved";
     case MissionEventType::LoiterHold: return "loiter_hold";
     case MissionEventType::EvadeHold: return "evade_hold";
+    case MissionEventType::EvadeEnd: return "evade_end";
   }
   return "?";
 }
@@ -272,42 +273,83 @@ void Mission::keep_loiter_clear(const Vec3f& pos, float now_s) {
   }
 }
 
+// How far along the path being flown the vehicle is (guidance's nearest point).
+float Mission::arc_now() const {
+  float total = 0.0f;
+  for (std::uint16_t k = 0; k + 1 < path_samples_.samples; ++k)
+    total += (path_samples_.position_m[k + 1] - path_samples_.position_m[k]).norm();
+  return total - guidance_.remaining_m();
+}
+
+// True when the path being flown, from the vehicle's place on it (`from_arc_m` along it) over
+// the next `ahead_m`, enters a tracked obstacle's 2-sigma boundary at the time the vehicle gets
+// there (guidance speed), checked every kStepM along the path.
+bool Mission::path_enters_zone(float from_arc_m, float ahead_m, float now_s) const {
+  constexpr float kStepM = 5.0f;
+  const std::uint16_t n = path_samples_.samples;
+  const float speed = guidance_.speed_mps() > 0.1f ? guidance_.speed_mps() : 0.1f;
+  float arc = 0.0f;
+  for (std::uint16_t k = 0; k + 1 < n && arc <= from_arc_m + ahead_m; ++k) {
+    const Vec3f a = path_samples_.position_m[k];
+    const Vec3f ab = path_samples_.position_m[k + 1] - a;
+    const float len = ab.norm();
+    for (float x = 0.0f; x < len; x += kStepM) {
+      const float s = arc + x;
+      if (s < from_arc_m) continue;
+      if (s > from_arc_m + ahead_m) break;
+      const Vec3f p = a + ab * (x / len);
+      const float t = now_s + (s - from_arc_m) / speed;
+      for (std::size_t i = 0; i < obstacle_count_; ++i)
+        if ((p - obstacles_[i].centre_at(t)).norm() < obstacles_[i].boundary_at(t)) return true;
+    }
+    arc += len;
+  }
+  return false;
+}
+
 // The evade hold. The path being flown is predicted to collide, the re-plan was refused and its
 // best path was not collision-free either (no avoidance path): flying on is flying into the
 // obstacle (the paper campaign's four remaining contacts, all FA, late in the transit, kept such a
-// path for up to 350 s). When a tracked obstacle's keep-out zone (2-sigma boundary +
-// point_clearance_m) is within evade_distance_m of the vehicle, it stops following the path and
-// holds on a circle clear of every tracked obstacle over the next minute (move_clear, the whole
-// disc); re-planning goes on from there, cold and with the full budget, and the first accepted
-// re-plan (or avoidance path) resumes the transit. Past Tr + eps the usual failsafe applies.
-// Returns true when the vehicle is (now) holding clear.
-bool Mission::evade(const Vec3f& pos, float now_s) {
-  if (!tracker_.ready() || config_.evade_distance_m < 0.0f) return false;
+// path for up to 350 s). When the path enters a tracked obstacle's 2-sigma boundary within the
+// next evade_distance_m, the vehicle stops following it and holds on a circle clear of every
+// tracked obstacle over the next minute (move_clear, the whole disc). Re-planning goes on from
+// there, cold and with the full budget; the first accepted re-plan (or avoidance path) resumes
+// the transit, and so does the path itself when a check finds it clear again (the obstacle moved
+// on, or a track was dropped). Past Tr + eps the usual failsafe applies.
+void Mission::evade(const Vec3f& pos, float now_s) {
+  if (!tracker_.ready() || config_.evade_distance_m < 0.0f) return;
   obstacle_count_ = tracker_.forecasts(obstacles_, cap::kMaxTracks);
-  const float radius = guidance_.hold_radius_m();
-  if (!evading_) {
-    bool near = false;
-    for (std::size_t i = 0; i < obstacle_count_ && !near; ++i) {
-      const Vec3f c = obstacles_[i].centre_at(now_s);
-      const float dn = pos.x() - c.x(), de = pos.y() - c.y();
-      const float zone = obstacles_[i].boundary_at(now_s) + config_.point_clearance_m;
-      near = std::sqrt(dn * dn + de * de) - zone < config_.evade_distance_m;
+  last_evade_check_s_ = now_s;
+  const float from = evading_ ? evade_arc_m_ : arc_now();
+  // Where the vehicle is on the path, not where the plan's timing puts it: a vehicle held back is
+  // behind its schedule, and the time-based check (Planner::check_current) would look past the
+  // obstacle it is still in front of.
+  if (!path_enters_zone(from, config_.evade_distance_m, now_s)) {
+    if (evading_) {  // the way ahead is clear again: fly the path on
+      evading_ = false;
+      follow_current_path();
+      emit(MissionEventType::EvadeEnd, now_s, pos.x(), pos.y());
     }
-    if (!near) return false;
+    return;
   }
+  const float radius = guidance_.hold_radius_m();
   Vec3f centre = evading_ ? evade_centre_ : Vec3f(pos.x(), pos.y(), pos.z());
   const bool moved = move_clear(centre, radius, now_s, true);
   // A point that cannot be placed (coast, volume): stop where the vehicle is, which at least
   // does not fly on into the obstacle.
   if (moved && !placeable(centre, radius)) centre = Vec3f(pos.x(), pos.y(), pos.z());
   if (!evading_ || moved) {
+    // Logged when the hold begins and when it has moved 10 m since (a growing boundary moves
+    // it a little at every check).
+    if (!evading_ || (centre - evade_logged_m_).norm() >= 10.0f) {
+      evade_logged_m_ = centre;
+      emit(MissionEventType::EvadeHold, now_s, centre.x(), centre.y());
+    }
+    if (!evading_) evade_arc_m_ = from;
     evading_ = true;
     evade_centre_ = centre;
     guidance_.hold(evade_centre_);
-    emit(MissionEventType::EvadeHold, now_s, centre.x(), centre.y());
   }
-  last_evade_check_s_ = now_s;
-  return true;
 }
 
 void Mission::tick(const hal::NavEstimate& nav, float now_s) {
@@ -409,7 +451,7 @@ void Mission::tick(const hal::NavEstimate& nav, float now_s) {
             break;
           }
           // Not even a collision-free late path: near the obstacle, stop and hold clear of it.
-          if (last_reason_ == plan::ReplanReason::PredictedViolation && !path_feasible_) (void)evade(pos, now_s);
+          if (last_reason_ == plan::ReplanReason::PredictedViolation && !path_feasible_) evade(pos, now_s);
           // The warm start stayed near the path being flown and found nothing feasible: the next
           // attempt starts cold with the first plan's budget (a wider search), not the same again.
           escalate_ = true;
@@ -423,7 +465,7 @@ void Mission::tick(const hal::NavEstimate& nav, float now_s) {
         }
       }
       // Holding clear: follow a moving obstacle's forecast (the hold point moves away from it).
-      if (evading_ && now_s - last_evade_check_s_ >= config_.check_interval_s) (void)evade(pos, now_s);
+      if (evading_ && !replanning_ && now_s - last_evade_check_s_ >= config_.check_interval_s) evade(pos, now_s);
       if ((pos - point_of(request_)).norm() < config_.arrive_radius_m) {
         evading_ = false;
         emit(MissionEventType::Arrived, now_s, now_s - tr);
@@ -446,6 +488,16 @@ void Mission::tick(const hal::NavEstimate& nav, float now_s) {
           path_feasible_ = !r.ok() || r.value().collision <= 0.0f;
           last_check_collision_ = r.ok() ? r.value().collision : 0.0f;
           last_check_obstacle_m_ = r.ok() ? r.value().min_obstacle_clearance_m : 0.0f;
+          // The time-based check follows the plan's schedule; the vehicle may be behind it (held
+          // back by an evade hold, or by the current). The stretch right ahead of where it is
+          // entering a boundary is a predicted violation too; while holding clear the path stays
+          // refused (re-planning goes on) until evade() finds the way ahead clear.
+          if (path_feasible_ && config_.evade_distance_m >= 0.0f &&
+              (evading_ || (guidance_.mode() == GuidanceMode::FollowPath &&
+                            path_enters_zone(arc_now(), config_.evade_distance_m, now_s)))) {
+            path_feasible_ = false;
+            last_check_collision_ = -1.0f;  // logged: flagged by the look-ahead, not by the cost
+          }
         }
         const plan::ReplanReason reason = monitor_.check(inputs(guidance_.cross_track_m(), path_feasible_));
         const bool urgent = reason == plan::ReplanReason::NewRendezvous || reason == plan::ReplanReason::PredictedViolation;

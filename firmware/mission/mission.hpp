@@ -48,8 +48,9 @@ enum class MissionEventType : std::uint8_t {
   AvoidanceAccepted,  // no feasible re-plan, but a collision-free late one replaced a colliding path
   LoiterMoved,      // the loiter circle moved clear of a tracked obstacle: value_a/b = new centre N/E
   LoiterHold,       // no clear circle (coast): holding position instead
-  EvadeHold,        // transit: the flown path collides, no path avoids it, an obstacle is near:
-                    // holding clear at value_a/b = N/E (re-planning goes on)
+  EvadeHold,        // transit: the flown path enters an obstacle's boundary within evade_distance_m
+                    // and no path avoids it: holding clear at value_a/b = N/E (re-planning goes on)
+  EvadeEnd,         // the way ahead is clear again: following the path on from value_a/b = N/E
 };
 const char* to_string(MissionEventType t);
 
@@ -75,7 +76,7 @@ struct MissionConfig {
   float check_interval_s = 5.0f;     // how often the flown path is re-checked in the latest world
   std::uint16_t plan_iterations = 100;   // first plan: population x this evaluations
   std::uint16_t replan_iterations = 30;  // warm re-plans: population x this evaluations
-  float evade_distance_m = 100.0f;   // evade hold when an obstacle's zone is this close (40 s at 2.5 m/s); < 0: never
+  float evade_distance_m = 60.0f;    // evade hold when the flown path enters a boundary this far ahead; < 0: never
 };
 
 class Mission {
@@ -120,7 +121,9 @@ class Mission {
   bool move_clear(Vec3f& centre, float radius, float now_s, bool disc) const;
   bool placeable(const Vec3f& centre, float radius) const;
   void keep_loiter_clear(const Vec3f& pos, float now_s);
-  bool evade(const Vec3f& pos, float now_s);
+  float arc_now() const;
+  bool path_enters_zone(float from_arc_m, float ahead_m, float now_s) const;
+  void evade(const Vec3f& pos, float now_s);
   plan::ReplanInputs inputs(float cross_track_m, bool feasible) const;
 
   plan::Planner& planner_;
@@ -144,6 +147,8 @@ class Mission {
   float last_loiter_check_s_ = -1e9f;
   bool evading_ = false;                 // transit, holding clear of an obstacle (evade)
   Vec3f evade_centre_ = Vec3f::Zero();
+  float evade_arc_m_ = 0.0f;             // where on the flown path the hold began
+  Vec3f evade_logged_m_ = Vec3f::Zero(); // the hold point last logged
   float last_evade_check_s_ = -1e9f;
   float last_replan_s_ = -1e9f;
   float last_check_s_ = -1e9f;

@@ -740,6 +740,8 @@ bool event_style(const json& e, EventStyle& out) {
   else if (type == "message_acked") out = {3, 'o', "fill:#1f77b4;stroke:#000", "ack"};
   else if (type.find("retr") != std::string::npos) out = {3, '^', "fill:#ff7f0e;stroke:#000", "retry"};
   else if (type.find("given_up") != std::string::npos) out = {3, 'x', "stroke:#800;stroke-width:2.5", "given up"};
+  else if (type == "evade_hold") out = {3, 's', "fill:#ff7f0e;stroke:#000", "evade"};
+  else if (type == "evade_end") out = {3, 's', "fill:#fff;stroke:#ff7f0e;stroke-width:2", "evade end"};
   else if (type == "arrived" || type == "rendezvous" || type == "met") out = {3, 's', "fill:#111;stroke:#111", type == "arrived" ? "arrived" : "met"};
   else out = {3, 'o', "fill:#ddd;stroke:#777", ""};
   return true;

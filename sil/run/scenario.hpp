@@ -45,7 +45,7 @@ struct FollowerSpec {
   std::array<double, 3> start{500.0, 500.0, 30.0};
   double heading_deg = 0.0;
   double loiter_radius_m = 150.0;
-  double evade_distance_m = 100.0;  // firmware MissionConfig::evade_distance_m (docs/mission.md)
+  double evade_distance_m = 60.0;   // firmware MissionConfig::evade_distance_m (docs/mission.md)
   sim::FollowerParams dynamics{};
 };
 
