@@ -39,6 +39,8 @@ class Guidance {
   // Fraction of the path's length already passed (FollowPath), 0..1.
   float progress() const { return progress_; }
   float remaining_m() const { return remaining_m_; }
+  // How far along the followed path the vehicle is (its nearest point), m.
+  float along_m() const { return count_ > 0 ? arc_[count_ - 1] - remaining_m_ : 0.0f; }
   const Vec3f& target_m() const { return target_m_; }
   float hold_radius_m() const { return config_.hold_radius_m; }
   float speed_mps() const { return config_.speed_mps; }

@@ -273,14 +273,6 @@ void Mission::keep_loiter_clear(const Vec3f& pos, float now_s) {
   }
 }
 
-// How far along the path being flown the vehicle is (guidance's nearest point).
-float Mission::arc_now() const {
-  float total = 0.0f;
-  for (std::uint16_t k = 0; k + 1 < path_samples_.samples; ++k)
-    total += (path_samples_.position_m[k + 1] - path_samples_.position_m[k]).norm();
-  return total - guidance_.remaining_m();
-}
-
 // True when the path being flown, from the vehicle's place on it (`from_arc_m` along it) over
 // the next `ahead_m`, enters a tracked obstacle's 2-sigma boundary at the time the vehicle gets
 // there (guidance speed), checked every kStepM along the path.
@@ -320,7 +312,7 @@ void Mission::evade(const Vec3f& pos, float now_s) {
   if (!tracker_.ready() || config_.evade_distance_m < 0.0f) return;
   obstacle_count_ = tracker_.forecasts(obstacles_, cap::kMaxTracks);
   last_evade_check_s_ = now_s;
-  const float from = evading_ ? evade_arc_m_ : arc_now();
+  const float from = evading_ ? evade_arc_m_ : guidance_.along_m();
   // Where the vehicle is on the path, not where the plan's timing puts it: a vehicle held back is
   // behind its schedule, and the time-based check (Planner::check_current) would look past the
   // obstacle it is still in front of.
@@ -494,7 +486,7 @@ void Mission::tick(const hal::NavEstimate& nav, float now_s) {
           // refused (re-planning goes on) until evade() finds the way ahead clear.
           if (path_feasible_ && config_.evade_distance_m >= 0.0f &&
               (evading_ || (guidance_.mode() == GuidanceMode::FollowPath &&
-                            path_enters_zone(arc_now(), config_.evade_distance_m, now_s)))) {
+                            path_enters_zone(guidance_.along_m(), config_.evade_distance_m, now_s)))) {
             path_feasible_ = false;
             last_check_collision_ = -1.0f;  // logged: flagged by the look-ahead, not by the cost
           }

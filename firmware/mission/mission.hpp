@@ -121,7 +121,6 @@ class Mission {
   bool move_clear(Vec3f& centre, float radius, float now_s, bool disc) const;
   bool placeable(const Vec3f& centre, float radius) const;
   void keep_loiter_clear(const Vec3f& pos, float now_s);
-  float arc_now() const;
   bool path_enters_zone(float from_arc_m, float ahead_m, float now_s) const;
   void evade(const Vec3f& pos, float now_s);
   plan::ReplanInputs inputs(float cross_track_m, bool feasible) const;

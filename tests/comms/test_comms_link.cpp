@@ -3,13 +3,13 @@
 // every rejection by reason. The peer is played by the test with encode_frame directly.
 #include <cstdint>
 #include <cstring>
-#include <deque>
 #include <limits>
 #include <vector>
 
 #include "firmware/comms/frame_codec.hpp"
 #include "firmware/comms/link.hpp"
 #include "hal/interfaces.hpp"
+#include "tests/support/fakes.hpp"
 
 #include <CppUTest/TestHarness.h>
 
@@ -18,27 +18,7 @@ using namespace rdv::comms;
 
 namespace {
 
-// A modem the test drives: inbox frames are "received", transmitted frames are recorded,
-// `busy` makes transmit() refuse (half duplex, or a frame on the air).
-class FakeModem final : public hal::Modem {
- public:
-  bool receive(hal::ModemFrame& out) override {
-    if (inbox.empty()) return false;
-    out = inbox.front();
-    inbox.pop_front();
-    return true;
-  }
-  bool transmit(const hal::ModemFrame& frame) override {
-    ++transmit_calls;
-    if (busy) return false;
-    sent.push_back(frame);
-    return true;
-  }
-  std::deque<hal::ModemFrame> inbox;
-  std::vector<hal::ModemFrame> sent;
-  bool busy = false;
-  int transmit_calls = 0;
-};
+using test::FakeModem;
 
 constexpr std::uint8_t kLeader = 1;
 constexpr std::uint8_t kFollower = 2;

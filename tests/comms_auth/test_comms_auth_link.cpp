@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
-#include <deque>
 #include <map>
 #include <set>
 #include <vector>
@@ -19,6 +18,7 @@
 #include "firmware/comms/siphash.hpp"
 #include "firmware/core/rng.hpp"
 #include "hal/interfaces.hpp"
+#include "tests/support/fakes.hpp"
 
 #include <CppUTest/TestHarness.h>
 
@@ -27,21 +27,7 @@ using namespace rdv::comms;
 
 namespace {
 
-class FakeModem final : public hal::Modem {
- public:
-  bool receive(hal::ModemFrame& out) override {
-    if (inbox.empty()) return false;
-    out = inbox.front();
-    inbox.pop_front();
-    return true;
-  }
-  bool transmit(const hal::ModemFrame& frame) override {
-    sent.push_back(frame);
-    return true;
-  }
-  std::deque<hal::ModemFrame> inbox;
-  std::vector<hal::ModemFrame> sent;
-};
+using test::FakeModem;
 
 // Non-volatile records in a map; `refuse` makes store() fail (a worn or busy flash).
 class FakeMissionData final : public hal::MissionData {

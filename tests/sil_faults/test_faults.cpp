@@ -17,6 +17,7 @@
 #include "firmware/comms/siphash.hpp"
 #include "sil/run/scenario.hpp"
 #include "sil/sim/faults.hpp"
+#include "tests/support/fakes.hpp"
 
 #include <CppUTest/TestHarness.h>
 #include <CppUTest/MemoryLeakWarningPlugin.h>
@@ -30,17 +31,6 @@ constexpr std::uint8_t kLeader = 2;
 constexpr std::uint8_t kFollower = 1;
 const char* const kKeyHex = "000102030405060708090a0b0c0d0e0f";  // the reference test key, test data
 
-class QueueModem final : public hal::Modem {
- public:
-  bool receive(hal::ModemFrame& out) override {
-    if (inbox.empty()) return false;
-    out = inbox.front();
-    inbox.pop_front();
-    return true;
-  }
-  bool transmit(const hal::ModemFrame&) override { return true; }
-  std::deque<hal::ModemFrame> inbox;
-};
 
 hal::ModemFrame sealed_request(std::uint32_t counter, std::uint16_t request_id) {
   comms::RendezvousRequest r;
@@ -84,7 +74,7 @@ struct Bench {
     }
     return delivered;
   }
-  QueueModem inner;
+  test::FakeModem inner;
   sim::FaultContext ctx;
   sim::FaultyModem faulty;
   comms::SipHashAuthenticator auth;

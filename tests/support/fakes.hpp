@@ -1,7 +1,8 @@
 // tests/support/fakes.hpp — HAL fakes for unit tests: a clock the test moves, a log that keeps
-// lines. Host-only test code (may use the standard library).
+// lines, a modem the test drives. Host-only test code (may use the standard library).
 #pragma once
 #include <cstdint>
+#include <deque>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,28 @@ class RecordingLog final : public hal::LogSink {
     lines.push_back({level, component, text});
   }
   std::vector<Line> lines;
+};
+
+// A modem the test drives: inbox frames are "received", transmitted frames are recorded,
+// `busy` makes transmit() refuse (half duplex, or a frame on the air).
+class FakeModem final : public hal::Modem {
+ public:
+  bool receive(hal::ModemFrame& out) override {
+    if (inbox.empty()) return false;
+    out = inbox.front();
+    inbox.pop_front();
+    return true;
+  }
+  bool transmit(const hal::ModemFrame& frame) override {
+    ++transmit_calls;
+    if (busy) return false;
+    sent.push_back(frame);
+    return true;
+  }
+  std::deque<hal::ModemFrame> inbox;
+  std::vector<hal::ModemFrame> sent;
+  bool busy = false;
+  int transmit_calls = 0;
 };
 
 }  // namespace rdv::test
