@@ -15,6 +15,7 @@ namespace rdv::hal {
 class Clock {
  public:
   virtual TimeUs now_us() const = 0;
+
  protected:
   ~Clock() = default;
 };
@@ -23,6 +24,7 @@ class Navigation {
  public:
   // Latest estimate; returns false when none is available yet.
   virtual bool latest(NavEstimate& out) = 0;
+
  protected:
   ~Navigation() = default;
 };
@@ -31,6 +33,7 @@ class Sonar {
  public:
   // Pops the next complete scan since the last call; false when there is none.
   virtual bool poll(SonarScan& out) = 0;
+
  protected:
   ~Sonar() = default;
 };
@@ -39,6 +42,7 @@ class Hadcp {
  public:
   // Pops the next profile since the last call; false when there is none.
   virtual bool poll(HadcpProfile& out) = 0;
+
  protected:
   ~Hadcp() = default;
 };
@@ -50,6 +54,7 @@ class Modem {
   // Queues one frame for transmission; false when the modem cannot take it now (busy, half
   // duplex). The caller keeps the frame and retries.
   virtual bool transmit(const ModemFrame& frame) = 0;
+
  protected:
   ~Modem() = default;
 };
@@ -57,6 +62,7 @@ class Modem {
 class Autopilot {
  public:
   virtual void command(const AutopilotSetpoint& setpoint) = 0;
+
  protected:
   ~Autopilot() = default;
 };
@@ -65,6 +71,7 @@ class LogSink {
  public:
   // `text` is NUL-terminated and at most kLogLineBytes long; the sink copies it.
   virtual void write(LogLevel level, const char* component, const char* text) = 0;
+
  protected:
   ~LogSink() = default;
 };
@@ -78,6 +85,7 @@ class MissionData {
   // load returns the number of bytes copied, 0 when the record does not exist.
   virtual std::size_t load(std::uint16_t key, std::uint8_t* out, std::size_t capacity) = 0;
   virtual bool store(std::uint16_t key, const std::uint8_t* data, std::size_t length) = 0;
+
  protected:
   ~MissionData() = default;
 };

@@ -17,12 +17,12 @@ struct NavEstimate {
   double north_m = 0.0;
   double east_m = 0.0;
   double depth_m = 0.0;
-  float heading_rad = 0.0f;      // yaw, 0 = north, positive towards east
-  float pitch_rad = 0.0f;        // positive nose up
-  float vel_north_mps = 0.0f;    // over ground
+  float heading_rad = 0.0f;    // yaw, 0 = north, positive towards east
+  float pitch_rad = 0.0f;      // positive nose up
+  float vel_north_mps = 0.0f;  // over ground
   float vel_east_mps = 0.0f;
   float vel_down_mps = 0.0f;
-  float position_sigma_m = 0.0f; // 1-sigma horizontal uncertainty claimed by the navigator
+  float position_sigma_m = 0.0f;  // 1-sigma horizontal uncertainty claimed by the navigator
   bool valid = false;
 };
 
@@ -84,7 +84,7 @@ struct MapView {
   double origin_east_m = 0.0;   // local east of the raster's left edge
   double utm_easting0_m = 0.0;  // UTM coordinates of the local frame origin (for exports)
   double utm_northing0_m = 0.0;
-  std::int16_t utm_zone = 0;    // 1..60, negative for the southern hemisphere
+  std::int16_t utm_zone = 0;  // 1..60, negative for the southern hemisphere
 };
 
 // A gridded current forecast: u (north), v (east), w (down) in m/s at nodes

@@ -104,8 +104,8 @@ void VehicleApp::run_frame() {
 void VehicleApp::task_navigation(VehicleApp& a) {
   hal::NavEstimate n;
   if (a.hal_.navigation.latest(n)) {
-    const bool finite = std::isfinite(n.north_m) && std::isfinite(n.east_m) && std::isfinite(n.depth_m) &&
-                        std::isfinite(n.heading_rad);
+    const bool finite =
+        std::isfinite(n.north_m) && std::isfinite(n.east_m) && std::isfinite(n.depth_m) && std::isfinite(n.heading_rad);
     if (finite) {
       a.nav_ = n;
     } else {
@@ -136,21 +136,30 @@ void VehicleApp::task_modem(VehicleApp& a) {
   while (a.link_.receive(rx)) {
     if (rx.header.source_id != a.config_.leader_id) continue;
     a.mission_.on_leader_heard(seconds(now));
-    if (rx.message.type == comms::MessageType::RendezvousRequest) a.mission_.on_request(rx.message.request, seconds(now));
+    if (rx.message.type == comms::MessageType::RendezvousRequest)
+      a.mission_.on_request(rx.message.request, seconds(now));
   }
   comms::Message out;
   while (a.mission_.pop_outgoing(out)) {
     const Result<std::uint32_t> sent = a.link_.send(out, a.config_.leader_id, now);
     LineBuilder<hal::kLogLineBytes> line;
-    line.put("type=").put(sent.ok() ? "message_queued" : "message_refused").put(" message=").put(comms::to_string(out.type));
-    if (!sent.ok()) line.put(" reason=").put(to_string(sent.status()));
-    else line.put(" counter=").put_u64(sent.value());
+    line.put("type=")
+        .put(sent.ok() ? "message_queued" : "message_refused")
+        .put(" message=")
+        .put(comms::to_string(out.type));
+    if (!sent.ok())
+      line.put(" reason=").put(to_string(sent.status()));
+    else
+      line.put(" counter=").put_u64(sent.value());
     a.log(sent.ok() ? hal::LogLevel::Info : hal::LogLevel::Warn, "event", line.c_str());
   }
   comms::SendOutcome o;
   while (a.link_.pop_outcome(o)) {
     LineBuilder<hal::kLogLineBytes> line;
-    line.put("type=").put(o.delivered ? "message_acked" : "message_given_up").put(" message=").put(comms::to_string(o.type));
+    line.put("type=")
+        .put(o.delivered ? "message_acked" : "message_given_up")
+        .put(" message=")
+        .put(comms::to_string(o.type));
     line.put(" counter=").put_u64(o.counter).put(" transmissions=").put_u64(o.transmissions);
     a.log(o.delivered ? hal::LogLevel::Info : hal::LogLevel::Warn, "event", line.c_str());
   }
@@ -208,20 +217,12 @@ void VehicleApp::log_event(const mission::MissionEvent& e) {
     case mission::MissionEventType::RequestRejected:
       line.put(" reason=").put(comms::to_string(static_cast<comms::CancelReason>(e.code)));
       break;
-    case mission::MissionEventType::ProceedSent:
-      line.put(" eta=").put_fixed(e.value_a, 1);
-      break;
-    case mission::MissionEventType::RequestReceived:
-      line.put(" tr=").put_fixed(e.value_a, 1);
-      break;
+    case mission::MissionEventType::ProceedSent: line.put(" eta=").put_fixed(e.value_a, 1); break;
+    case mission::MissionEventType::RequestReceived: line.put(" tr=").put_fixed(e.value_a, 1); break;
     case mission::MissionEventType::Arrived:
     case mission::MissionEventType::Met:
-    case mission::MissionEventType::Failsafe:
-      line.put(" t_minus_tr=").put_fixed(e.value_a, 1);
-      break;
-    case mission::MissionEventType::ModemSilence:
-      line.put(" silent_s=").put_fixed(e.value_a, 1);
-      break;
+    case mission::MissionEventType::Failsafe: line.put(" t_minus_tr=").put_fixed(e.value_a, 1); break;
+    case mission::MissionEventType::ModemSilence: line.put(" silent_s=").put_fixed(e.value_a, 1); break;
     case mission::MissionEventType::LoiterMoved:
     case mission::MissionEventType::LoiterHold:
     case mission::MissionEventType::EvadeHold:

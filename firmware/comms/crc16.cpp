@@ -12,8 +12,8 @@ constexpr Crc16Table make_table() {
   for (unsigned b = 0; b < 256; ++b) {
     auto crc = static_cast<std::uint16_t>(b << 8);
     for (int i = 0; i < 8; ++i) {
-      crc = (crc & 0x8000u) ? static_cast<std::uint16_t>((crc << 1) ^ kCrc16Poly)
-                            : static_cast<std::uint16_t>(crc << 1);
+      crc =
+          (crc & 0x8000u) ? static_cast<std::uint16_t>((crc << 1) ^ kCrc16Poly) : static_cast<std::uint16_t>(crc << 1);
     }
     t.v[b] = crc;
   }

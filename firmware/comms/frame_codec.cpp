@@ -23,8 +23,7 @@ class PayloadWriter {
     std::int64_t code = 0;
     status_ = quantise(value, q, code);
     if (status_ != Status::Ok) return;
-    status_ = q.is_signed ? w_.put_signed(code, q.bits)
-                          : w_.put(static_cast<std::uint64_t>(code), q.bits);
+    status_ = q.is_signed ? w_.put_signed(code, q.bits) : w_.put(static_cast<std::uint64_t>(code), q.bits);
   }
   void put_angle(float angle_rad) {
     if (status_ != Status::Ok) return;
@@ -84,9 +83,7 @@ Status encode_payload(const Message& m, std::uint8_t* payload) {
       w.put_quantity(c.follower_depth_m, kDepthQ);
       break;
     }
-    case MessageType::Ack:
-      w.put_uint(m.ack.acked_counter, kAckCounterBits, 0, 0xFFFFFFFFu);
-      break;
+    case MessageType::Ack: w.put_uint(m.ack.acked_counter, kAckCounterBits, 0, 0xFFFFFFFFu); break;
     case MessageType::LeaderStatus: {
       const LeaderStatus& s = m.leader_status;
       w.put_quantity(s.north_m, kPositionQ);
@@ -97,8 +94,7 @@ Status encode_payload(const Message& m, std::uint8_t* payload) {
       w.put_quantity(s.fix_time_s, kMissionTimeQ);
       break;
     }
-    default:
-      return Status::InvalidArgument;
+    default: return Status::InvalidArgument;
   }
   return w.finish();
 }
@@ -146,8 +142,10 @@ class PayloadReader {
     while (error_ == FrameError::None && r_.bits_left() > 0) {
       const auto n = static_cast<unsigned>(r_.bits_left() > 32 ? 32 : r_.bits_left());
       std::uint64_t raw = 0;
-      if (r_.get(n, raw) != Status::Ok) error_ = FrameError::BadLength;
-      else if (raw != 0) error_ = FrameError::ReservedBitsSet;
+      if (r_.get(n, raw) != Status::Ok)
+        error_ = FrameError::BadLength;
+      else if (raw != 0)
+        error_ = FrameError::ReservedBitsSet;
     }
     return error_;
   }
@@ -208,8 +206,7 @@ FrameError decode_payload(const std::uint8_t* payload, Message& m) {
       s.fix_time_s = r.get_quantity(kMissionTimeQ);
       break;
     }
-    default:
-      return FrameError::UnknownType;
+    default: return FrameError::UnknownType;
   }
   return r.finish();
 }
@@ -225,9 +222,7 @@ std::uint64_t get_be(const std::uint8_t* p, std::size_t bytes) {
   return v;
 }
 
-void seal_crc(std::uint8_t* bytes) {
-  put_be(bytes + kOffsetCrc, crc16_ccitt(bytes, kOffsetCrc), 2);
-}
+void seal_crc(std::uint8_t* bytes) { put_be(bytes + kOffsetCrc, crc16_ccitt(bytes, kOffsetCrc), 2); }
 
 }  // namespace
 
@@ -257,9 +252,7 @@ Status quantise(double value, const Quantity& q, std::int64_t& code) {
   return Status::Ok;
 }
 
-double dequantise(std::int64_t code, const Quantity& q) {
-  return static_cast<double>(code) / q.scale;
-}
+double dequantise(std::int64_t code, const Quantity& q) { return static_cast<double>(code) / q.scale; }
 
 Status quantise_angle(float angle_rad, std::uint32_t& code) {
   const auto a = static_cast<double>(angle_rad);
@@ -278,13 +271,13 @@ Status quantise_angle(float angle_rad, std::uint32_t& code) {
 
 float dequantise_angle(std::uint32_t code) {
   constexpr double kRadPerCode = fm::kTwoPi / static_cast<double>(kAngleCodes);
-  const std::int64_t c = code <= kAngleCodes / 2 ? static_cast<std::int64_t>(code)
-                                                 : static_cast<std::int64_t>(code) - kAngleCodes;
+  const std::int64_t c =
+      code <= kAngleCodes / 2 ? static_cast<std::int64_t>(code) : static_cast<std::int64_t>(code) - kAngleCodes;
   return static_cast<float>(static_cast<double>(c) * kRadPerCode);
 }
 
-Status encode_frame(const Message& message, std::uint8_t source_id, std::uint8_t destination_id,
-                    std::uint32_t counter, hal::ModemFrame& out) {
+Status encode_frame(const Message& message, std::uint8_t source_id, std::uint8_t destination_id, std::uint32_t counter,
+                    hal::ModemFrame& out) {
   out.length = 0;
   std::uint8_t bytes[kFrameBytes] = {};
   const auto type = static_cast<std::uint8_t>(message.type);
@@ -323,9 +316,7 @@ FrameError check_envelope(const hal::ModemFrame& frame) {
   return check_envelope(frame.bytes, frame.length);
 }
 
-std::uint64_t read_tag(const hal::ModemFrame& frame) {
-  return get_be(frame.bytes + kOffsetTag, kTagBytes);
-}
+std::uint64_t read_tag(const hal::ModemFrame& frame) { return get_be(frame.bytes + kOffsetTag, kTagBytes); }
 
 FrameError decode_frame(const std::uint8_t* bytes, std::size_t length, DecodedFrame& out) {
   const FrameError envelope = check_envelope(bytes, length);

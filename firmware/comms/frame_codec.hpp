@@ -73,9 +73,8 @@ const char* to_string(FrameError e);
 // Every field is validated: NaN/inf -> NotFinite, outside its documented range -> OutOfRange,
 // an unassigned enum value -> OutOfRange, unknown type -> InvalidArgument. On failure `out` is
 // left with length 0.
-[[nodiscard]] Status encode_frame(const Message& message, std::uint8_t source_id,
-                                  std::uint8_t destination_id, std::uint32_t counter,
-                                  hal::ModemFrame& out);
+[[nodiscard]] Status encode_frame(const Message& message, std::uint8_t source_id, std::uint8_t destination_id,
+                                  std::uint32_t counter, hal::ModemFrame& out);
 
 // Writes the 64-bit tag into an encoded frame and recomputes the CRC (issue 7: compute the MAC
 // over bytes [0, kMacCoveredBytes) of the encoded frame, then call this).
@@ -89,8 +88,7 @@ void write_tag(hal::ModemFrame& frame, std::uint64_t tag);
 std::uint64_t read_tag(const hal::ModemFrame& frame);
 
 // Decodes and checks one received frame. `out` is meaningful only when the result is None.
-[[nodiscard]] FrameError decode_frame(const std::uint8_t* bytes, std::size_t length,
-                                      DecodedFrame& out);
+[[nodiscard]] FrameError decode_frame(const std::uint8_t* bytes, std::size_t length, DecodedFrame& out);
 [[nodiscard]] FrameError decode_frame(const hal::ModemFrame& frame, DecodedFrame& out);
 
 // Quantisation helpers, exposed for tests and for callers that want to pre-check a value.

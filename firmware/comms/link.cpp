@@ -24,8 +24,7 @@ std::uint64_t get_be(const std::uint8_t* p, std::size_t bytes) {
 }  // namespace
 
 Status Link::configure(const LinkConfig& config) {
-  if (config.own_id == kBroadcastId || config.retry_interval_us == 0 ||
-      config.first_counter == 0) {
+  if (config.own_id == kBroadcastId || config.retry_interval_us == 0 || config.first_counter == 0) {
     return Status::InvalidArgument;
   }
   if (config.authenticator != nullptr && !config.authenticator->keyed()) return Status::NotReady;
@@ -61,7 +60,8 @@ Status Link::load_record() {
   Peer restored[cap::kMaxLinkPeers]{};
   if (n == kLegacyRecordBytes) {
     bound = (static_cast<std::uint64_t>(rec[0]) | static_cast<std::uint64_t>(rec[1]) << 8 |
-             static_cast<std::uint64_t>(rec[2]) << 16 | static_cast<std::uint64_t>(rec[3]) << 24) + 1;
+             static_cast<std::uint64_t>(rec[2]) << 16 | static_cast<std::uint64_t>(rec[3]) << 24) +
+            1;
   } else {
     if (n < kRecordHeaderBytes + 2 || rec[0] != kRecordMagic || rec[1] != kRecordFormat) {
       return Status::Corrupt;
@@ -167,8 +167,7 @@ Status Link::encode_sealed(const Message& m, std::uint8_t destination_id, hal::M
   return Status::Ok;
 }
 
-Result<std::uint32_t> Link::send(const Message& message, std::uint8_t destination_id,
-                                 hal::TimeUs now_us) {
+Result<std::uint32_t> Link::send(const Message& message, std::uint8_t destination_id, hal::TimeUs now_us) {
   if (!configured_) return Status::NotReady;
   if (message.type == MessageType::Ack || destination_id == config_.own_id) {
     return Status::InvalidArgument;
@@ -340,8 +339,7 @@ void Link::queue_ack(std::uint8_t destination_id, std::uint32_t acked_counter) {
 
 void Link::handle_ack(std::uint8_t source_id, std::uint32_t acked_counter) {
   for (TxSlot& s : tx_) {
-    if (s.used && s.reliable && s.transmissions > 0 && s.counter == acked_counter &&
-        s.destination_id == source_id) {
+    if (s.used && s.reliable && s.transmissions > 0 && s.counter == acked_counter && s.destination_id == source_id) {
       ++counters_.acked;
       finish(s, true);
       return;
@@ -392,8 +390,7 @@ void Link::handle_frame(const hal::ModemFrame& frame) {
       // "Stop sending this frame: I hold it or something newer from you."
       if (wants_ack) queue_ack(h.source_id, h.counter);
       return;
-    case Freshness::New:
-      break;
+    case Freshness::New: break;
   }
   if (h.type == MessageType::Ack) {
     mark_seen(*peer, h.counter);

@@ -36,7 +36,7 @@ struct LinkConfig {
   // round trip: 2 x (airtime ~3 s + range / 1500 m/s) + the peer's turnaround; 20 s covers
   // about 5 km of range at 80 bit/s.
   hal::TimeUs retry_interval_us = 20'000'000;
-  std::uint8_t max_retries = 5;    // retransmissions after the first, then give up
+  std::uint8_t max_retries = 5;  // retransmissions after the first, then give up
   // The first counter when there is no stored record (a fresh vehicle). With `store`, the
   // stored reservation overrides it whenever it is higher (a counter is never reused).
   std::uint32_t first_counter = 1;
@@ -56,28 +56,28 @@ inline constexpr std::uint32_t kCounterReserveLowWater = 16;
 
 // Counters since configure(). `rejected` is indexed by FrameError.
 struct LinkCounters {
-  std::uint32_t sent = 0;              // frames handed to the modem the first time (incl. acks)
-  std::uint32_t retried = 0;           // retransmissions of unacknowledged frames
-  std::uint32_t acked = 0;             // reliable frames acknowledged by their destination
-  std::uint32_t given_up = 0;          // reliable frames dropped after max_retries
-  std::uint32_t acks_sent = 0;         // acknowledgements handed to the modem (part of `sent`)
-  std::uint32_t busy = 0;              // transmit() refused (half duplex): frame kept for later
-  std::uint32_t tx_queue_full = 0;     // send() refused for lack of a slot
-  std::uint32_t ack_queue_full = 0;    // an ack not queued (the peer's retry will ask again)
-  std::uint32_t received = 0;          // frames accepted (delivered messages and acks)
+  std::uint32_t sent = 0;            // frames handed to the modem the first time (incl. acks)
+  std::uint32_t retried = 0;         // retransmissions of unacknowledged frames
+  std::uint32_t acked = 0;           // reliable frames acknowledged by their destination
+  std::uint32_t given_up = 0;        // reliable frames dropped after max_retries
+  std::uint32_t acks_sent = 0;       // acknowledgements handed to the modem (part of `sent`)
+  std::uint32_t busy = 0;            // transmit() refused (half duplex): frame kept for later
+  std::uint32_t tx_queue_full = 0;   // send() refused for lack of a slot
+  std::uint32_t ack_queue_full = 0;  // an ack not queued (the peer's retry will ask again)
+  std::uint32_t received = 0;        // frames accepted (delivered messages and acks)
   // Every refused frame by reason. rejected[BadCrc] is channel corruption; rejected[BadTag] is a
   // frame with a good CRC whose MAC does not verify: a forgery (or a wrong key).
   std::uint32_t rejected[kFrameErrorCount] = {};
-  std::uint32_t duplicates = 0;        // replayed counter: already accepted from that source
-  std::uint32_t stale = 0;             // old counter: below that source's replay window
-  std::uint32_t not_for_us = 0;        // another destination, or our own source id
-  std::uint32_t unmatched_acks = 0;    // an ack for nothing we wait on (late or foreign)
-  std::uint32_t rx_queue_full = 0;     // accepted frame not deliverable: dropped, not acked
-  std::uint32_t peer_table_full = 0;   // a source beyond kMaxLinkPeers
-  std::uint32_t counter_exhausted = 0; // send() refused: the 32-bit counter is used up
-  std::uint32_t counter_unreserved = 0;// a frame refused: its counter is not durably reserved
-  std::uint32_t records_stored = 0;    // non-volatile link records written
-  std::uint32_t record_store_failed = 0; // MissionData::store refused (retried next poll)
+  std::uint32_t duplicates = 0;           // replayed counter: already accepted from that source
+  std::uint32_t stale = 0;                // old counter: below that source's replay window
+  std::uint32_t not_for_us = 0;           // another destination, or our own source id
+  std::uint32_t unmatched_acks = 0;       // an ack for nothing we wait on (late or foreign)
+  std::uint32_t rx_queue_full = 0;        // accepted frame not deliverable: dropped, not acked
+  std::uint32_t peer_table_full = 0;      // a source beyond kMaxLinkPeers
+  std::uint32_t counter_exhausted = 0;    // send() refused: the 32-bit counter is used up
+  std::uint32_t counter_unreserved = 0;   // a frame refused: its counter is not durably reserved
+  std::uint32_t records_stored = 0;       // non-volatile link records written
+  std::uint32_t record_store_failed = 0;  // MissionData::store refused (retried next poll)
   std::uint32_t forged() const { return rejected[static_cast<std::size_t>(FrameError::BadTag)]; }
   std::uint32_t corrupted() const { return rejected[static_cast<std::size_t>(FrameError::BadCrc)]; }
   std::uint32_t rejected_total() const {
@@ -114,8 +114,7 @@ class Link {
   // newest counter (u32 BE) + seen bitmap (u32 BE), CRC-16/CCITT-FALSE (BE) of all before it.
   static constexpr std::size_t kRecordHeaderBytes = 11;
   static constexpr std::size_t kRecordPeerBytes = 9;
-  static constexpr std::size_t kRecordMaxBytes =
-      kRecordHeaderBytes + kRecordPeerBytes * cap::kMaxLinkPeers + 2;
+  static constexpr std::size_t kRecordMaxBytes = kRecordHeaderBytes + kRecordPeerBytes * cap::kMaxLinkPeers + 2;
 
   explicit Link(hal::Modem& modem) : modem_(modem) {}
   Link(const Link&) = delete;
@@ -132,8 +131,7 @@ class Link {
   // Request/Proceed/Cancel to a unicast id are resent until acknowledged. Returns the frame
   // counter, or: NotReady, InvalidArgument (Ack type, own id as destination), OutOfRange /
   // NotFinite (a field the frame cannot carry), Full (no tx slot, or counter exhausted).
-  [[nodiscard]] Result<std::uint32_t> send(const Message& message, std::uint8_t destination_id,
-                                           hal::TimeUs now_us);
+  [[nodiscard]] Result<std::uint32_t> send(const Message& message, std::uint8_t destination_id, hal::TimeUs now_us);
 
   // One bounded step: drains up to kModemRxQueue received frames, then gives up expired
   // frames, then hands at most one frame (acks first) to the modem.
@@ -147,7 +145,7 @@ class Link {
   std::uint32_t next_counter() const { return next_counter_; }
   // Exclusive bound of the counters durably reserved (2^32 without a store).
   std::uint64_t counter_limit() const { return counter_limit_; }
-  std::size_t frames_pending() const;                            // data frames not yet done
+  std::size_t frames_pending() const;  // data frames not yet done
   std::size_t acks_pending() const { return acks_.size(); }
 
  private:
@@ -184,8 +182,7 @@ class Link {
   static void mark_seen(Peer& p, std::uint32_t counter);
   void handle_ack(std::uint8_t source_id, std::uint32_t acked_counter);
   void queue_ack(std::uint8_t destination_id, std::uint32_t acked_counter);
-  Status encode_sealed(const Message& m, std::uint8_t destination_id, hal::ModemFrame& out,
-                       std::uint32_t& counter);
+  Status encode_sealed(const Message& m, std::uint8_t destination_id, hal::ModemFrame& out, std::uint32_t& counter);
   void finish(TxSlot& slot, bool delivered);
   void transmit_one(hal::TimeUs now_us);
 

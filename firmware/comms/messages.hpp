@@ -43,10 +43,10 @@ struct RendezvousRequest {
 };
 
 struct Proceed {
-  std::uint16_t request_id = 0;  // the request this answers
-  double eta_s = 0.0;            // predicted arrival, mission time (plan start + tf)
-  double planned_tf_s = 0.0;     // the plan's travel time tf (Eq. 8)
-  double follower_north_m = 0.0; // where the follower was when it planned
+  std::uint16_t request_id = 0;   // the request this answers
+  double eta_s = 0.0;             // predicted arrival, mission time (plan start + tf)
+  double planned_tf_s = 0.0;      // the plan's travel time tf (Eq. 8)
+  double follower_north_m = 0.0;  // where the follower was when it planned
   double follower_east_m = 0.0;
   double follower_depth_m = 0.0;
 };
@@ -82,17 +82,41 @@ struct Message {
   Ack ack{};
   LeaderStatus leader_status{};
 
-  static Message of(const RendezvousRequest& m) { Message x; x.type = MessageType::RendezvousRequest; x.request = m; return x; }
-  static Message of(const Proceed& m) { Message x; x.type = MessageType::Proceed; x.proceed = m; return x; }
-  static Message of(const Cancel& m) { Message x; x.type = MessageType::Cancel; x.cancel = m; return x; }
-  static Message of(const Ack& m) { Message x; x.type = MessageType::Ack; x.ack = m; return x; }
-  static Message of(const LeaderStatus& m) { Message x; x.type = MessageType::LeaderStatus; x.leader_status = m; return x; }
+  static Message of(const RendezvousRequest& m) {
+    Message x;
+    x.type = MessageType::RendezvousRequest;
+    x.request = m;
+    return x;
+  }
+  static Message of(const Proceed& m) {
+    Message x;
+    x.type = MessageType::Proceed;
+    x.proceed = m;
+    return x;
+  }
+  static Message of(const Cancel& m) {
+    Message x;
+    x.type = MessageType::Cancel;
+    x.cancel = m;
+    return x;
+  }
+  static Message of(const Ack& m) {
+    Message x;
+    x.type = MessageType::Ack;
+    x.ack = m;
+    return x;
+  }
+  static Message of(const LeaderStatus& m) {
+    Message x;
+    x.type = MessageType::LeaderStatus;
+    x.leader_status = m;
+    return x;
+  }
 };
 
 // Frames of these types are acknowledged and resent until acknowledged (when unicast).
 constexpr bool needs_ack(MessageType t) {
-  return t == MessageType::RendezvousRequest || t == MessageType::Proceed ||
-         t == MessageType::Cancel;
+  return t == MessageType::RendezvousRequest || t == MessageType::Proceed || t == MessageType::Cancel;
 }
 
 constexpr const char* to_string(MessageType t) {

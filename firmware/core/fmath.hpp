@@ -34,7 +34,7 @@ inline bool is_nan(double x) { return x != x; }
 // Round to nearest integer, ties away from zero, with basic operations only.
 inline double round_nearest(double x) {
   constexpr double kTwo52 = 4503599627370496.0;
-  if (!(x < kTwo52 && x > -kTwo52)) return x;  // already integral (or NaN)
+  if (!(x < kTwo52 && x > -kTwo52)) return x;                           // already integral (or NaN)
   double r = x >= 0.0 ? (x + kTwo52) - kTwo52 : (x - kTwo52) + kTwo52;  // round-half-even
   return r;
 }
@@ -55,10 +55,18 @@ inline double exp(double x) {
   const double k = detail::round_nearest(x * kInvLn2);
   const double r = (x - k * kLn2Hi) - k * kLn2Lo;
   double p = 1.0 / 6227020800.0;  // 1/13!
-  constexpr double kInvFact[13] = {1.0 / 479001600.0, 1.0 / 39916800.0, 1.0 / 3628800.0,
-                                   1.0 / 362880.0,    1.0 / 40320.0,    1.0 / 5040.0,
-                                   1.0 / 720.0,       1.0 / 120.0,      1.0 / 24.0,
-                                   1.0 / 6.0,         0.5,              1.0,
+  constexpr double kInvFact[13] = {1.0 / 479001600.0,
+                                   1.0 / 39916800.0,
+                                   1.0 / 3628800.0,
+                                   1.0 / 362880.0,
+                                   1.0 / 40320.0,
+                                   1.0 / 5040.0,
+                                   1.0 / 720.0,
+                                   1.0 / 120.0,
+                                   1.0 / 24.0,
+                                   1.0 / 6.0,
+                                   0.5,
+                                   1.0,
                                    1.0};
   for (double c : kInvFact) p = p * r + c;
   int ki = static_cast<int>(k);
@@ -81,7 +89,7 @@ inline double log(double x) {
   if (x == std::numeric_limits<double>::infinity()) return x;
   int e = 0;
   if (x < 2.2250738585072014e-308) {  // subnormal: lift into the normal range first
-    x *= 18014398509481984.0;          // 2^54
+    x *= 18014398509481984.0;         // 2^54
     e -= 54;
   }
   const std::uint64_t u = detail::bits(x);
@@ -94,9 +102,8 @@ inline double log(double x) {
   const double s = (m - 1.0) / (m + 1.0);
   const double s2 = s * s;
   double p = 1.0 / 23.0;
-  constexpr double kInvOdd[11] = {1.0 / 21.0, 1.0 / 19.0, 1.0 / 17.0, 1.0 / 15.0,
-                                  1.0 / 13.0, 1.0 / 11.0, 1.0 / 9.0,  1.0 / 7.0,
-                                  1.0 / 5.0,  1.0 / 3.0,  1.0};
+  constexpr double kInvOdd[11] = {1.0 / 21.0, 1.0 / 19.0, 1.0 / 17.0, 1.0 / 15.0, 1.0 / 13.0, 1.0 / 11.0,
+                                  1.0 / 9.0,  1.0 / 7.0,  1.0 / 5.0,  1.0 / 3.0,  1.0};
   for (double c : kInvOdd) p = p * s2 + c;
   constexpr double kLn2Hi = 6.93147180369123816490e-01;
   constexpr double kLn2Lo = 1.90821492927058770002e-10;
@@ -120,18 +127,30 @@ inline double reduce_half_pi(double x, int& q) {
 inline double sin_poly(double r) {  // |r| <= pi/4, Taylor to r^19
   const double r2 = r * r;
   double p = -1.0 / 121645100408832000.0;  // -1/19!
-  constexpr double kC[9] = {1.0 / 355687428096000.0, -1.0 / 1307674368000.0, 1.0 / 6227020800.0,
-                            -1.0 / 39916800.0,       1.0 / 362880.0,         -1.0 / 5040.0,
-                            1.0 / 120.0,             -1.0 / 6.0,             1.0};
+  constexpr double kC[9] = {1.0 / 355687428096000.0,
+                            -1.0 / 1307674368000.0,
+                            1.0 / 6227020800.0,
+                            -1.0 / 39916800.0,
+                            1.0 / 362880.0,
+                            -1.0 / 5040.0,
+                            1.0 / 120.0,
+                            -1.0 / 6.0,
+                            1.0};
   for (double c : kC) p = p * r2 + c;
   return r * p;
 }
 inline double cos_poly(double r) {  // |r| <= pi/4, Taylor to r^20
   const double r2 = r * r;
   double p = 1.0 / 2432902008176640000.0;  // 1/20!
-  constexpr double kC[10] = {-1.0 / 6402373705728000.0, 1.0 / 20922789888000.0, -1.0 / 87178291200.0,
-                             1.0 / 479001600.0,         -1.0 / 3628800.0,       1.0 / 40320.0,
-                             -1.0 / 720.0,              1.0 / 24.0,             -0.5,
+  constexpr double kC[10] = {-1.0 / 6402373705728000.0,
+                             1.0 / 20922789888000.0,
+                             -1.0 / 87178291200.0,
+                             1.0 / 479001600.0,
+                             -1.0 / 3628800.0,
+                             1.0 / 40320.0,
+                             -1.0 / 720.0,
+                             1.0 / 24.0,
+                             -0.5,
                              1.0};
   for (double c : kC) p = p * r2 + c;
   return p;
@@ -187,9 +206,8 @@ inline double atan_ratio(double a, double b) {
   }
   const double u2 = u * u;
   double p = -1.0 / 27.0;
-  constexpr double kC[13] = {1.0 / 25.0, -1.0 / 23.0, 1.0 / 21.0, -1.0 / 19.0, 1.0 / 17.0,
-                             -1.0 / 15.0, 1.0 / 13.0, -1.0 / 11.0, 1.0 / 9.0,  -1.0 / 7.0,
-                             1.0 / 5.0,  -1.0 / 3.0, 1.0};
+  constexpr double kC[13] = {1.0 / 25.0,  -1.0 / 23.0, 1.0 / 21.0, -1.0 / 19.0, 1.0 / 17.0, -1.0 / 15.0, 1.0 / 13.0,
+                             -1.0 / 11.0, 1.0 / 9.0,   -1.0 / 7.0, 1.0 / 5.0,   -1.0 / 3.0, 1.0};
   for (double c : kC) p = p * u2 + c;
   return base + u * p;
 }

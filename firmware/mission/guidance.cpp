@@ -109,8 +109,8 @@ hal::AutopilotSetpoint Guidance::update(const hal::NavEstimate& nav, const world
     const float dn = pos.x() - centre_m_.x(), de = pos.y() - centre_m_.y();
     const float ang = fm::atan2_fast(de, dn);
     const float ahead = ang + config_.loiter_lookahead_rad;
-    target_m_ = Vec3f(centre_m_.x() + radius_m_ * fm::cosf(ahead), centre_m_.y() + radius_m_ * fm::sinf(ahead),
-                      centre_m_.z());
+    target_m_ =
+        Vec3f(centre_m_.x() + radius_m_ * fm::cosf(ahead), centre_m_.y() + radius_m_ * fm::sinf(ahead), centre_m_.z());
     cross_track_m_ = std::fabs(fm::sqrtf(dn * dn + de * de) - radius_m_);
     sp.depth_m = centre_m_.z();
   } else {

@@ -18,10 +18,10 @@ enum class GuidanceMode : std::uint8_t { Idle, Loiter, FollowPath, Hold };
 const char* to_string(GuidanceMode m);
 
 struct GuidanceConfig {
-  float lookahead_m = 60.0f;       // carrot distance along the path
-  float speed_mps = 2.5f;          // water speed (paper: constant thrust)
+  float lookahead_m = 60.0f;  // carrot distance along the path
+  float speed_mps = 2.5f;     // water speed (paper: constant thrust)
   float loiter_lookahead_rad = 0.5f;
-  float hold_radius_m = 25.0f;     // holding circle at a point
+  float hold_radius_m = 25.0f;  // holding circle at a point
 };
 
 class Guidance {
@@ -54,7 +54,7 @@ class Guidance {
   Vec3f path_[cap::kMaxSamples];
   float arc_[cap::kMaxSamples] = {};
   std::uint16_t count_ = 0;
-  std::uint16_t segment_ = 0;   // segment nearest to the vehicle (search starts here)
+  std::uint16_t segment_ = 0;  // segment nearest to the vehicle (search starts here)
   Vec3f centre_m_ = Vec3f::Zero();
   float radius_m_ = 0.0f;
   Vec3f target_m_ = Vec3f::Zero();

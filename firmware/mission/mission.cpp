@@ -54,8 +54,7 @@ Status Mission::configure(const MissionConfig& config) {
   for (int a = 0; a < 3; ++a)
     if (!(config.volume_max_m[a] > config.volume_min_m[a])) return Status::InvalidArgument;
   if (!(config.arrive_radius_m > 0.0f) || !(config.loiter_radius_m > 0.0f) || !(config.modem_silence_s > 0.0f) ||
-      !std::isfinite(config.evade_distance_m) ||
-      config.plan_iterations == 0 || config.replan_iterations == 0)
+      !std::isfinite(config.evade_distance_m) || config.plan_iterations == 0 || config.replan_iterations == 0)
     return Status::InvalidArgument;
   config_ = config;
   // A (re)configured mission starts from scratch: the same inputs give the same mission.
@@ -242,9 +241,11 @@ bool Mission::move_clear(Vec3f& centre, float radius, float now_s, bool disc) co
 
 // A circle of `radius` around `centre` lies in the operating volume and clear of the coast.
 bool Mission::placeable(const Vec3f& centre, float radius) const {
-  const bool inside = centre.x() - radius >= config_.volume_min_m.x() && centre.x() + radius <= config_.volume_max_m.x() &&
-                      centre.y() - radius >= config_.volume_min_m.y() && centre.y() + radius <= config_.volume_max_m.y();
-  return inside && (!coast_.ready() || coast_.clearance_m(centre.x(), centre.y()) >= radius + config_.point_clearance_m);
+  const bool inside =
+      centre.x() - radius >= config_.volume_min_m.x() && centre.x() + radius <= config_.volume_max_m.x() &&
+      centre.y() - radius >= config_.volume_min_m.y() && centre.y() + radius <= config_.volume_max_m.y();
+  return inside &&
+         (!coast_.ready() || coast_.clearance_m(centre.x(), centre.y()) >= radius + config_.point_clearance_m);
 }
 
 // The loiter circle is flown without a plan, so nothing else keeps it clear of obstacles (a
@@ -379,8 +380,8 @@ void Mission::tick(const hal::NavEstimate& nav, float now_s) {
 
   const float tr = static_cast<float>(request_.rendezvous_time_s);
   const float eps = static_cast<float>(request_.tolerance_s);
-  const bool engaged = state_ == MissionState::Planning || state_ == MissionState::Transit ||
-                       state_ == MissionState::Waiting;
+  const bool engaged =
+      state_ == MissionState::Planning || state_ == MissionState::Transit || state_ == MissionState::Waiting;
   // Modem silence: keep going to the point already known (its place and time do not need the
   // link), but say so; if the silence outlasts the rendezvous window, give up safely.
   if (engaged && now_s - last_heard_s_ > config_.modem_silence_s) {
@@ -389,12 +390,9 @@ void Mission::tick(const hal::NavEstimate& nav, float now_s) {
   }
 
   switch (state_) {
-    case MissionState::Loiter:
-      keep_loiter_clear(pos, now_s);
-      break;
+    case MissionState::Loiter: keep_loiter_clear(pos, now_s); break;
     case MissionState::Met:
-    case MissionState::Failsafe:
-      break;
+    case MissionState::Failsafe: break;
     case MissionState::Planning:
       if (!planner_.planning()) {
         if (planner_.outcome() == plan::PlanOutcome::Feasible) {
@@ -492,7 +490,8 @@ void Mission::tick(const hal::NavEstimate& nav, float now_s) {
           }
         }
         const plan::ReplanReason reason = monitor_.check(inputs(guidance_.cross_track_m(), path_feasible_));
-        const bool urgent = reason == plan::ReplanReason::NewRendezvous || reason == plan::ReplanReason::PredictedViolation;
+        const bool urgent =
+            reason == plan::ReplanReason::NewRendezvous || reason == plan::ReplanReason::PredictedViolation;
         if (reason != plan::ReplanReason::None && (urgent || now_s - last_replan_s_ >= config_.replan_min_interval_s)) {
           last_reason_ = reason;
           last_replan_s_ = now_s;

@@ -37,20 +37,20 @@ enum class MissionEventType : std::uint8_t {
   PlanAccepted,     // first plan: value_a = tf, value_b = cost
   PlanFailed,       // no feasible path within the budget
   ProceedSent,
-  CancelSent,       // code = comms::CancelReason
-  ReplanStarted,    // code = plan::ReplanReason; value_a = collision term, value_b = obstacle clearance
-  ReplanAccepted,   // value_a = tf, value_b = cost
-  ReplanRejected,   // kept the path being flown
+  CancelSent,      // code = comms::CancelReason
+  ReplanStarted,   // code = plan::ReplanReason; value_a = collision term, value_b = obstacle clearance
+  ReplanAccepted,  // value_a = tf, value_b = cost
+  ReplanRejected,  // kept the path being flown
   Arrived,
   Met,
   ModemSilence,
   Failsafe,
   AvoidanceAccepted,  // no feasible re-plan, but a collision-free late one replaced a colliding path
-  LoiterMoved,      // the loiter circle moved clear of a tracked obstacle: value_a/b = new centre N/E
-  LoiterHold,       // no clear circle (coast): holding position instead
-  EvadeHold,        // transit: the flown path enters an obstacle's boundary within evade_distance_m
-                    // and no path avoids it: holding clear at value_a/b = N/E (re-planning goes on)
-  EvadeEnd,         // the way ahead is clear again: following the path on from value_a/b = N/E
+  LoiterMoved,        // the loiter circle moved clear of a tracked obstacle: value_a/b = new centre N/E
+  LoiterHold,         // no clear circle (coast): holding position instead
+  EvadeHold,          // transit: the flown path enters an obstacle's boundary within evade_distance_m
+                      // and no path avoids it: holding clear at value_a/b = N/E (re-planning goes on)
+  EvadeEnd,           // the way ahead is clear again: following the path on from value_a/b = N/E
 };
 const char* to_string(MissionEventType t);
 
@@ -69,20 +69,20 @@ struct MissionConfig {
   float loiter_radius_m = 150.0f;
   Vec3f volume_min_m = Vec3f(0.0f, 0.0f, 0.0f);
   Vec3f volume_max_m = Vec3f(3500.0f, 3500.0f, 1000.0f);
-  float point_clearance_m = 20.0f;   // a rendezvous point closer than this to land is refused
-  float arrive_radius_m = 30.0f;     // at the point
-  float modem_silence_s = 900.0f;    // no valid frame from the leader for this long: failsafe
+  float point_clearance_m = 20.0f;       // a rendezvous point closer than this to land is refused
+  float arrive_radius_m = 30.0f;         // at the point
+  float modem_silence_s = 900.0f;        // no valid frame from the leader for this long: failsafe
   float replan_min_interval_s = 20.0f;   // between non-urgent re-plans
-  float check_interval_s = 5.0f;     // how often the flown path is re-checked in the latest world
+  float check_interval_s = 5.0f;         // how often the flown path is re-checked in the latest world
   std::uint16_t plan_iterations = 100;   // first plan: population x this evaluations
   std::uint16_t replan_iterations = 30;  // warm re-plans: population x this evaluations
-  float evade_distance_m = 60.0f;    // evade hold when the flown path enters a boundary this far ahead; < 0: never
+  float evade_distance_m = 60.0f;        // evade hold when the flown path enters a boundary this far ahead; < 0: never
 };
 
 class Mission {
  public:
-  Mission(plan::Planner& planner, Guidance& guidance, const world::CoastMap& coast,
-          const world::CurrentField& current, const world::ObstacleTracker& tracker)
+  Mission(plan::Planner& planner, Guidance& guidance, const world::CoastMap& coast, const world::CurrentField& current,
+          const world::ObstacleTracker& tracker)
       : planner_(planner), guidance_(guidance), coast_(coast), current_(current), tracker_(tracker) {}
   Mission(const Mission&) = delete;
   Mission& operator=(const Mission&) = delete;
@@ -140,14 +140,14 @@ class Mission {
   std::uint16_t refused_request_id_ = 0xffffu;  // do not re-plan a request already refused
   std::uint32_t rendezvous_version_ = 0;
   bool replanning_ = false;
-  bool escalate_ = false;  // the last re-plan was rejected: the next one is a cold, full-budget plan
+  bool escalate_ = false;                // the last re-plan was rejected: the next one is a cold, full-budget plan
   Vec3f loiter_centre_ = Vec3f::Zero();  // the circle guidance flies while loitering
   bool loiter_holding_ = false;
   float last_loiter_check_s_ = -1e9f;
-  bool evading_ = false;                 // transit, holding clear of an obstacle (evade)
+  bool evading_ = false;  // transit, holding clear of an obstacle (evade)
   Vec3f evade_centre_ = Vec3f::Zero();
-  float evade_arc_m_ = 0.0f;             // where on the flown path the hold began
-  Vec3f evade_logged_m_ = Vec3f::Zero(); // the hold point last logged
+  float evade_arc_m_ = 0.0f;              // where on the flown path the hold began
+  Vec3f evade_logged_m_ = Vec3f::Zero();  // the hold point last logged
   float last_evade_check_s_ = -1e9f;
   float last_replan_s_ = -1e9f;
   float last_check_s_ = -1e9f;

@@ -77,7 +77,7 @@ void Optimizer::bbo_begin_generation() {
         len = static_cast<std::uint16_t>(len - half);
       }
       if (e == r) e = static_cast<std::uint16_t>(r + 1 < n ? r + 1 : r - 1);  // rounding at an edge
-      h[j] = pos_[order_[e]][j];  // the SIV migrates unchanged
+      h[j] = pos_[order_[e]][j];                                              // the SIV migrates unchanged
     }
     if (r >= p.keep + p.new_from_migration) {
       for (std::uint16_t j = 0; j < d; ++j)

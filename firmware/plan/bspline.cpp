@@ -82,12 +82,8 @@ float BSplineBasis::weight(std::uint16_t sample, std::uint8_t control) const {
   return w_[sample][control];
 }
 
-std::uint8_t BSplineBasis::first_nonzero(std::uint16_t sample) const {
-  return sample < s_ ? first_[sample] : 0;
-}
+std::uint8_t BSplineBasis::first_nonzero(std::uint16_t sample) const { return sample < s_ ? first_[sample] : 0; }
 
-float BSplineBasis::knot(std::uint8_t j) const {
-  return (s_ != 0 && j <= n_ + p_) ? knots_[j] : 0.0f;
-}
+float BSplineBasis::knot(std::uint8_t j) const { return (s_ != 0 && j <= n_ + p_) ? knots_[j] : 0.0f; }
 
 }  // namespace rdv::plan

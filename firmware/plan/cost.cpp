@@ -10,13 +10,13 @@ namespace {
 constexpr float kGroundSpeedFloorMps = 0.05f;  // MODEL.md: time of an unflyable segment
 constexpr float kTinySegmentM = 1e-3f;
 constexpr float kBigCost = 1e30f;
-constexpr int kCoastSubdivisionDepth = 4;      // 16 sub-segments at most per sample segment
-constexpr std::uint16_t kChunk = 8;            // segments per culling chunk (obstacles)
+constexpr int kCoastSubdivisionDepth = 4;  // 16 sub-segments at most per sample segment
+constexpr std::uint16_t kChunk = 8;        // segments per culling chunk (obstacles)
 constexpr std::size_t kMaxChunks = (cap::kMaxSamples + kChunk - 2) / kChunk;  // ceil((S - 1) / kChunk)
 // Performance only (docs/performance-planner.md): each shortcut below skips work whose result
 // is provably an exact 0 contribution, with these safety factors against float rounding.
-constexpr float kYawSafety = 0.999f;     // |atan2(c, d)| <= |c| / d: a turn this far inside r_max adds 0
-constexpr float kCullPadM = 1.0f;        // whole-path obstacle box test: 1 m looser than the chunk test
+constexpr float kYawSafety = 0.999f;         // |atan2(c, d)| <= |c| / d: a turn this far inside r_max adds 0
+constexpr float kCullPadM = 1.0f;            // whole-path obstacle box test: 1 m looser than the chunk test
 constexpr float kClearSkipFactor = 1.0001f;  // squared-distance test of a certainly clear segment
 
 // Box [lo, hi] and the cube of half-side `reach` around c do not meet.
@@ -70,8 +70,10 @@ Status RendezvousCost::configure(const BSplineBasis& basis, const PlanProblem& p
         // Eq. 24: control point i lies between split points i and i+1 of the start-goal line.
         // A zero-width box along an axis the line does not move on would forbid any detour, so
         // each box is at least a tenth of the start-goal distance wide (documented).
-        const float s0 = problem.start_m[a] + (problem.goal_m[a] - problem.start_m[a]) * static_cast<float>(i) / free_points;
-        const float s1 = problem.start_m[a] + (problem.goal_m[a] - problem.start_m[a]) * static_cast<float>(i + 1) / free_points;
+        const float s0 =
+            problem.start_m[a] + (problem.goal_m[a] - problem.start_m[a]) * static_cast<float>(i) / free_points;
+        const float s1 =
+            problem.start_m[a] + (problem.goal_m[a] - problem.start_m[a]) * static_cast<float>(i + 1) / free_points;
         const float half_min = 0.05f * (problem.goal_m - problem.start_m).norm();
         const float mid = 0.5f * (s0 + s1);
         const float half = std::fmax(0.5f * std::fabs(s1 - s0), half_min);
@@ -95,7 +97,8 @@ void RendezvousCost::control_points(const float* x, Vec3f* out) const {
   out[n - 1] = problem_.goal_m;
   for (std::uint8_t i = 1; i + 1 < n; ++i) {
     const std::uint16_t d = static_cast<std::uint16_t>(3 * (i - 1));
-    out[i] = Vec3f(lo_[d] + x[d] * span_[d], lo_[d + 1] + x[d + 1] * span_[d + 1], lo_[d + 2] + x[d + 2] * span_[d + 2]);
+    out[i] =
+        Vec3f(lo_[d] + x[d] * span_[d], lo_[d + 1] + x[d + 1] * span_[d + 1], lo_[d + 2] + x[d + 2] * span_[d + 2]);
   }
 }
 
@@ -238,8 +241,8 @@ CostBreakdown RendezvousCost::run_controls(const Vec3f* ctrl, TrajectoryHistory*
       }
       ground = s;
       dt = len / s;
-      const Vec3f g = s * t;        // ground velocity
-      const Vec3f water = g - c;    // velocity through the water: the heading direction
+      const Vec3f g = s * t;      // ground velocity
+      const Vec3f water = g - c;  // velocity through the water: the heading direction
       const float wh = fm::sqrtf(water.x() * water.x() + water.y() * water.y());
       float cos_psi = wh > 1e-6f ? water.x() / wh : (have_prev ? prev_cos_psi : 1.0f);
       float sin_psi = wh > 1e-6f ? water.y() / wh : (have_prev ? prev_sin_psi : 0.0f);
@@ -362,7 +365,8 @@ CostBreakdown RendezvousCost::run_controls(const Vec3f* ctrl, TrajectoryHistory*
         const float sweep = 0.5f * vel * (tb - ta);
         // With the (larger) boundary at the end of the plan first: apart then means apart with
         // the chunk's own boundary too (the same decision), and saves its square root.
-        if (monotone && box_apart(cmid, sweep + boundary_end + weights_.obstacle_margin_m, box_lo[chunk], box_hi[chunk]))
+        if (monotone &&
+            box_apart(cmid, sweep + boundary_end + weights_.obstacle_margin_m, box_lo[chunk], box_hi[chunk]))
           continue;
         const float boundary_tb = ob.boundary_at(tb);  // >= every segment's boundary in the chunk
         const float reach = sweep + boundary_tb + weights_.obstacle_margin_m;
@@ -373,8 +377,8 @@ CostBreakdown RendezvousCost::run_controls(const Vec3f* ctrl, TrajectoryHistory*
         // A segment whose closest approach exceeds the chunk's largest boundary plus the margin
         // adds exactly 0; evaluate() skips the rest of its work (the exact minimum clearance is
         // only reported by the detailed evaluations).
-        const float skip2 = (boundary_tb + weights_.obstacle_margin_m) * (boundary_tb + weights_.obstacle_margin_m) *
-                            kClearSkipFactor;
+        const float skip2 =
+            (boundary_tb + weights_.obstacle_margin_m) * (boundary_tb + weights_.obstacle_margin_m) * kClearSkipFactor;
         Vec3f centre_a = ob.centre_at(t0 + t_at[k0]);
         for (std::uint16_t k = k0; k < k1; ++k) {
           const float tkb = t0 + t_at[k + 1];
@@ -403,14 +407,14 @@ CostBreakdown RendezvousCost::run_controls(const Vec3f* ctrl, TrajectoryHistory*
   const float tr = problem_.time_to_go_s;
   out.tf_s = tf;
   out.length_m = length;
-  out.time = sq(tf - tr) / (tr * tr);                                      // Eq. 8, scaled
-  out.surge = sum_surge / segments;                                        // Eq. 14, 2nd term
-  out.sway = sum_sway / segments;                                          // 3rd
-  out.pitch = sum_pitch / segments;                                        // 4th
-  out.yaw_rate = sum_yaw / segments;                                       // 5th (by r_max)
+  out.time = sq(tf - tr) / (tr * tr);  // Eq. 8, scaled
+  out.surge = sum_surge / segments;    // Eq. 14, 2nd term
+  out.sway = sum_sway / segments;      // 3rd
+  out.pitch = sum_pitch / segments;    // 4th
+  out.yaw_rate = sum_yaw / segments;   // 5th (by r_max)
   const float late = std::fabs(tf - tr) - problem_.eps_s;
-  out.time_window = late > 0.0f ? sq(late) / sq(problem_.eps_s) : 0.0f;   // 6th
-  out.collision = collision;                                               // 7th
+  out.time_window = late > 0.0f ? sq(late) / sq(problem_.eps_s) : 0.0f;                             // 6th
+  out.collision = collision;                                                                        // 7th
   out.terminal = (p[samples - 1] - problem_.goal_m).squaredNorm() / sq(weights_.terminal_scale_m);  // 8th
   out.violation = out.surge + out.sway + out.pitch + out.yaw_rate + out.time_window + out.collision;
   // The terminal term is zero by construction (clamped spline ends on Xf); below a centimetre

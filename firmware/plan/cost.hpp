@@ -22,12 +22,12 @@ namespace rdv::plan {
 
 // Vehicle limits (Eq. 11) and speed (paper Sec. 2: constant water-referenced speed).
 struct VehicleLimits {
-  float speed_mps = 2.5f;          // V, through the water
-  float u_max_mps = 3.5f;          // surge
-  float v_max_mps = 1.0f;          // sway
-  float theta_max_rad = 0.349066f; // 20 deg pitch
-  float r_max_radps = 0.261799f;   // 15 deg/s yaw rate
-  float depth_min_m = 0.0f;        // operating volume, z down
+  float speed_mps = 2.5f;           // V, through the water
+  float u_max_mps = 3.5f;           // surge
+  float v_max_mps = 1.0f;           // sway
+  float theta_max_rad = 0.349066f;  // 20 deg pitch
+  float r_max_radps = 0.261799f;    // 15 deg/s yaw rate
+  float depth_min_m = 0.0f;         // operating volume, z down
   float depth_max_m = 1000.0f;
 };
 
@@ -53,7 +53,7 @@ struct PlanProblem {
   float time_to_go_s = 1800.0f;   // Tr: the wanted tf
   float eps_s = 300.0f;           // Eq. 12 threshold
   SearchBounds bounds = SearchBounds::Volume;
-  Vec3f volume_min_m = Vec3f::Zero();                         // search volume (Volume bounds)
+  Vec3f volume_min_m = Vec3f::Zero();  // search volume (Volume bounds)
   Vec3f volume_max_m = Vec3f(3500.0f, 3500.0f, 1000.0f);
   // Clearance (coast, obstacles, depth) is not checked on segments that end before this time
   // since X0: re-checking a path being flown looks only at the part still ahead.
@@ -63,15 +63,15 @@ struct PlanProblem {
 // The terms of Eq. 14 before weighting, and what the optimizer and the mission need.
 struct CostBreakdown {
   float total = 0.0f;
-  float time = 0.0f;        // (tf - Tr)^2 / Tr^2
-  float surge = 0.0f;       // mean over segments of max(0, |u| - u_max)^2 / u_max^2
+  float time = 0.0f;   // (tf - Tr)^2 / Tr^2
+  float surge = 0.0f;  // mean over segments of max(0, |u| - u_max)^2 / u_max^2
   float sway = 0.0f;
   float pitch = 0.0f;
-  float yaw_rate = 0.0f;    // normalised by r_max (MODEL.md: the paper's theta_max is a typo)
-  float time_window = 0.0f; // max(0, |tf - Tr| - eps)^2 / eps^2
-  float collision = 0.0f;   // sum of min(0, d)^2 / margin^2 (coast, obstacles, depth limits)
-  float terminal = 0.0f;    // |X(end) - Xf|^2 / scale^2
-  float violation = 0.0f;   // sum of the unweighted constraint terms (0 = all constraints met)
+  float yaw_rate = 0.0f;     // normalised by r_max (MODEL.md: the paper's theta_max is a typo)
+  float time_window = 0.0f;  // max(0, |tf - Tr| - eps)^2 / eps^2
+  float collision = 0.0f;    // sum of min(0, d)^2 / margin^2 (coast, obstacles, depth limits)
+  float terminal = 0.0f;     // |X(end) - Xf|^2 / scale^2
+  float violation = 0.0f;    // sum of the unweighted constraint terms (0 = all constraints met)
   float tf_s = 0.0f;
   float length_m = 0.0f;
   float min_coast_clearance_m = 0.0f;     // minimum over samples (before the margin)
@@ -83,9 +83,9 @@ struct CostBreakdown {
 // State histories at every sample, for plots and guidance (Fig. 18).
 struct TrajectoryHistory {
   std::uint16_t samples = 0;
-  float t_s[cap::kMaxSamples] = {};     // time since X0 at each sample
+  float t_s[cap::kMaxSamples] = {};  // time since X0 at each sample
   Vec3f position_m[cap::kMaxSamples];
-  float u_mps[cap::kMaxSamples] = {};   // body-frame ground velocity, per segment (last repeated)
+  float u_mps[cap::kMaxSamples] = {};  // body-frame ground velocity, per segment (last repeated)
   float v_mps[cap::kMaxSamples] = {};
   float w_mps[cap::kMaxSamples] = {};
   float theta_rad[cap::kMaxSamples] = {};

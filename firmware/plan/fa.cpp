@@ -31,8 +31,7 @@ void Optimizer::fa_member(std::uint16_t i) {
       l2 += diff * diff;
     }
     const float beta = p.beta0 * fm::expf_fast(-p.gamma * l2);  // Eq. 31 (fast float exp: ~N^2 D calls)
-    for (std::uint16_t q = 0; q < d; ++q)
-      x[q] += beta * (y[q] - x[q]) + fa_alpha_ * (rng_.uniform01f() - 0.5f);
+    for (std::uint16_t q = 0; q < d; ++q) x[q] += beta * (y[q] - x[q]) + fa_alpha_ * (rng_.uniform01f() - 0.5f);
     moved = true;
   }
   if (!moved) {

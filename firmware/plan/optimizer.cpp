@@ -59,8 +59,7 @@ Status Optimizer::check(const OptimizerSettings& s, const float* warm, std::uint
   return Status::Ok;
 }
 
-Status Optimizer::start(const OptimizerSettings& s, CostFunction& cost, const float* warm,
-                        std::uint16_t warm_count) {
+Status Optimizer::start(const OptimizerSettings& s, CostFunction& cost, const float* warm, std::uint16_t warm_count) {
   budget_ = 0;  // finished until the settings pass
   evaluations_ = 0;
   record_count_ = 0;
@@ -176,9 +175,7 @@ void Optimizer::close_generation() {
   cursor_ = 0;
 }
 
-const IterationRecord& Optimizer::record(std::uint16_t i) const {
-  return records_[i < record_count_ ? i : 0];
-}
+const IterationRecord& Optimizer::record(std::uint16_t i) const { return records_[i < record_count_ ? i : 0]; }
 
 void Optimizer::copy(float* dst, const float* src) const {
   for (std::uint16_t j = 0; j < settings_.dims; ++j) dst[j] = src[j];

@@ -36,22 +36,22 @@ constexpr const char* to_string(Algorithm a) {
 }
 
 // Paper Sec. 6 settings are the defaults.
-struct PsoParams {  // Eq. 26
+struct PsoParams {                     // Eq. 26
   float c1 = 2.0f, c2 = 2.0f;          // acceleration coefficients (paper: 2.0 to 2.5)
   float w_start = 1.4f, w_end = 0.5f;  // inertia, linear over the generations
   float vmax_fraction = 0.2f;          // velocity clamp, fraction of the (unit) range
 };
-struct BboParams {  // Eq. 27-30, Fig. 6
+struct BboParams {                        // Eq. 27-30, Fig. 6
   std::uint16_t keep = 40;                // elites carried unchanged (paper: "kept habitats")
   std::uint16_t new_from_migration = 40;  // new habitats made by migration alone; the rest of the
                                           // population is made by migration then mutation
   float mutation_max = 0.1f;              // m_max of Eq. 30, per decision variable
 };
-struct DeParams {  // Eq. 33-36, Fig. 8
+struct DeParams {                    // Eq. 33-36, Fig. 8
   float f_min = 0.2f, f_max = 0.8f;  // scale factor drawn once per generation in [f_min, f_max]
   float crossover = 0.2f;            // r_C of Eq. 35
 };
-struct FaParams {  // Eq. 31, Fig. 7
+struct FaParams {       // Eq. 31, Fig. 7
   float beta0 = 2.0f;   // attraction at distance 0
   float gamma = 1.0f;   // light absorption, on normalised coordinates
   float alpha0 = 0.4f;  // randomisation scale of the first generation
@@ -155,7 +155,7 @@ class Optimizer {
   // PSO: personal best positions.
   float memory_[kP][kD] = {};
   float start_cost_[kP] = {};  // FA: costs at generation start (the brightness of Eq. 31)
-  float trial_[kD] = {};  // DE: the trial vector
+  float trial_[kD] = {};       // DE: the trial vector
 
   // Per-generation scalars.
   float pso_inertia_ = 0.0f;

@@ -37,8 +37,7 @@ Status Planner::configure(const PlannerConfig& config) {
   if (config.control_points < 3) return Status::InvalidArgument;
   config_ = config;
   config_.optimizer.dims = static_cast<std::uint16_t>(3 * (config.control_points - 2));
-  if (config_.optimizer.population > cap::kMaxPopulation || config_.optimizer.population < 4)
-    return Status::OutOfRange;
+  if (config_.optimizer.population > cap::kMaxPopulation || config_.optimizer.population < 4) return Status::OutOfRange;
   configured_ = true;
   current_ = Plan{};
   candidate_ = Plan{};

@@ -18,15 +18,15 @@
 namespace rdv::plan {
 
 struct PlannerConfig {
-  OptimizerSettings optimizer{};        // algorithm, population, iterations, seed, parameters
-  std::uint8_t control_points = 7;      // n (paper Sec. 6)
+  OptimizerSettings optimizer{};    // algorithm, population, iterations, seed, parameters
+  std::uint8_t control_points = 7;  // n (paper Sec. 6)
   std::uint8_t degree = 3;
-  std::uint16_t samples = 64;           // S
+  std::uint16_t samples = 64;  // S
   VehicleLimits limits{};
   CostWeights weights{};
   std::uint32_t evaluations_per_slice = 250;  // the fixed budget of one scheduler slice
-  float warm_fraction = 0.3f;           // share of the population seeded from the flown path
-  float warm_sigma = 0.03f;             // normalised std-dev of the perturbations around it
+  float warm_fraction = 0.3f;                 // share of the population seeded from the flown path
+  float warm_sigma = 0.03f;                   // normalised std-dev of the perturbations around it
 };
 
 enum class PlanOutcome : std::uint8_t { None, Planning, Feasible, NoFeasiblePath };
@@ -37,10 +37,10 @@ struct Plan {
   bool valid = false;
   std::uint8_t control_count = 0;
   Vec3f control_m[cap::kMaxControlPoints];
-  float t0_s = 0.0f;                    // mission time at the first control point
-  PlanProblem problem{};                // what it was planned for
+  float t0_s = 0.0f;      // mission time at the first control point
+  PlanProblem problem{};  // what it was planned for
   CostBreakdown breakdown{};
-  std::uint32_t evaluations = 0;        // spent on the episode that produced it
+  std::uint32_t evaluations = 0;  // spent on the episode that produced it
   std::uint32_t first_feasible_evaluation = 0xffffffffu;
   std::uint32_t episode = 0;
   bool warm_started = false;
@@ -62,7 +62,7 @@ class Planner {
   bool planning() const { return outcome_ == PlanOutcome::Planning; }
   PlanOutcome outcome() const { return outcome_; }
 
-  const Plan& current() const { return current_; }  // the accepted path (being flown)
+  const Plan& current() const { return current_; }           // the accepted path (being flown)
   const Plan& last_candidate() const { return candidate_; }  // the episode's best, accepted or not
   const Optimizer& optimizer() const { return optimizer_; }
   const BSplineBasis& basis() const { return basis_; }

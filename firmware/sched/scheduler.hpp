@@ -75,17 +75,16 @@ constexpr std::uint64_t utilisation_us_per_s(const std::array<Task<C>, N>& t) {
   return us_per_s;
 }
 
-#define RDV_CHECK_TASK_TABLE(table, loop_hz, max_tasks)                                          \
-  static_assert((table).size() > 0 && (table).size() <= (max_tasks),                             \
-                "task table: between 1 and cap::kMaxTasks rows");                                \
-  static_assert(::rdv::sched::names_present(table), "task table: every row needs a name");        \
-  static_assert(::rdv::sched::rates_divide_loop(table, loop_hz),                                  \
-                "task table: every rate_hz must be positive and divide the loop rate");          \
-  static_assert(::rdv::sched::budgets_fit_frame(table, loop_hz),                                  \
-                "task table: every budget_us must be positive and fit in one frame");            \
-  static_assert(::rdv::sched::priorities_in_order(table),                                         \
-                "task table: rows must be listed in priority order (0 first)");                  \
-  static_assert(::rdv::sched::utilisation_fits(table),                                            \
+#define RDV_CHECK_TASK_TABLE(table, loop_hz, max_tasks)                                                                \
+  static_assert((table).size() > 0 && (table).size() <= (max_tasks), "task table: between 1 and cap::kMaxTasks rows"); \
+  static_assert(::rdv::sched::names_present(table), "task table: every row needs a name");                             \
+  static_assert(::rdv::sched::rates_divide_loop(table, loop_hz),                                                       \
+                "task table: every rate_hz must be positive and divide the loop rate");                                \
+  static_assert(::rdv::sched::budgets_fit_frame(table, loop_hz),                                                       \
+                "task table: every budget_us must be positive and fit in one frame");                                  \
+  static_assert(::rdv::sched::priorities_in_order(table),                                                              \
+                "task table: rows must be listed in priority order (0 first)");                                        \
+  static_assert(::rdv::sched::utilisation_fits(table),                                                                 \
                 "task table: sum of rate_hz * budget_us exceeds one second per second")
 
 template <typename Context, std::size_t N>
@@ -93,8 +92,8 @@ class Scheduler {
  public:
   using Table = std::array<Task<Context>, N>;
 
-  Scheduler(const Table& table, std::uint32_t loop_rate_hz, const hal::Clock& clock,
-            hal::LogSink& log, Context& context)
+  Scheduler(const Table& table, std::uint32_t loop_rate_hz, const hal::Clock& clock, hal::LogSink& log,
+            Context& context)
       : table_(table),
         loop_rate_hz_(loop_rate_hz),
         frame_us_(loop_rate_hz == 0 ? 0u : 1000000u / loop_rate_hz),

@@ -16,10 +16,10 @@ constexpr std::int32_t kNone = -1;                   // "no site on this line"
 // Scratch for the separable EDT, shared by every CoastMap (init is not re-entrant; the firmware
 // builds its one map at start-up). Static so that the object stays the size of its field.
 struct EdtScratch {
-  std::int32_t g_land[kLine];   // column-pass squared distance to land, per node of a row
-  std::int32_t g_water[kLine];  // ... to water
-  std::int32_t d2[kLine];       // row-pass result
-  std::int32_t v[kLine];        // parabola apexes of the lower envelope
+  std::int32_t g_land[kLine];     // column-pass squared distance to land, per node of a row
+  std::int32_t g_water[kLine];    // ... to water
+  std::int32_t d2[kLine];         // row-pass result
+  std::int32_t v[kLine];          // parabola apexes of the lower envelope
   std::int64_t z_num[kLine + 1];  // envelope boundaries z = num / den (den > 0), exact
   std::int64_t z_den[kLine + 1];
   std::int32_t last_land[kLine];

@@ -106,8 +106,8 @@ Vec3f CurrentField::sample(float north_m, float east_m, float depth_m) const {
   const float c000 = wi0 * wj0 * wk0, c100 = ti * wj0 * wk0, c010 = wi0 * tj * wk0, c110 = ti * tj * wk0;
   const float c001 = wi0 * wj0 * tk, c101 = ti * wj0 * tk, c011 = wi0 * tj * tk, c111 = ti * tj * tk;
   auto blend = [&](const float* a) {
-    return c000 * a[q00] + c100 * a[q00 + 1] + c010 * a[q10] + c110 * a[q10 + 1] + c001 * a[q01] +
-           c101 * a[q01 + 1] + c011 * a[q11] + c111 * a[q11 + 1];
+    return c000 * a[q00] + c100 * a[q00 + 1] + c010 * a[q10] + c110 * a[q10 + 1] + c001 * a[q01] + c101 * a[q01 + 1] +
+           c011 * a[q11] + c111 * a[q11 + 1];
   };
   return Vec3f(blend(u_), blend(v_), blend(w_));
 }
@@ -183,8 +183,8 @@ Status CurrentField::assimilate(const hal::HadcpProfile& p, const hal::NavEstima
 
   // --- pass 2: spread to the nodes within 3 sigma of any cell -------------------------------
   // Weights in grid units: sigma_h = 1 horizontal spacing, sigma_z = 0.5 vertical spacing.
-  constexpr float kCutH = 3.0f;   // 3 sigma_h, in nodes
-  constexpr float kCutZ = 1.5f;   // 3 sigma_z, in nodes
+  constexpr float kCutH = 3.0f;         // 3 sigma_h, in nodes
+  constexpr float kCutZ = 1.5f;         // 3 sigma_z, in nodes
   constexpr float kInvTwoSigH2 = 0.5f;  // 1 / (2 * 1^2)
   constexpr float kInvTwoSigZ2 = 2.0f;  // 1 / (2 * 0.5^2)
   float lo_i = cells[0].fi, hi_i = cells[0].fi, lo_j = cells[0].fj, hi_j = cells[0].fj;

@@ -61,9 +61,8 @@ ContactAxes contact_axes(const hal::SonarContact& c, const hal::NavEstimate& nav
 
 Status ObstacleTracker::init(const ObstacleTrackerConfig& c, const OperatingVolume& v) {
   ready_ = false;
-  const float positives[] = {c.max_range_m,   c.range_sigma_m,     c.bearing_sigma_rad,
-                             c.elevation_sigma_rad, c.max_radius_m, c.gate_chi2,
-                             c.initial_velocity_sigma_mps, c.radius_smoothing,
+  const float positives[] = {c.max_range_m,       c.range_sigma_m, c.bearing_sigma_rad,          c.elevation_sigma_rad,
+                             c.max_radius_m,      c.gate_chi2,     c.initial_velocity_sigma_mps, c.radius_smoothing,
                              c.tentative_stale_s, c.stale_s};
   for (float p : positives) {
     if (!finite(p)) return Status::NotFinite;
@@ -151,8 +150,8 @@ ObstacleForecast ObstacleTracker::forecast_of(const ObstacleTrack& t) const {
   return f;
 }
 
-ObstacleTracker::ContactVerdict ObstacleTracker::check_contact(const hal::SonarContact& c,
-                                                               const hal::NavEstimate& nav, Vec3f& ned) const {
+ObstacleTracker::ContactVerdict ObstacleTracker::check_contact(const hal::SonarContact& c, const hal::NavEstimate& nav,
+                                                               Vec3f& ned) const {
   if (!finite(c.range_m) || !finite(c.bearing_rad) || !finite(c.elevation_rad) || !finite(c.radius_m) ||
       std::fabs(c.bearing_rad) > kMaxAngleRad || std::fabs(c.elevation_rad) > kMaxAngleRad)
     return ContactVerdict::NotFinite;

@@ -27,12 +27,12 @@ struct OperatingVolume {
 // Tuning, every default documented in docs/ocean-obstacles.md.
 struct ObstacleTrackerConfig {
   // Sonar contact limits and noise (1-sigma, in the sonar's own polar frame).
-  float max_range_m = 200.0f;           // forward-looking sonar reach; farther echoes are rejected
+  float max_range_m = 200.0f;  // forward-looking sonar reach; farther echoes are rejected
   float range_sigma_m = 1.0f;
-  float bearing_sigma_rad = 0.01f;      // ~0.6 deg
+  float bearing_sigma_rad = 0.01f;  // ~0.6 deg
   float elevation_sigma_rad = 0.01f;
-  float max_radius_m = 250.0f;          // a larger echo is not an obstacle the planner can use
-  bool range_to_surface = false;        // true: range_m is to the near surface, add radius_m
+  float max_radius_m = 250.0f;    // a larger echo is not an obstacle the planner can use
+  bool range_to_surface = false;  // true: range_m is to the near surface, add radius_m
   // Association: squared Mahalanobis distance of the contact to the predicted centre, with the
   // innovation covariance S = P_pos + R. 16.27 = chi-square 3 dof at 99.9 %.
   float gate_chi2 = 16.27f;
@@ -41,12 +41,12 @@ struct ObstacleTrackerConfig {
   float pos_random_walk_m2_per_s = 0.05f;
   float accel_psd_m2_per_s3 = 1.0e-4f;
   float initial_velocity_sigma_mps = 1.0f;  // a first contact says nothing about velocity
-  float radius_smoothing = 0.2f;        // EMA weight of a new radius once the mean has 5 hits
+  float radius_smoothing = 0.2f;            // EMA weight of a new radius once the mean has 5 hits
   // Track life. A new track is tentative until confirm_hits contacts (M-of-any within the
   // tentative window): one false echo never reaches the planner.
   std::uint8_t confirm_hits = 3;
-  float tentative_stale_s = 5.0f;       // a tentative track unseen this long is dropped
-  float stale_s = 120.0f;               // a confirmed track unseen this long is dropped
+  float tentative_stale_s = 5.0f;  // a tentative track unseen this long is dropped
+  float stale_s = 120.0f;          // a confirmed track unseen this long is dropped
   // Forecasts hold their centre and uncertainty beyond this look-ahead (ObstacleForecast::
   // horizon_s). 120 s is 300 m of path at 2.5 m/s, beyond the sonar's reach, and six path checks.
   float forecast_horizon_s = 120.0f;
@@ -55,19 +55,19 @@ struct ObstacleTrackerConfig {
 // Everything rejected or dropped is counted here, never silently lost.
 struct ObstacleTrackerStats {
   std::uint32_t scans_used = 0;
-  std::uint32_t scans_rejected = 0;          // nav invalid/not finite/out of bounds, count too big, time backwards
-  std::uint32_t contacts_used = 0;           // associated to a track or started a new one
-  std::uint32_t rejected_not_finite = 0;     // NaN/inf range, bearing, elevation or radius (or |angle| > kMaxAngleRad)
-  std::uint32_t rejected_range = 0;          // range <= 0 or beyond max_range_m
-  std::uint32_t rejected_radius = 0;         // radius < 0 or beyond max_radius_m
-  std::uint32_t rejected_volume = 0;         // NED position outside the operating volume
-  std::uint32_t rejected_full = 0;           // no free track slot for a new contact
-  std::uint32_t rejected_numeric = 0;        // singular or non-finite filter update (skipped)
+  std::uint32_t scans_rejected = 0;       // nav invalid/not finite/out of bounds, count too big, time backwards
+  std::uint32_t contacts_used = 0;        // associated to a track or started a new one
+  std::uint32_t rejected_not_finite = 0;  // NaN/inf range, bearing, elevation or radius (or |angle| > kMaxAngleRad)
+  std::uint32_t rejected_range = 0;       // range <= 0 or beyond max_range_m
+  std::uint32_t rejected_radius = 0;      // radius < 0 or beyond max_radius_m
+  std::uint32_t rejected_volume = 0;      // NED position outside the operating volume
+  std::uint32_t rejected_full = 0;        // no free track slot for a new contact
+  std::uint32_t rejected_numeric = 0;     // singular or non-finite filter update (skipped)
   std::uint32_t tracks_started = 0;
   std::uint32_t tracks_confirmed = 0;
-  std::uint32_t tentative_dropped = 0;       // false contacts that never confirmed
-  std::uint32_t stale_dropped = 0;           // confirmed tracks unseen for stale_s
-  std::uint32_t boundary_breaches = 0;       // updates that left the announced 2-sigma boundary
+  std::uint32_t tentative_dropped = 0;  // false contacts that never confirmed
+  std::uint32_t stale_dropped = 0;      // confirmed tracks unseen for stale_s
+  std::uint32_t boundary_breaches = 0;  // updates that left the announced 2-sigma boundary
 };
 
 // One track: 6-state constant-velocity filter [north east down, v_n v_e v_d] in float.
@@ -76,8 +76,8 @@ struct ObstacleTrack {
   using Cov = Matf<6, 6>;
   State x = State::Zero();
   Cov P = Cov::Zero();
-  hal::TimeUs time_us = 0;       // time x and P refer to (last prediction)
-  hal::TimeUs last_hit_us = 0;   // last associated contact
+  hal::TimeUs time_us = 0;      // time x and P refer to (last prediction)
+  hal::TimeUs last_hit_us = 0;  // last associated contact
   hal::TimeUs first_hit_us = 0;
   float radius_m = 0.0f;
   std::uint16_t id = 0;

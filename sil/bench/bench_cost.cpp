@@ -65,12 +65,18 @@ int main(int argc, char** argv) {
   int only_samples = 0, only_kind = -1;
   std::string dump_path;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--instances") && i + 1 < argc) n_inst = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--random") && i + 1 < argc) n_random = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--passes") && i + 1 < argc) passes = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--samples") && i + 1 < argc) only_samples = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--kind") && i + 1 < argc) only_kind = std::strcmp(argv[++i], "random") ? 1 : 0;
-    else if (!std::strcmp(argv[i], "--dump") && i + 1 < argc) dump_path = argv[++i];
+    if (!std::strcmp(argv[i], "--instances") && i + 1 < argc)
+      n_inst = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--random") && i + 1 < argc)
+      n_random = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--passes") && i + 1 < argc)
+      passes = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--samples") && i + 1 < argc)
+      only_samples = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--kind") && i + 1 < argc)
+      only_kind = std::strcmp(argv[++i], "random") ? 1 : 0;
+    else if (!std::strcmp(argv[i], "--dump") && i + 1 < argc)
+      dump_path = argv[++i];
   }
   bench::InstanceSpec spec;
   spec.count = n_inst;
@@ -113,7 +119,8 @@ int main(int argc, char** argv) {
             const plan::CostBreakdown b = g_cost.evaluate_detailed(&xs->x[r * 15]);
             std::fprintf(f, "%u %d %zu %a %a | %a %a %d %a %a %a %a %a %a %a %a %u %a\n", samples, i, r, total, viol,
                          b.total, b.violation, b.feasible ? 1 : 0, b.tf_s, b.length_m, b.collision, b.surge, b.sway,
-                         b.pitch, b.yaw_rate, b.min_coast_clearance_m, b.unflyable_segments, b.min_obstacle_clearance_m);
+                         b.pitch, b.yaw_rate, b.min_coast_clearance_m, b.unflyable_segments,
+                         b.min_obstacle_clearance_m);
           }
         }
       }
@@ -166,12 +173,12 @@ int main(int argc, char** argv) {
         total_ns += pass_ns;
       }
       const double med = bench::median(cpu);
-      std::printf("S=%3u %-13s: CPU median %7.1f ns/eval (q25 %.1f, q75 %.1f, min %.1f) = %.0f evals/s; wall median %.1f "
-                  "(min %.1f)  [%ld evals/pass, %.0f %% zero-violation]\n",
-                  samples, kind == 0 ? "random x" : "near-feasible", med, bench::quantile(cpu, 0.25),
-                  bench::quantile(cpu, 0.75), bench::quantile(cpu, 0.0), 1e9 / med, bench::median(ns),
-                  bench::quantile(ns, 0.0), calls / passes,
-                  100.0 * static_cast<double>(feasible) / static_cast<double>(calls / passes));
+      std::printf(
+          "S=%3u %-13s: CPU median %7.1f ns/eval (q25 %.1f, q75 %.1f, min %.1f) = %.0f evals/s; wall median %.1f "
+          "(min %.1f)  [%ld evals/pass, %.0f %% zero-violation]\n",
+          samples, kind == 0 ? "random x" : "near-feasible", med, bench::quantile(cpu, 0.25),
+          bench::quantile(cpu, 0.75), bench::quantile(cpu, 0.0), 1e9 / med, bench::median(ns), bench::quantile(ns, 0.0),
+          calls / passes, 100.0 * static_cast<double>(feasible) / static_cast<double>(calls / passes));
       if (kind == 1) {
         near_feasible_rows += static_cast<int>(feasible);
         near_rows += static_cast<int>(calls / passes);

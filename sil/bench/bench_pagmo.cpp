@@ -78,7 +78,7 @@ struct PagmoProblem {
 };
 
 struct RunResult {
-  double ms = 0.0;      // thread CPU time (the steadier figure on the shared host)
+  double ms = 0.0;  // thread CPU time (the steadier figure on the shared host)
   double wall_ms = 0.0;
   std::vector<float> best;  // 15 values in [0,1]
   unsigned long long evaluations = 0;
@@ -148,8 +148,10 @@ void print_dist(const char* what, const std::vector<double>& v) {
 int main(int argc, char** argv) {
   int n_inst = 30, repeats = 3;
   for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--instances")) n_inst = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--repeats")) repeats = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--instances"))
+      n_inst = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--repeats"))
+      repeats = std::atoi(argv[i + 1]);
   }
   bench::InstanceSpec spec;
   spec.count = n_inst;
@@ -229,12 +231,12 @@ int main(int argc, char** argv) {
               "cost q25", "cost med", "cost q75", "feasible", "evaluations/run");
   for (const Column& k : col) {
     std::printf("%-12s %9.2f %9.2f %9.2f | %10.4g %10.4g %10.4g | %3d/%-3d %3.0f%% | %llu..%llu\n", k.name.c_str(),
-                bench::median(k.ms), bench::quantile(k.ms, 0.75), bench::median(k.wall_ms), bench::quantile(k.cost, 0.25),
-                bench::median(k.cost),
-                bench::quantile(k.cost, 0.75), k.feasible, k.runs, 100.0 * k.feasible / k.runs, k.min_evals,
-                k.max_evals);
+                bench::median(k.ms), bench::quantile(k.ms, 0.75), bench::median(k.wall_ms),
+                bench::quantile(k.cost, 0.25), bench::median(k.cost), bench::quantile(k.cost, 0.75), k.feasible, k.runs,
+                100.0 * k.feasible / k.runs, k.min_evals, k.max_evals);
   }
-  std::printf("\ntime ratio ours/pagmo (thread CPU time), same run, per instance (median of %d repeats each):\n", repeats);
+  std::printf("\ntime ratio ours/pagmo (thread CPU time), same run, per instance (median of %d repeats each):\n",
+              repeats);
   print_dist("  DE  (ours de / pagmo de)", ratio_de);
   print_dist("  PSO (ours pso / pagmo pso)", ratio_pso);
   std::printf("the same ratios in wall time:\n");

@@ -60,11 +60,16 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i)
     if (!std::strcmp(argv[i], "--verbose")) verbose = true;
   for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--instances")) n_inst = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--repeats")) repeats = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--flight-s")) flight_s = std::atof(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--current-dt-s")) current_dt_s = std::atof(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--algo")) only = argv[i + 1];
+    if (!std::strcmp(argv[i], "--instances"))
+      n_inst = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--repeats"))
+      repeats = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--flight-s"))
+      flight_s = std::atof(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--current-dt-s"))
+      current_dt_s = std::atof(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--algo"))
+      only = argv[i + 1];
   }
   bench::InstanceSpec spec;
   spec.count = n_inst;
@@ -76,9 +81,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_plan: %s\n", err.c_str());
     return 1;
   }
-  std::printf("bench_plan: %d instances, population 100 x 100 iterations, S = 64, %d timing repeats; "
-              "re-plan after %.0f s of flight, current field %.0f s later\n",
-              n_inst, repeats, flight_s, current_dt_s);
+  std::printf(
+      "bench_plan: %d instances, population 100 x 100 iterations, S = 64, %d timing repeats; "
+      "re-plan after %.0f s of flight, current field %.0f s later\n",
+      n_inst, repeats, flight_s, current_dt_s);
   {
     std::vector<double> straight, water, tr;
     for (const auto& in : set.instances()) {
@@ -92,7 +98,8 @@ int main(int argc, char** argv) {
     print_dist("Tr", tr, "s");
   }
 
-  const plan::Algorithm algos[] = {plan::Algorithm::Pso, plan::Algorithm::Bbo, plan::Algorithm::De, plan::Algorithm::Fa};
+  const plan::Algorithm algos[] = {plan::Algorithm::Pso, plan::Algorithm::Bbo, plan::Algorithm::De,
+                                   plan::Algorithm::Fa};
   std::vector<double> rms_change;
   for (const plan::Algorithm algo : algos) {
     if (!only.empty() && only != plan::to_string(algo)) continue;
@@ -120,11 +127,12 @@ int main(int argc, char** argv) {
       st.final_cost.push_back(cand.breakdown.total);
       if (verbose) {
         const plan::CostBreakdown& b = cand.breakdown;
-        std::printf("  [%s #%d] %s cost %.4g viol %.3g: coll %.3g surge %.3g sway %.3g pitch %.3g yaw %.3g window %.3g "
-                    "tf %.0f Tr %.0f, min coast %.1f obst %.1f, first feasible %u\n",
-                    plan::to_string(algo), i, b.feasible ? "FEAS" : "infs", b.total, b.violation, b.collision, b.surge,
-                    b.sway, b.pitch, b.yaw_rate, b.time_window, b.tf_s, inst.problem.time_to_go_s,
-                    b.min_coast_clearance_m, b.min_obstacle_clearance_m, cand.first_feasible_evaluation);
+        std::printf(
+            "  [%s #%d] %s cost %.4g viol %.3g: coll %.3g surge %.3g sway %.3g pitch %.3g yaw %.3g window %.3g "
+            "tf %.0f Tr %.0f, min coast %.1f obst %.1f, first feasible %u\n",
+            plan::to_string(algo), i, b.feasible ? "FEAS" : "infs", b.total, b.violation, b.collision, b.surge, b.sway,
+            b.pitch, b.yaw_rate, b.time_window, b.tf_s, inst.problem.time_to_go_s, b.min_coast_clearance_m,
+            b.min_obstacle_clearance_m, cand.first_feasible_evaluation);
       }
       if (g_planner.outcome() != plan::PlanOutcome::Feasible) continue;
       ++st.feasible;

@@ -93,7 +93,8 @@ float InstanceSet::grid_path_m(const Vec3f& a, const Vec3f& b, std::vector<Vec3f
         if (dr == 0 && dc == 0) continue;
         const int rr = r + dr, cc = c + dc;
         if (rr < 0 || rr >= rows || cc < 0 || cc >= cols) continue;
-        if (cm.cell_clearance_m(static_cast<std::uint16_t>(rr), static_cast<std::uint16_t>(cc)) < spec_.path_clearance_m)
+        if (cm.cell_clearance_m(static_cast<std::uint16_t>(rr), static_cast<std::uint16_t>(cc)) <
+            spec_.path_clearance_m)
           continue;
         const int v = rr * cols + cc;
         const float nd = d + ((dr != 0 && dc != 0) ? diag : cell);
@@ -109,7 +110,8 @@ float InstanceSet::grid_path_m(const Vec3f& a, const Vec3f& b, std::vector<Vec3f
     polyline->clear();
     for (int v = dst; v >= 0; v = prev[static_cast<std::size_t>(v)]) {
       const int r = v / cols, c = v % cols;
-      polyline->push_back(Vec3f(cm.cell_north_m(static_cast<std::uint16_t>(r)), cm.cell_east_m(static_cast<std::uint16_t>(c)), 0.0f));
+      polyline->push_back(
+          Vec3f(cm.cell_north_m(static_cast<std::uint16_t>(r)), cm.cell_east_m(static_cast<std::uint16_t>(c)), 0.0f));
       if (v == src) break;
     }
     std::reverse(polyline->begin(), polyline->end());

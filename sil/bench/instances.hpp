@@ -62,7 +62,7 @@ struct Instance {
   float water_path_m = 0.0f;  // shortest 8-connected grid path in water (clearance >= path_clearance_m)
   Vec3f witness_m[7];         // the witness path's control points (see InstanceSpec)
   float tr_factor = 0.0f;
-  int draws = 0;              // start/goal pairs drawn before one passed
+  int draws = 0;  // start/goal pairs drawn before one passed
 };
 
 class InstanceSet {

@@ -55,8 +55,10 @@ std::string hms(double s) {
   if (!(s >= 0.0) || s > 1e7) return "?";
   const long t = static_cast<long>(s + 0.5);
   char b[32];
-  if (t >= 3600) std::snprintf(b, sizeof b, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
-  else std::snprintf(b, sizeof b, "%ld:%02ld", t / 60, t % 60);
+  if (t >= 3600)
+    std::snprintf(b, sizeof b, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+  else
+    std::snprintf(b, sizeof b, "%ld:%02ld", t / 60, t % 60);
   return b;
 }
 
@@ -78,10 +80,11 @@ class Progress {
       const int fill = static_cast<int>(kWidth * done / total_);
       std::string bar(static_cast<std::size_t>(fill), '#');
       bar.append(static_cast<std::size_t>(kWidth - fill), '.');
-      std::snprintf(line, sizeof line, "\r\033[K[%s] %llu/%llu runs %3d%%  not met %llu  errors %llu  elapsed %s  left %s",
-                    bar.c_str(), static_cast<unsigned long long>(done), static_cast<unsigned long long>(total_), pct,
-                    static_cast<unsigned long long>(not_met), static_cast<unsigned long long>(errors), hms(elapsed).c_str(),
-                    left < 0 ? "?" : hms(left).c_str());
+      std::snprintf(line, sizeof line,
+                    "\r\033[K[%s] %llu/%llu runs %3d%%  not met %llu  errors %llu  elapsed %s  left %s", bar.c_str(),
+                    static_cast<unsigned long long>(done), static_cast<unsigned long long>(total_), pct,
+                    static_cast<unsigned long long>(not_met), static_cast<unsigned long long>(errors),
+                    hms(elapsed).c_str(), left < 0 ? "?" : hms(left).c_str());
       std::fputs(line, stderr);
       if (done == total_) std::fputc('\n', stderr);
       std::fflush(stderr);
@@ -93,10 +96,11 @@ class Progress {
         final_printed_ = true;
       }
       last_decile_ = decile;
-      std::snprintf(line, sizeof line, "campaign: %llu/%llu runs (%d%%), not met %llu, errors %llu, elapsed %s, left %s\n",
+      std::snprintf(line, sizeof line,
+                    "campaign: %llu/%llu runs (%d%%), not met %llu, errors %llu, elapsed %s, left %s\n",
                     static_cast<unsigned long long>(done), static_cast<unsigned long long>(total_), pct,
-                    static_cast<unsigned long long>(not_met), static_cast<unsigned long long>(errors), hms(elapsed).c_str(),
-                    left < 0 ? "?" : hms(left).c_str());
+                    static_cast<unsigned long long>(not_met), static_cast<unsigned long long>(errors),
+                    hms(elapsed).c_str(), left < 0 ? "?" : hms(left).c_str());
       std::fputs(line, stderr);
     }
   }
@@ -132,13 +136,13 @@ SummaryCheck read_summary_check(const std::string& dir) {
     c.seed = j.at("seed").get<std::uint64_t>();
     c.success = j.at("success").get<bool>();
     c.present = true;
-  } catch (const std::exception&) {
-  }
+  } catch (const std::exception&) {}
   return c;
 }
 
 // One run, in a forked child. Exit code: 0 written, 3 the scenario could not be set up, 4 I/O.
-int run_child(const run::Scenario& base, const std::string& algo, std::uint64_t seed, const std::string& dir, bool keep_logs) {
+int run_child(const run::Scenario& base, const std::string& algo, std::uint64_t seed, const std::string& dir,
+              bool keep_logs) {
   run::Scenario s = base;
   run::reseed(s, seed);
   if (!run::set_algorithm(s, algo)) return 3;
@@ -172,7 +176,8 @@ int run_child(const run::Scenario& base, const std::string& algo, std::uint64_t 
     fs::remove_all(dir, ec);
     fs::rename(tmp_dir, dir, ec);
     if (ec) {
-      std::fprintf(stderr, "rdv-sim campaign: cannot rename %s to %s: %s\n", tmp_dir.c_str(), dir.c_str(), ec.message().c_str());
+      std::fprintf(stderr, "rdv-sim campaign: cannot rename %s to %s: %s\n", tmp_dir.c_str(), dir.c_str(),
+                   ec.message().c_str());
       return 4;
     }
     return 0;
@@ -189,8 +194,8 @@ int run_child(const run::Scenario& base, const std::string& algo, std::uint64_t 
 }
 
 // The summary of a run the watchdog killed: outcome "hang", nothing else known.
-bool write_hang_summary(const std::string& dir, const std::string& scenario, const std::string& algo, std::uint64_t seed,
-                        double timeout_s, std::string& error) {
+bool write_hang_summary(const std::string& dir, const std::string& scenario, const std::string& algo,
+                        std::uint64_t seed, double timeout_s, std::string& error) {
   nlohmann::json j;
   j["scenario"] = scenario;
   j["algorithm"] = algo;
@@ -255,8 +260,8 @@ std::string run_dir(const std::string& out, const CampaignSpec& spec, const RunI
 bool parse_shard(const std::string& text, Shard& shard, std::string& error) {
   const auto slash = text.find('/');
   std::uint32_t i = 0, n = 0;
-  if (slash == std::string::npos || !parse_u32(text.substr(0, slash), i) || !parse_u32(text.substr(slash + 1), n) || n == 0 ||
-      i < 1 || i > n) {
+  if (slash == std::string::npos || !parse_u32(text.substr(0, slash), i) || !parse_u32(text.substr(slash + 1), n) ||
+      n == 0 || i < 1 || i > n) {
     error = "--shard: expected i/N with 1 <= i <= N (e.g. 2/8), got '" + text + "'";
     return false;
   }
@@ -274,7 +279,8 @@ bool shard_from_slurm(GetEnv getenv_fn, Shard& shard, std::string& error) {
     return false;
   }
   if (!parse_i64(getenv_fn("SLURM_ARRAY_TASK_MIN"), min)) min = 1;  // Slurm always sets it; 1 if absent
-  if (const char* st = getenv_fn("SLURM_ARRAY_TASK_STEP"); st != nullptr && *st != '\0' && (!parse_i64(st, step) || step < 1)) {
+  if (const char* st = getenv_fn("SLURM_ARRAY_TASK_STEP");
+      st != nullptr && *st != '\0' && (!parse_i64(st, step) || step < 1)) {
     error = "SLURM_ARRAY_TASK_STEP is not a positive integer";
     return false;
   }
@@ -476,15 +482,18 @@ int run_campaign(const CampaignOptions& o) {
       std::fprintf(stderr, "rdv-sim campaign: %s\n", err.c_str());
       return 2;
     }
-  } else if (!shard_from_slurm([](const char* n) -> const char* { return std::getenv(n); }, shard, err) && !err.empty()) {
+  } else if (!shard_from_slurm([](const char* n) -> const char* { return std::getenv(n); }, shard, err) &&
+             !err.empty()) {
     std::fprintf(stderr, "rdv-sim campaign: %s\n", err.c_str());
     return 2;
   }
   unsigned jobs = o.jobs;
   if (jobs == 0) {
     long long cpus = 0;
-    if (parse_i64(std::getenv("SLURM_CPUS_PER_TASK"), cpus) && cpus > 0) jobs = static_cast<unsigned>(cpus);
-    else jobs = std::max(1u, std::thread::hardware_concurrency());
+    if (parse_i64(std::getenv("SLURM_CPUS_PER_TASK"), cpus) && cpus > 0)
+      jobs = static_cast<unsigned>(cpus);
+    else
+      jobs = std::max(1u, std::thread::hardware_concurrency());
   }
 
   // --- the directory: manifest (same campaign or refuse), runs/, shards/ ----------------------
@@ -528,18 +537,19 @@ int run_campaign(const CampaignOptions& o) {
     }
     todo.push_back(g);
   }
-  std::printf("rdv-sim campaign: %zu scenario(s) x %zu algorithm(s) x %u runs = %llu runs, base seed %llu; shard %u/%u: %zu "
-              "to run%s, %u job(s); output %s/\n",
-              spec.scenarios.size(), spec.algos.size(), spec.runs, static_cast<unsigned long long>(spec.total()),
-              static_cast<unsigned long long>(spec.base_seed), shard.index, shard.count, todo.size(),
-              recorded.empty() ? "" : (" (" + std::to_string(recorded.size()) + " already done)").c_str(), jobs,
-              o.out.c_str());
+  std::printf(
+      "rdv-sim campaign: %zu scenario(s) x %zu algorithm(s) x %u runs = %llu runs, base seed %llu; shard %u/%u: %zu "
+      "to run%s, %u job(s); output %s/\n",
+      spec.scenarios.size(), spec.algos.size(), spec.runs, static_cast<unsigned long long>(spec.total()),
+      static_cast<unsigned long long>(spec.base_seed), shard.index, shard.count, todo.size(),
+      recorded.empty() ? "" : (" (" + std::to_string(recorded.size()) + " already done)").c_str(), jobs, o.out.c_str());
   std::fflush(stdout);
 
   struct sigaction sa {};
   sa.sa_handler = on_stop_signal;
   sigemptyset(&sa.sa_mask);
-  struct sigaction old_int {}, old_term {};
+  struct sigaction old_int {
+  }, old_term{};
   sigaction(SIGINT, &sa, &old_int);
   sigaction(SIGTERM, &sa, &old_term);
 
@@ -617,9 +627,10 @@ int run_campaign(const CampaignOptions& o) {
         failed.push_back(g);
         const std::string why = WIFEXITED(status) ? "exit code " + std::to_string(WEXITSTATUS(status))
                                                   : "killed by signal " + std::to_string(WTERMSIG(status));
-        progress.note("rdv-sim campaign: run " + run_name(spec, id) + " (global index " + std::to_string(g) + ", seed " +
-                      std::to_string(run_seed(spec.base_seed, seed_identity(spec.scenarios[id.scenario]), id.index)) + ") failed: " +
-                      why);
+        progress.note("rdv-sim campaign: run " + run_name(spec, id) + " (global index " + std::to_string(g) +
+                      ", seed " +
+                      std::to_string(run_seed(spec.base_seed, seed_identity(spec.scenarios[id.scenario]), id.index)) +
+                      ") failed: " + why);
       }
       progress.update(done, not_met, errors, done == todo.size());
       continue;

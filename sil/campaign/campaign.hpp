@@ -11,10 +11,10 @@
 namespace rdv::sil::campaign {
 
 struct ScenarioEntry {
-  std::string key;   // directory name: the file's stem ("scenario4")
-  std::string seed_key;  // seed identity: the scenario's "instance_key" if it has one, else `key`
-  std::string file;  // the scenario file as resolved when the campaign started
-  std::string name;  // the scenario's own name (summary.json "scenario")
+  std::string key;              // directory name: the file's stem ("scenario4")
+  std::string seed_key;         // seed identity: the scenario's "instance_key" if it has one, else `key`
+  std::string file;             // the scenario file as resolved when the campaign started
+  std::string name;             // the scenario's own name (summary.json "scenario")
   std::uint64_t file_hash = 0;  // FNV-1a of the file's bytes: shards must run the same file
   double request_time_s = 0.0, tr_s = 0.0, eps_s = 0.0;  // Tr and eps, for the aggregate
 };

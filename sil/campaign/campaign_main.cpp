@@ -18,13 +18,16 @@ std::vector<std::string> split_list(const std::string& s) {
 }  // namespace
 
 void CampaignCommands::add(CLI::App& app) {
-  CLI::App* c = app.add_subcommand("campaign", "Monte Carlo campaign: every scenario x algorithm x run, in parallel, "
-                                               "then the aggregate (docs/campaigns.md)");
+  CLI::App* c = app.add_subcommand("campaign",
+                                   "Monte Carlo campaign: every scenario x algorithm x run, in parallel, "
+                                   "then the aggregate (docs/campaigns.md)");
   campaign_cmd_ = c;
   c->add_option("--scenarios", scenarios_, "comma list: k = <scenario-dir>/scenario<k>.json, or scenario file paths")
       ->capture_default_str();
   c->add_option("--algos", algos_, "comma list of optimizers (pso, bbo, de, fa)")->capture_default_str();
-  c->add_option("--runs", campaign_.runs, "runs per scenario and algorithm")->check(CLI::Range(1u, 100000u))->capture_default_str();
+  c->add_option("--runs", campaign_.runs, "runs per scenario and algorithm")
+      ->check(CLI::Range(1u, 100000u))
+      ->capture_default_str();
   c->add_option("--jobs,-j", campaign_.jobs, "worker processes (default: SLURM_CPUS_PER_TASK, else the CPU count)");
   c->add_option("--out", campaign_.out, "campaign directory (manifest.json, runs/, shards/, aggregate.*)")->required();
   c->add_option("--base-seed", campaign_.base_seed, "base seed; run seeds derive from (base seed, scenario, run index)")
@@ -33,15 +36,19 @@ void CampaignCommands::add(CLI::App& app) {
                 "run only share i of N (1-based): global indices g with g % N == i-1 (default: from "
                 "SLURM_ARRAY_TASK_ID/COUNT/MIN when set, else 1/1)");
   c->add_option("--scenario-dir", campaign_.scenario_dir, "where numbered scenarios are found")->capture_default_str();
-  c->add_flag("--keep-logs", campaign_.keep_logs, "keep every run's full logs (CSV, JSON lines, SVG), not only summary.json");
-  c->add_flag("--resume", campaign_.resume, "skip runs already written with the right seed (a requeued or interrupted shard)");
+  c->add_flag("--keep-logs", campaign_.keep_logs,
+              "keep every run's full logs (CSV, JSON lines, SVG), not only summary.json");
+  c->add_flag("--resume", campaign_.resume,
+              "skip runs already written with the right seed (a requeued or interrupted shard)");
   c->add_option("--run-timeout", campaign_.run_timeout_s,
                 "wall seconds after which a run is killed and recorded as outcome \"hang\"")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   c->add_flag("--no-merge", no_merge_, "do not merge at the end (unsharded campaigns merge by default)");
   c->add_flag("--no-progress", no_progress_, "no progress output on stderr");
 
-  CLI::App* m = app.add_subcommand("merge", "check a campaign directory (every run exactly once) and write its aggregate");
+  CLI::App* m =
+      app.add_subcommand("merge", "check a campaign directory (every run exactly once) and write its aggregate");
   merge_cmd_ = m;
   m->add_option("dir", merge_.dir, "campaign directory")->required();
   m->add_option("--manifest", merge_.manifest, "the campaign's manifest (default: DIR/manifest.json)");

@@ -74,11 +74,22 @@ std::string outcomes_text(const Cell& c) {
 struct Row {  // one table row's text cells, shared by Markdown and HTML
   std::vector<std::string> cells;
 };
-const std::vector<std::string> kHeader = {"scenario", "algorithm", "runs", "success", "outcomes", "Tr (s)", "tf mean ± sd (s)",
-                                          "tf − Tr mean (s)", "coast clearance min / median (m)",
-                                          "obstacle clearance min / median (m)", "evaluations to first feasible (median)",
-                                          "re-plans (mean)", "along-track current median (m/s)",
-                                          "over ground / through water (median)", "collisions", "cancels"};
+const std::vector<std::string> kHeader = {"scenario",
+                                          "algorithm",
+                                          "runs",
+                                          "success",
+                                          "outcomes",
+                                          "Tr (s)",
+                                          "tf mean ± sd (s)",
+                                          "tf − Tr mean (s)",
+                                          "coast clearance min / median (m)",
+                                          "obstacle clearance min / median (m)",
+                                          "evaluations to first feasible (median)",
+                                          "re-plans (mean)",
+                                          "along-track current median (m/s)",
+                                          "over ground / through water (median)",
+                                          "collisions",
+                                          "cancels"};
 std::vector<Row> table_rows(const CampaignSpec& spec, const std::vector<Cell>& cells) {
   std::vector<Row> rows;
   for (const Cell& c : cells) {
@@ -91,7 +102,8 @@ std::vector<Row> table_rows(const CampaignSpec& spec, const std::vector<Cell>& c
                       f(c.runs ? 100.0 * c.success / c.runs : 0.0, 0) + " %)");
     r.cells.push_back(outcomes_text(c));
     r.cells.push_back(f(sc.tr_s, 0) + " ± " + f(sc.eps_s, 0));
-    r.cells.push_back(c.tf_n ? f(c.tf_mean_s, 1) + " ± " + f(c.tf_std_s, 1) + " (n " + std::to_string(c.tf_n) + ")" : "-");
+    r.cells.push_back(c.tf_n ? f(c.tf_mean_s, 1) + " ± " + f(c.tf_std_s, 1) + " (n " + std::to_string(c.tf_n) + ")"
+                             : "-");
     r.cells.push_back(c.tf_n ? f(c.arrival_error_mean_s, 1) : "-");
     r.cells.push_back(c.has_coast ? f(c.coast_min_m, 1) + " / " + f(c.coast_median_m, 1) : "-");
     r.cells.push_back(c.has_obstacles ? f(c.obstacle_min_m, 1) + " / " + f(c.obstacle_median_m, 1) : "-");
@@ -105,8 +117,8 @@ std::vector<Row> table_rows(const CampaignSpec& spec, const std::vector<Cell>& c
   }
   return rows;
 }
-const std::vector<std::string> kTimingHeader = {"scenario", "algorithm", "runs timed", "wall time to first plan median / max (ms)",
-                                                "run wall time mean (s)"};
+const std::vector<std::string> kTimingHeader = {"scenario", "algorithm", "runs timed",
+                                                "wall time to first plan median / max (ms)", "run wall time mean (s)"};
 std::vector<Row> timing_rows(const CampaignSpec& spec, const std::vector<Cell>& cells) {
   std::vector<Row> rows;
   for (const Cell& c : cells) {
@@ -190,7 +202,8 @@ std::string fig16_svg(const CampaignSpec& spec, const std::vector<Cell>& cells, 
   std::ostringstream o;
   char b[512];
   std::snprintf(b, sizeof b,
-                "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"fig16\" width=\"%.0f\" height=\"%.0f\" viewBox=\"0 0 %.0f %.0f\" "
+                "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"fig16\" width=\"%.0f\" height=\"%.0f\" viewBox=\"0 "
+                "0 %.0f %.0f\" "
                 "font-family=\"sans-serif\" font-size=\"12\">\n",
                 width, height, width, height);
   o << b;
@@ -198,23 +211,25 @@ std::string fig16_svg(const CampaignSpec& spec, const std::vector<Cell>& cells, 
   o << "<text x=\"" << f(left, 0) << "\" y=\"18\" font-size=\"13\" font-weight=\"bold\">"
     << plot::escape_xml(sc.key + ": final rendezvous time tf per algorithm (Fig. 16)") << "</text>\n";
   // The eps band and Tr.
-  o << "<rect x=\"" << f(left, 1) << "\" y=\"" << f(y(sc.tr_s + sc.eps_s), 1) << "\" width=\"" << f(width - left - right, 1)
-    << "\" height=\"" << f(y(sc.tr_s - sc.eps_s) - y(sc.tr_s + sc.eps_s), 1) << "\" fill=\"#d8f0d8\"/>\n";
+  o << "<rect x=\"" << f(left, 1) << "\" y=\"" << f(y(sc.tr_s + sc.eps_s), 1) << "\" width=\""
+    << f(width - left - right, 1) << "\" height=\"" << f(y(sc.tr_s - sc.eps_s) - y(sc.tr_s + sc.eps_s), 1)
+    << "\" fill=\"#d8f0d8\"/>\n";
   o << "<line x1=\"" << f(left, 1) << "\" x2=\"" << f(width - right, 1) << "\" y1=\"" << f(y(sc.tr_s), 1) << "\" y2=\""
     << f(y(sc.tr_s), 1) << "\" stroke=\"#2e7d32\" stroke-width=\"1.5\" stroke-dasharray=\"6,3\"/>\n";
   o << "<text x=\"" << f(width - right - 4, 1) << "\" y=\"" << f(y(sc.tr_s) - 4, 1)
     << "\" text-anchor=\"end\" fill=\"#2e7d32\">Tr = " << f(sc.tr_s, 0) << " s ± " << f(sc.eps_s, 0) << " s</text>\n";
   // Axes.
-  o << "<line x1=\"" << f(left, 1) << "\" x2=\"" << f(left, 1) << "\" y1=\"" << f(top, 1) << "\" y2=\"" << f(top + plot_h, 1)
-    << "\" stroke=\"#000\"/>\n";
-  o << "<line x1=\"" << f(left, 1) << "\" x2=\"" << f(width - right, 1) << "\" y1=\"" << f(top + plot_h, 1) << "\" y2=\""
+  o << "<line x1=\"" << f(left, 1) << "\" x2=\"" << f(left, 1) << "\" y1=\"" << f(top, 1) << "\" y2=\""
     << f(top + plot_h, 1) << "\" stroke=\"#000\"/>\n";
+  o << "<line x1=\"" << f(left, 1) << "\" x2=\"" << f(width - right, 1) << "\" y1=\"" << f(top + plot_h, 1)
+    << "\" y2=\"" << f(top + plot_h, 1) << "\" stroke=\"#000\"/>\n";
   for (double t : ticks(lo, hi, 6)) {
-    o << "<line x1=\"" << f(left - 4, 1) << "\" x2=\"" << f(left, 1) << "\" y1=\"" << f(y(t), 1) << "\" y2=\"" << f(y(t), 1)
-      << "\" stroke=\"#000\"/><text x=\"" << f(left - 6, 1) << "\" y=\"" << f(y(t) + 4, 1) << "\" text-anchor=\"end\">"
-      << f(t, 0) << "</text>\n";
+    o << "<line x1=\"" << f(left - 4, 1) << "\" x2=\"" << f(left, 1) << "\" y1=\"" << f(y(t), 1) << "\" y2=\""
+      << f(y(t), 1) << "\" stroke=\"#000\"/><text x=\"" << f(left - 6, 1) << "\" y=\"" << f(y(t) + 4, 1)
+      << "\" text-anchor=\"end\">" << f(t, 0) << "</text>\n";
   }
-  o << "<text transform=\"translate(14," << f(top + plot_h / 2, 1) << ") rotate(-90)\" text-anchor=\"middle\">tf (s)</text>\n";
+  o << "<text transform=\"translate(14," << f(top + plot_h / 2, 1)
+    << ") rotate(-90)\" text-anchor=\"middle\">tf (s)</text>\n";
   for (std::size_t k = 0; k < cs.size(); ++k) {
     const Cell& c = *cs[k];
     const std::string& algo = spec.algos[c.algo];
@@ -229,12 +244,13 @@ std::string fig16_svg(const CampaignSpec& spec, const std::vector<Cell>& cells, 
       o << "<line x1=\"" << f(cx, 1) << "\" x2=\"" << f(cx, 1) << "\" y1=\"" << f(y(v.back()), 1) << "\" y2=\""
         << f(y(v.front()), 1) << "\" stroke=\"" << col << "\"/>";
       o << "<rect x=\"" << f(cx - bw / 2, 1) << "\" y=\"" << f(y(q3), 1) << "\" width=\"" << f(bw, 1) << "\" height=\""
-        << f(std::max(y(q1) - y(q3), 0.5), 1) << "\" fill=\"" << col << "\" fill-opacity=\"0.18\" stroke=\"" << col << "\"/>";
-      o << "<line x1=\"" << f(cx - bw / 2, 1) << "\" x2=\"" << f(cx + bw / 2, 1) << "\" y1=\"" << f(y(q2), 1) << "\" y2=\""
-        << f(y(q2), 1) << "\" stroke=\"" << col << "\" stroke-width=\"2.5\"/>";
+        << f(std::max(y(q1) - y(q3), 0.5), 1) << "\" fill=\"" << col << "\" fill-opacity=\"0.18\" stroke=\"" << col
+        << "\"/>";
+      o << "<line x1=\"" << f(cx - bw / 2, 1) << "\" x2=\"" << f(cx + bw / 2, 1) << "\" y1=\"" << f(y(q2), 1)
+        << "\" y2=\"" << f(y(q2), 1) << "\" stroke=\"" << col << "\" stroke-width=\"2.5\"/>";
       for (double e : {v.front(), v.back()})
-        o << "<line x1=\"" << f(cx - bw / 4, 1) << "\" x2=\"" << f(cx + bw / 4, 1) << "\" y1=\"" << f(y(e), 1) << "\" y2=\""
-          << f(y(e), 1) << "\" stroke=\"" << col << "\"/>";
+        o << "<line x1=\"" << f(cx - bw / 4, 1) << "\" x2=\"" << f(cx + bw / 4, 1) << "\" y1=\"" << f(y(e), 1)
+          << "\" y2=\"" << f(y(e), 1) << "\" stroke=\"" << col << "\"/>";
       o << "</g>\n";
     }
     // The runs, in run order, spread sideways by a fixed low-discrepancy offset (no randomness).
@@ -243,13 +259,15 @@ std::string fig16_svg(const CampaignSpec& spec, const std::vector<Cell>& cells, 
       o << "<circle class=\"run\" cx=\"" << f(cx + jitter, 1) << "\" cy=\"" << f(y(c.tf_values[i]), 1)
         << "\" r=\"3\" fill=\"" << col << "\" fill-opacity=\"0.75\"/>";
     }
-    o << "\n<text x=\"" << f(cx, 1) << "\" y=\"" << f(top + plot_h + 18, 1) << "\" text-anchor=\"middle\" font-weight=\"bold\">"
-      << plot::escape_xml(algo) << "</text>";
-    o << "<text x=\"" << f(cx, 1) << "\" y=\"" << f(top + plot_h + 34, 1) << "\" text-anchor=\"middle\" font-size=\"11\">met "
-      << c.tf_n << "/" << c.runs << ", " << c.success << " in window</text>";
+    o << "\n<text x=\"" << f(cx, 1) << "\" y=\"" << f(top + plot_h + 18, 1)
+      << "\" text-anchor=\"middle\" font-weight=\"bold\">" << plot::escape_xml(algo) << "</text>";
+    o << "<text x=\"" << f(cx, 1) << "\" y=\"" << f(top + plot_h + 34, 1)
+      << "\" text-anchor=\"middle\" font-size=\"11\">met " << c.tf_n << "/" << c.runs << ", " << c.success
+      << " in window</text>";
     if (c.tf_n)
       o << "<text x=\"" << f(cx, 1) << "\" y=\"" << f(top + plot_h + 48, 1)
-        << "\" text-anchor=\"middle\" font-size=\"11\">mean " << f(c.tf_mean_s, 0) << " ± " << f(c.tf_std_s, 0) << " s</text>";
+        << "\" text-anchor=\"middle\" font-size=\"11\">mean " << f(c.tf_mean_s, 0) << " ± " << f(c.tf_std_s, 0)
+        << " s</text>";
     o << '\n';
   }
   o << "</svg>\n";
@@ -266,25 +284,29 @@ std::string success_svg(const CampaignSpec& spec, const std::vector<Cell>& cells
   const double height = 260, plot_h = height - top - bottom;
   auto y = [&](double pct) { return top + (100.0 - pct) / 100.0 * plot_h; };
   std::ostringstream o;
-  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"success\" width=\"" << f(width, 0) << "\" height=\"" << f(height, 0)
-    << "\" viewBox=\"0 0 " << f(width, 0) << ' ' << f(height, 0) << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
+  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"success\" width=\"" << f(width, 0) << "\" height=\""
+    << f(height, 0) << "\" viewBox=\"0 0 " << f(width, 0) << ' ' << f(height, 0)
+    << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
   o << "<rect x=\"0\" y=\"0\" width=\"" << f(width, 0) << "\" height=\"" << f(height, 0) << "\" fill=\"#ffffff\"/>\n";
   o << "<text x=\"" << f(left, 0)
     << "\" y=\"18\" font-size=\"13\" font-weight=\"bold\">Success rate (met within Tr ± eps, no collision)</text>\n";
   for (double t : {0.0, 25.0, 50.0, 75.0, 100.0})
-    o << "<line x1=\"" << f(left, 1) << "\" x2=\"" << f(width - right, 1) << "\" y1=\"" << f(y(t), 1) << "\" y2=\"" << f(y(t), 1)
-      << "\" stroke=\"#ddd\"/><text x=\"" << f(left - 6, 1) << "\" y=\"" << f(y(t) + 4, 1) << "\" text-anchor=\"end\">"
-      << f(t, 0) << " %</text>\n";
+    o << "<line x1=\"" << f(left, 1) << "\" x2=\"" << f(width - right, 1) << "\" y1=\"" << f(y(t), 1) << "\" y2=\""
+      << f(y(t), 1) << "\" stroke=\"#ddd\"/><text x=\"" << f(left - 6, 1) << "\" y=\"" << f(y(t) + 4, 1)
+      << "\" text-anchor=\"end\">" << f(t, 0) << " %</text>\n";
   for (const Cell& c : cells) {
     const double pct = c.runs ? 100.0 * c.success / c.runs : 0.0;
-    const double x = left + group_gap / 2 + group_w * static_cast<double>(c.scenario) + bar_w * static_cast<double>(c.algo);
+    const double x =
+        left + group_gap / 2 + group_w * static_cast<double>(c.scenario) + bar_w * static_cast<double>(c.algo);
     o << "<rect class=\"bar\" x=\"" << f(x + 1, 1) << "\" y=\"" << f(y(pct), 1) << "\" width=\"" << f(bar_w - 2, 1)
-      << "\" height=\"" << f(y(0) - y(pct), 1) << "\" fill=\"" << algo_colour(spec.algos[c.algo], c.algo) << "\"><title>"
+      << "\" height=\"" << f(y(0) - y(pct), 1) << "\" fill=\"" << algo_colour(spec.algos[c.algo], c.algo)
+      << "\"><title>"
       << plot::escape_xml(spec.scenarios[c.scenario].key + " " + spec.algos[c.algo] + ": " + f(pct, 0) + " %")
       << "</title></rect>\n";
   }
   for (std::size_t s = 0; s < ns; ++s)
-    o << "<text x=\"" << f(left + group_gap / 2 + group_w * static_cast<double>(s) + bar_w * static_cast<double>(na) / 2, 1)
+    o << "<text x=\""
+      << f(left + group_gap / 2 + group_w * static_cast<double>(s) + bar_w * static_cast<double>(na) / 2, 1)
       << "\" y=\"" << f(top + plot_h + 16, 1) << "\" text-anchor=\"middle\">" << plot::escape_xml(spec.scenarios[s].key)
       << "</text>\n";
   double lx = left;
@@ -379,8 +401,9 @@ double sample_std(const std::vector<double>& v) {
 std::vector<Cell> aggregate(const CampaignSpec& spec, const std::vector<RunRecord>& records) {
   std::vector<const RunRecord*> sorted;
   for (const RunRecord& r : records) sorted.push_back(&r);
-  std::sort(sorted.begin(), sorted.end(),
-            [&spec](const RunRecord* a, const RunRecord* b) { return global_index(spec, a->id) < global_index(spec, b->id); });
+  std::sort(sorted.begin(), sorted.end(), [&spec](const RunRecord* a, const RunRecord* b) {
+    return global_index(spec, a->id) < global_index(spec, b->id);
+  });
   std::vector<Cell> cells;
   for (std::size_t s = 0; s < spec.scenarios.size(); ++s)
     for (std::size_t a = 0; a < spec.algos.size(); ++a) {
@@ -393,14 +416,22 @@ std::vector<Cell> aggregate(const CampaignSpec& spec, const std::vector<RunRecor
         if (r->id.scenario != s || r->id.algo != a) continue;
         ++c.runs;
         if (r->success) ++c.success;
-        if (r->outcome == "met") ++c.met;
-        else if (r->outcome == "met_late") ++c.met_late;
-        else if (r->outcome == "cancelled") ++c.cancelled;
-        else if (r->outcome == "failsafe") ++c.failsafe;
-        else if (r->outcome == "timeout") ++c.timeout;
-        else if (r->outcome == "collision") ++c.collision_runs;
-        else if (r->outcome == "hang") ++c.hang;
-        else ++c.other;
+        if (r->outcome == "met")
+          ++c.met;
+        else if (r->outcome == "met_late")
+          ++c.met_late;
+        else if (r->outcome == "cancelled")
+          ++c.cancelled;
+        else if (r->outcome == "failsafe")
+          ++c.failsafe;
+        else if (r->outcome == "timeout")
+          ++c.timeout;
+        else if (r->outcome == "collision")
+          ++c.collision_runs;
+        else if (r->outcome == "hang")
+          ++c.hang;
+        else
+          ++c.other;
         if (r->faults) ++c.fault_runs;
         c.forged_injected += r->forged_injected;
         c.forged_accepted += r->forged_accepted;
@@ -430,7 +461,8 @@ std::vector<Cell> aggregate(const CampaignSpec& spec, const std::vector<RunRecor
         if (r->timed) {
           ++c.timed_n;
           wall_sum += r->wall_s;
-          if (r->plans_accepted > 0 && r->first_plan_wall_ms > 0.0) wall_ms.push_back(r->first_plan_wall_ms);  // 0: not measured
+          if (r->plans_accepted > 0 && r->first_plan_wall_ms > 0.0)
+            wall_ms.push_back(r->first_plan_wall_ms);  // 0: not measured
         }
       }
       c.tf_n = static_cast<std::uint32_t>(c.tf_values.size());
@@ -473,21 +505,24 @@ std::string aggregate_csv(const CampaignSpec& spec, const std::vector<Cell>& cel
   std::ostringstream o;
   o << "scenario,algorithm,runs,success,success_rate,met,met_late,cancelled,failsafe,timeout,collision_runs,tr_s,eps_s,"
        "tf_n,tf_mean_s,tf_std_s,tf_min_s,tf_max_s,arrival_error_mean_s,coast_clearance_min_m,coast_clearance_median_m,"
-       "obstacle_clearance_min_m,obstacle_clearance_median_m,first_feasible_eval_median,replans_mean,collisions,cancels,"
+       "obstacle_clearance_min_m,obstacle_clearance_median_m,first_feasible_eval_median,replans_mean,collisions,"
+       "cancels,"
        "transit_n,along_track_current_median_mps,water_distance_median_m,ground_over_water_median\n";
   for (const Cell& c : cells) {
     const ScenarioEntry& sc = spec.scenarios[c.scenario];
     o << csv_field(sc.key) << ',' << csv_field(spec.algos[c.algo]) << ',' << c.runs << ',' << c.success << ','
-      << f(c.runs ? static_cast<double>(c.success) / c.runs : 0.0, 4) << ',' << c.met << ',' << c.met_late << ',' << c.cancelled
-      << ',' << c.failsafe << ',' << c.timeout << ',' << c.collision_runs << ',' << f(sc.tr_s, 3) << ',' << f(sc.eps_s, 3) << ','
-      << c.tf_n << ',' << (c.tf_n ? f(c.tf_mean_s, 3) : "") << ',' << (c.tf_n ? f(c.tf_std_s, 3) : "") << ','
-      << (c.tf_n ? f(c.tf_min_s, 3) : "") << ',' << (c.tf_n ? f(c.tf_max_s, 3) : "") << ','
-      << (c.tf_n ? f(c.arrival_error_mean_s, 3) : "") << ',' << (c.has_coast ? f(c.coast_min_m, 3) : "") << ','
-      << (c.has_coast ? f(c.coast_median_m, 3) : "") << ',' << (c.has_obstacles ? f(c.obstacle_min_m, 3) : "") << ','
-      << (c.has_obstacles ? f(c.obstacle_median_m, 3) : "") << ',' << (c.planned_n ? f(c.first_feasible_eval_median, 1) : "")
-      << ',' << f(c.replans_mean, 3) << ',' << c.collisions << ',' << c.cancels << ',' << c.transit_n << ','
-      << (c.transit_n ? f(c.along_current_median_mps, 4) : "") << ',' << (c.transit_n ? f(c.water_distance_median_m, 1) : "")
-      << ',' << (c.transit_n ? f(c.ground_over_water_median, 4) : "") << '\n';
+      << f(c.runs ? static_cast<double>(c.success) / c.runs : 0.0, 4) << ',' << c.met << ',' << c.met_late << ','
+      << c.cancelled << ',' << c.failsafe << ',' << c.timeout << ',' << c.collision_runs << ',' << f(sc.tr_s, 3) << ','
+      << f(sc.eps_s, 3) << ',' << c.tf_n << ',' << (c.tf_n ? f(c.tf_mean_s, 3) : "") << ','
+      << (c.tf_n ? f(c.tf_std_s, 3) : "") << ',' << (c.tf_n ? f(c.tf_min_s, 3) : "") << ','
+      << (c.tf_n ? f(c.tf_max_s, 3) : "") << ',' << (c.tf_n ? f(c.arrival_error_mean_s, 3) : "") << ','
+      << (c.has_coast ? f(c.coast_min_m, 3) : "") << ',' << (c.has_coast ? f(c.coast_median_m, 3) : "") << ','
+      << (c.has_obstacles ? f(c.obstacle_min_m, 3) : "") << ',' << (c.has_obstacles ? f(c.obstacle_median_m, 3) : "")
+      << ',' << (c.planned_n ? f(c.first_feasible_eval_median, 1) : "") << ',' << f(c.replans_mean, 3) << ','
+      << c.collisions << ',' << c.cancels << ',' << c.transit_n << ','
+      << (c.transit_n ? f(c.along_current_median_mps, 4) : "") << ','
+      << (c.transit_n ? f(c.water_distance_median_m, 1) : "") << ','
+      << (c.transit_n ? f(c.ground_over_water_median, 4) : "") << '\n';
   }
   return o.str();
 }
@@ -495,19 +530,35 @@ std::string aggregate_csv(const CampaignSpec& spec, const std::vector<Cell>& cel
 // Outcome classes of the fault campaign (docs/reliability.md): met (in the window, or late),
 // cancelled cleanly (a cancel sent and the follower loitering), aborted safely (failsafe, or the
 // mission ran out without meeting and without touching anything), collision, hang.
-const std::vector<std::string> kSafetyHeader = {"scenario", "algorithm", "runs", "met", "met late", "cancelled cleanly",
-                                                "aborted safely", "collision", "hang", "forged accepted / injected",
-                                                "replayed accepted / injected", "link refused: CRC / tag / replay"};
+const std::vector<std::string> kSafetyHeader = {"scenario",
+                                                "algorithm",
+                                                "runs",
+                                                "met",
+                                                "met late",
+                                                "cancelled cleanly",
+                                                "aborted safely",
+                                                "collision",
+                                                "hang",
+                                                "forged accepted / injected",
+                                                "replayed accepted / injected",
+                                                "link refused: CRC / tag / replay"};
 std::vector<Row> safety_rows(const CampaignSpec& spec, const std::vector<Cell>& cells) {
   std::vector<Row> rows;
   for (const Cell& c : cells) {
     Row r;
-    r.cells = {spec.scenarios[c.scenario].key, spec.algos[c.algo], std::to_string(c.runs), std::to_string(c.met),
-               std::to_string(c.met_late), std::to_string(c.cancelled), std::to_string(c.failsafe + c.timeout),
-               std::to_string(c.collision_runs), std::to_string(c.hang),
+    r.cells = {spec.scenarios[c.scenario].key,
+               spec.algos[c.algo],
+               std::to_string(c.runs),
+               std::to_string(c.met),
+               std::to_string(c.met_late),
+               std::to_string(c.cancelled),
+               std::to_string(c.failsafe + c.timeout),
+               std::to_string(c.collision_runs),
+               std::to_string(c.hang),
                std::to_string(c.forged_accepted) + " / " + std::to_string(c.forged_injected),
                std::to_string(c.replayed_accepted) + " / " + std::to_string(c.replayed_injected),
-               std::to_string(c.link_bad_crc) + " / " + std::to_string(c.link_bad_tag) + " / " + std::to_string(c.link_replays)};
+               std::to_string(c.link_bad_crc) + " / " + std::to_string(c.link_bad_tag) + " / " +
+                   std::to_string(c.link_replays)};
     rows.push_back(r);
   }
   return rows;
@@ -515,14 +566,16 @@ std::vector<Row> safety_rows(const CampaignSpec& spec, const std::vector<Cell>& 
 
 std::string safety_csv(const CampaignSpec& spec, const std::vector<Cell>& cells) {
   std::ostringstream o;
-  o << "scenario,algorithm,runs,fault_runs,met,met_late,cancelled,aborted_safely,collision_runs,hang,other,forged_injected,"
-       "forged_accepted,replayed_injected,replayed_accepted,corrupted,nan_values,link_bad_crc,link_bad_tag,link_replays\n";
+  o << "scenario,algorithm,runs,fault_runs,met,met_late,cancelled,aborted_safely,collision_runs,hang,other,forged_"
+       "injected,"
+       "forged_accepted,replayed_injected,replayed_accepted,corrupted,nan_values,link_bad_crc,link_bad_tag,link_"
+       "replays\n";
   for (const Cell& c : cells)
-    o << csv_field(spec.scenarios[c.scenario].key) << ',' << csv_field(spec.algos[c.algo]) << ',' << c.runs << ',' << c.fault_runs
-      << ',' << c.met << ',' << c.met_late << ',' << c.cancelled << ',' << (c.failsafe + c.timeout) << ',' << c.collision_runs
-      << ',' << c.hang << ',' << c.other << ',' << c.forged_injected << ',' << c.forged_accepted << ',' << c.replayed_injected
-      << ',' << c.replayed_accepted << ',' << c.corrupted << ',' << c.nan_values << ',' << c.link_bad_crc << ','
-      << c.link_bad_tag << ',' << c.link_replays << '\n';
+    o << csv_field(spec.scenarios[c.scenario].key) << ',' << csv_field(spec.algos[c.algo]) << ',' << c.runs << ','
+      << c.fault_runs << ',' << c.met << ',' << c.met_late << ',' << c.cancelled << ',' << (c.failsafe + c.timeout)
+      << ',' << c.collision_runs << ',' << c.hang << ',' << c.other << ',' << c.forged_injected << ','
+      << c.forged_accepted << ',' << c.replayed_injected << ',' << c.replayed_accepted << ',' << c.corrupted << ','
+      << c.nan_values << ',' << c.link_bad_crc << ',' << c.link_bad_tag << ',' << c.link_replays << '\n';
   return o.str();
 }
 
@@ -551,10 +604,13 @@ std::string campaign_line(const CampaignSpec& spec) {
 std::string aggregate_md(const CampaignSpec& spec, const std::vector<Cell>& cells) {
   std::ostringstream o;
   o << "# Campaign aggregate\n\n" << campaign_line(spec) << ".\n\n";
-  o << "tf: final rendezvous time (met time minus the first request), over the runs that met; success: met within Tr ± eps "
-       "with no collision; clearances are truth distances (coast and obstacle surfaces) over the runs that had any.\n\n";
+  o << "tf: final rendezvous time (met time minus the first request), over the runs that met; success: met within Tr ± "
+       "eps "
+       "with no collision; clearances are truth distances (coast and obstacle surfaces) over the runs that had "
+       "any.\n\n";
   o << md_table(kHeader, table_rows(spec, cells));
-  o << "\n## Safety\n\nOutcome classes (docs/reliability.md): aborted safely = failsafe or no rendezvous without contact; "
+  o << "\n## Safety\n\nOutcome classes (docs/reliability.md): aborted safely = failsafe or no rendezvous without "
+       "contact; "
        "forged and replayed frames are those the fault injector put on the follower's modem, and accepted means the "
        "follower's link took them.\n\n";
   o << md_table(kSafetyHeader, safety_rows(spec, cells));
@@ -566,7 +622,8 @@ std::string aggregate_md(const CampaignSpec& spec, const std::vector<Cell>& cell
 
 std::string aggregate_html(const CampaignSpec& spec, const std::vector<Cell>& cells) {
   std::ostringstream o;
-  o << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>Campaign aggregate</title>\n<style>\n"
+  o << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>Campaign "
+       "aggregate</title>\n<style>\n"
        "body{font-family:sans-serif;margin:24px;color:#222}h1{font-size:22px}h2{font-size:17px;margin-top:28px}"
        "table{border-collapse:collapse;font-size:13px}th,td{border:1px solid #bbb;padding:3px 7px;text-align:right}"
        "th{background:#eee}td{white-space:nowrap}td.l{text-align:left}.figs{display:flex;flex-wrap:wrap;gap:18px}"
@@ -574,13 +631,14 @@ std::string aggregate_html(const CampaignSpec& spec, const std::vector<Cell>& ce
   o << "<h1>Campaign aggregate</h1>\n<p>" << plot::escape_xml(campaign_line(spec)) << ".</p>\n";
   o << "<h2>Success rate</h2>\n" << success_svg(spec, cells);
   o << "<h2>Final rendezvous time per scenario (the paper's Fig. 16)</h2>\n"
-       "<p>Each point is one run that met the leader; boxes span the quartiles with the median, whiskers the extremes; the "
+       "<p>Each point is one run that met the leader; boxes span the quartiles with the median, whiskers the extremes; "
+       "the "
        "green band is Tr ± eps, the dashed line Tr.</p>\n<div class=\"figs\">\n";
   for (std::size_t s = 0; s < spec.scenarios.size(); ++s) o << fig16_svg(spec, cells, s);
   o << "</div>\n<h2>Table</h2>\n" << html_table(kHeader, table_rows(spec, cells));
   o << "<h2>Safety</h2>\n" << html_table(kSafetyHeader, safety_rows(spec, cells));
-  o << kTimingBegin << "\n<h2>Wall time (this machine; not reproducible)</h2>\n" << html_table(kTimingHeader, timing_rows(spec, cells))
-    << kTimingEnd << "\n</body>\n</html>\n";
+  o << kTimingBegin << "\n<h2>Wall time (this machine; not reproducible)</h2>\n"
+    << html_table(kTimingHeader, timing_rows(spec, cells)) << kTimingEnd << "\n</body>\n</html>\n";
   return o.str();
 }
 
@@ -605,9 +663,11 @@ bool collect_runs(const std::string& dir, const CampaignSpec& spec, std::vector<
       const std::string label = p.stem().string();  // "shard-2-of-8": the file that claims the run
       for (const auto& g : j.at("runs")) {
         const std::uint64_t gi = g.get<std::uint64_t>();
-        if (gi >= total) errors.push_back(p.filename().string() + ": run index " + std::to_string(gi) + " is beyond the campaign's " +
-                                          std::to_string(total) + " runs");
-        else writers[gi].push_back(label);
+        if (gi >= total)
+          errors.push_back(p.filename().string() + ": run index " + std::to_string(gi) + " is beyond the campaign's " +
+                           std::to_string(total) + " runs");
+        else
+          writers[gi].push_back(label);
       }
     } catch (const std::exception& e) {
       errors.push_back(p.string() + ": not a shard record: " + e.what());
@@ -692,26 +752,28 @@ int run_merge(const MergeOptions& o) {
     const std::size_t shown = std::min<std::size_t>(errors.size(), 25);
     for (std::size_t i = 0; i < shown; ++i) std::fprintf(stderr, "rdv-sim merge: %s\n", errors[i].c_str());
     if (errors.size() > shown) std::fprintf(stderr, "rdv-sim merge: ... and %zu more\n", errors.size() - shown);
-    std::fprintf(stderr, "rdv-sim merge: %s: %zu problem(s); %zu of %llu runs usable: no aggregate written\n", o.dir.c_str(),
-                 errors.size(), records.size(), static_cast<unsigned long long>(spec.total()));
+    std::fprintf(stderr, "rdv-sim merge: %s: %zu problem(s); %zu of %llu runs usable: no aggregate written\n",
+                 o.dir.c_str(), errors.size(), records.size(), static_cast<unsigned long long>(spec.total()));
     return 1;
   }
   const std::vector<Cell> cells = aggregate(spec, records);
   const std::string md = aggregate_md(spec, cells);
-  for (const auto& [name, content] : std::vector<std::pair<std::string, std::string>>{
-           {"aggregate.csv", aggregate_csv(spec, cells)},
-           {"timing.csv", timing_csv(spec, cells)},
-           {"safety.csv", safety_csv(spec, cells)},
-           {"aggregate.md", md},
-           {"aggregate.html", aggregate_html(spec, cells)}}) {
+  for (const auto& [name, content] :
+       std::vector<std::pair<std::string, std::string>>{{"aggregate.csv", aggregate_csv(spec, cells)},
+                                                        {"timing.csv", timing_csv(spec, cells)},
+                                                        {"safety.csv", safety_csv(spec, cells)},
+                                                        {"aggregate.md", md},
+                                                        {"aggregate.html", aggregate_html(spec, cells)}}) {
     if (!write_file_atomic(o.dir + "/" + name, content, err)) {
       std::fprintf(stderr, "rdv-sim merge: %s\n", err.c_str());
       return 1;
     }
   }
   if (!o.quiet) std::printf("%s", md.c_str());
-  std::printf("rdv-sim merge: %llu runs checked (each exactly once); wrote %s/aggregate.{csv,md,html}, safety.csv and timing.csv\n",
-              static_cast<unsigned long long>(spec.total()), o.dir.c_str());
+  std::printf(
+      "rdv-sim merge: %llu runs checked (each exactly once); wrote %s/aggregate.{csv,md,html}, safety.csv and "
+      "timing.csv\n",
+      static_cast<unsigned long long>(spec.total()), o.dir.c_str());
   return 0;
 }
 

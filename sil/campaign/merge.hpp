@@ -17,20 +17,21 @@ struct RunRecord {
   std::uint64_t seed = 0;
   std::string outcome;
   bool success = false;
-  double tf_s = -1.0;             // < 0: never met
+  double tf_s = -1.0;  // < 0: never met
   double arrival_error_s = 0.0;
   double min_coast_clearance_m = 1e9;     // >= kNoClearance: nothing to clear (no coast)
   double min_obstacle_clearance_m = 1e9;  // >= kNoClearance: no obstacle
   int collisions = 0;
   std::uint32_t replans = 0, plans_accepted = 0, first_feasible_eval = 0;
   std::string cancel_reason;
-  double transit_s = -1.0, water_distance_m = 0.0, ground_distance_m = 0.0, along_track_current_mps = 0.0;  // < 0: absent
+  double transit_s = -1.0, water_distance_m = 0.0, ground_distance_m = 0.0,
+         along_track_current_mps = 0.0;  // < 0: absent
   // Link refusals and injected faults (summary.json "link" / "faults"; absent in old summaries).
   std::uint64_t link_bad_crc = 0, link_bad_tag = 0, link_replays = 0;  // replays: duplicates + stale
   bool faults = false;
   std::uint64_t forged_injected = 0, forged_accepted = 0, replayed_injected = 0, replayed_accepted = 0;
   std::uint64_t corrupted = 0, nan_values = 0;
-  bool timed = false;             // timing.json present
+  bool timed = false;  // timing.json present
   double first_plan_wall_ms = 0.0, wall_s = 0.0;
 };
 constexpr double kNoClearance = 1e8;
@@ -39,16 +40,16 @@ struct Cell {  // one scenario x algorithm
   std::size_t scenario = 0, algo = 0;
   std::uint32_t runs = 0, success = 0;
   std::uint32_t met = 0, met_late = 0, cancelled = 0, failsafe = 0, timeout = 0, collision_runs = 0, other = 0;
-  std::uint32_t hang = 0;         // killed by the campaign's watchdog (--run-timeout)
+  std::uint32_t hang = 0;  // killed by the campaign's watchdog (--run-timeout)
   // Safety under faults (issue 7): sums over the cell's runs.
-  std::uint32_t fault_runs = 0;   // runs with a fault configured
+  std::uint32_t fault_runs = 0;  // runs with a fault configured
   std::uint64_t forged_injected = 0, forged_accepted = 0, replayed_injected = 0, replayed_accepted = 0;
   std::uint64_t corrupted = 0, nan_values = 0, link_bad_crc = 0, link_bad_tag = 0, link_replays = 0;
-  std::uint32_t tf_n = 0;         // runs that met (in or out of the window)
+  std::uint32_t tf_n = 0;  // runs that met (in or out of the window)
   double tf_mean_s = 0, tf_std_s = 0, tf_min_s = 0, tf_max_s = 0, arrival_error_mean_s = 0;
   bool has_coast = false, has_obstacles = false;
   double coast_min_m = 0, coast_median_m = 0, obstacle_min_m = 0, obstacle_median_m = 0;
-  std::uint32_t planned_n = 0;    // runs with at least one plan
+  std::uint32_t planned_n = 0;  // runs with at least one plan
   double first_feasible_eval_median = 0;
   double replans_mean = 0;
   // Current use over the transit (runs with a transit): medians over runs.

@@ -240,8 +240,9 @@ json make_feature_collection(const MapGeoref& georef, const std::vector<GeoPath>
   fc["rdv_georef"] = {{"utm_crs", georef.utm_crs()},
                       {"utm_easting0_m", georef.utm_easting0_m()},
                       {"utm_northing0_m", georef.utm_northing0_m()},
-                      {"local_frame", "x north, y east, metres from the map's south-west corner; "
-                                      "easting = utm_easting0_m + y, northing = utm_northing0_m + x"}};
+                      {"local_frame",
+                       "x north, y east, metres from the map's south-west corner; "
+                       "easting = utm_easting0_m + y, northing = utm_northing0_m + x"}};
   fc["features"] = std::move(b.features);
   error.clear();
   return fc;

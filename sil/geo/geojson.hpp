@@ -15,8 +15,8 @@ namespace rdv::sil::geo {
 // A path in the map's local frame: vertices (north_m, east_m, depth_m). Written as a LineString
 // (a one-vertex path as a Point, an empty one not at all). The writer sets properties["kind"].
 struct GeoPath {
-  std::string kind;                          // "planned", "flown", or the caller's own
-  std::vector<std::array<double, 3>> ned;    // (north_m, east_m, depth_m)
+  std::string kind;                        // "planned", "flown", or the caller's own
+  std::vector<std::array<double, 3>> ned;  // (north_m, east_m, depth_m)
   nlohmann::json properties = nlohmann::json::object();
 };
 
@@ -32,7 +32,7 @@ GeoPath flown_path(std::vector<std::array<double, 3>> ned);
 // clockwise, then converted; and (GeoJsonOptions::obstacle_centres) a Point at the centre with
 // kind "<kind>_centre".
 struct GeoCircle {
-  int id = 0;  // written as property "obstacle_id" ("id" would become the GIS feature id)
+  int id = 0;                     // written as property "obstacle_id" ("id" would become the GIS feature id)
   std::string kind = "obstacle";  // e.g. "quasi_static", "moving", "dynamic"
   double north_m = 0.0;
   double east_m = 0.0;
@@ -68,9 +68,8 @@ struct GeoJsonOptions {
 // non-finite or degenerate input, a PROJ error, a geometry across the antimeridian) returns a
 // null json and `error` names the offending feature.
 nlohmann::json make_feature_collection(const MapGeoref& georef, const std::vector<GeoPath>& paths,
-                                       const std::vector<GeoCircle>& circles,
-                                       const std::vector<GeoPoint>& points, std::string& error,
-                                       const GeoJsonOptions& options = {});
+                                       const std::vector<GeoCircle>& circles, const std::vector<GeoPoint>& points,
+                                       std::string& error, const GeoJsonOptions& options = {});
 
 // The document as text: the collection's members, then one feature per line (readable and
 // diff-friendly, still plain JSON).

@@ -24,8 +24,7 @@ std::vector<Ned> polyline(const std::vector<std::array<double, 2>>& wps, double 
   for (std::size_t i = 0; i + 1 < wps.size(); ++i) {
     const double dn = wps[i + 1][0] - wps[i][0], de = wps[i + 1][1] - wps[i][1];
     const int n = std::max(1, static_cast<int>(std::ceil(std::hypot(dn, de) / step_m)));
-    for (int k = 0; k < n; ++k)
-      out.push_back({wps[i][0] + dn * k / n, wps[i][1] + de * k / n, depth_m});
+    for (int k = 0; k < n; ++k) out.push_back({wps[i][0] + dn * k / n, wps[i][1] + de * k / n, depth_m});
   }
   out.push_back({wps.back()[0], wps.back()[1], depth_m});
   return out;
@@ -71,9 +70,10 @@ int main(int argc, char** argv) {
   std::vector<GeoPath> paths;
   paths.push_back(rdv::sil::geo::planned_path(0, 0.0, 1850.0, 412.7,
                                               polyline({start, at(1500, 2700), at(2500, 2500), rdv}, 25.0, 10.0)));
-  paths.push_back(rdv::sil::geo::planned_path(1, 620.0, 1790.0, 388.1,
-                                              polyline({at(1450, 2690), at(2100, 2780), at(2800, 2450), rdv}, 25.0, 10.0)));
-  auto flown = polyline({start, at(1000, 2660), at(1450, 2690), at(2100, 2770), at(2800, 2460), at(3150, 2230)}, 10.0, 10.0);
+  paths.push_back(rdv::sil::geo::planned_path(
+      1, 620.0, 1790.0, 388.1, polyline({at(1450, 2690), at(2100, 2780), at(2800, 2450), rdv}, 25.0, 10.0)));
+  auto flown =
+      polyline({start, at(1000, 2660), at(1450, 2690), at(2100, 2770), at(2800, 2460), at(3150, 2230)}, 10.0, 10.0);
   for (std::size_t i = 0; i < flown.size(); ++i) flown[i][1] += 6.0 * std::sin(0.05 * static_cast<double>(i));
   paths.push_back(rdv::sil::geo::flown_path(std::move(flown)));
 
@@ -95,7 +95,7 @@ int main(int argc, char** argv) {
   circles[1].properties = {{"speed_mps", 0.6}, {"heading_deg", 135.0}};
 
   const std::vector<rdv::sil::geo::GeoPoint> points = {rdv::sil::geo::start_point(start[0], start[1]),
-                                                      rdv::sil::geo::rendezvous_point(rdv[0], rdv[1], 1800.0)};
+                                                       rdv::sil::geo::rendezvous_point(rdv[0], rdv[1], 1800.0)};
   rdv::sil::geo::GeoJsonOptions options;
   options.name = name.empty() ? "rdv example on " + map.meta.name : name;
   const auto fc = rdv::sil::geo::make_feature_collection(georef, paths, circles, points, error, options);
@@ -110,8 +110,8 @@ int main(int argc, char** argv) {
   int dry = 0;
   for (const auto& p : paths)
     for (const auto& v : p.ned) dry += in_water(map, v[0], v[1]) ? 0 : 1;
-  std::printf("wrote %s: %zu features, %s, local origin UTM E %.1f N %.1f%s\n", out_path.c_str(),
-              fc["features"].size(), georef.utm_crs().c_str(), georef.utm_easting0_m(), georef.utm_northing0_m(),
+  std::printf("wrote %s: %zu features, %s, local origin UTM E %.1f N %.1f%s\n", out_path.c_str(), fc["features"].size(),
+              georef.utm_crs().c_str(), georef.utm_easting0_m(), georef.utm_northing0_m(),
               dry ? (" (" + std::to_string(dry) + " path vertices on land on this map)").c_str() : "");
   return 0;
 }

@@ -85,8 +85,8 @@ bool MapGeoref::open(std::int16_t utm_zone, double utm_easting0_m, double utm_no
   const std::string src = "EPSG:" + std::to_string(code);
   PJ* raw = proj_create_crs_to_crs(ctx_, src.c_str(), "EPSG:4326", nullptr);
   if (raw == nullptr) {
-    error = "PROJ cannot create " + src + " -> EPSG:4326: " +
-            (log_->empty() ? proj_context_errno_string(ctx_, proj_context_errno(ctx_)) : *log_);
+    error = "PROJ cannot create " + src +
+            " -> EPSG:4326: " + (log_->empty() ? proj_context_errno_string(ctx_, proj_context_errno(ctx_)) : *log_);
     release();
     return false;
   }
@@ -120,9 +120,9 @@ bool MapGeoref::transform(int direction, double a, double b, double& x, double& 
   const PJ_COORD out = proj_trans(pj_, direction == 1 ? PJ_FWD : PJ_INV, in);
   const int err = proj_errno(pj_);
   if (err != 0 || !std::isfinite(out.xy.x) || !std::isfinite(out.xy.y)) {
-    error = std::string(direction == 1 ? utm_crs() + " -> EPSG:4326" : "EPSG:4326 -> " + utm_crs()) +
-            " failed at " + fmt("(%.3f, %.3f): ", a, b) +
-            (err != 0 ? proj_context_errno_string(ctx_, err) : "no result") + (log_->empty() ? "" : " (" + *log_ + ")");
+    error = std::string(direction == 1 ? utm_crs() + " -> EPSG:4326" : "EPSG:4326 -> " + utm_crs()) + " failed at " +
+            fmt("(%.3f, %.3f): ", a, b) + (err != 0 ? proj_context_errno_string(ctx_, err) : "no result") +
+            (log_->empty() ? "" : " (" + *log_ + ")");
     proj_errno_reset(pj_);
     return false;
   }

@@ -29,9 +29,12 @@ int main(int argc, char** argv) {
   int runs = 11;
   long samples = 1000000;
   for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--map")) path = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--runs")) runs = std::max(1, std::atoi(argv[i + 1]));
-    else if (!std::strcmp(argv[i], "--samples")) samples = std::max(1L, std::atol(argv[i + 1]));
+    if (!std::strcmp(argv[i], "--map"))
+      path = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--runs"))
+      runs = std::max(1, std::atoi(argv[i + 1]));
+    else if (!std::strcmp(argv[i], "--samples"))
+      samples = std::max(1L, std::atol(argv[i + 1]));
   }
   auto m = rdv::sil::maps::load_map(path);
   if (!m.ok()) {

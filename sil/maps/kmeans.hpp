@@ -27,14 +27,14 @@ struct KmeansOptions {
 };
 
 struct KmeansResult {
-  std::vector<std::uint8_t> label;    // per pixel, 0..k-1
-  std::vector<double> centre_rgb;     // k x 3 cluster means
-  std::vector<std::size_t> count;     // pixels per cluster
+  std::vector<std::uint8_t> label;  // per pixel, 0..k-1
+  std::vector<double> centre_rgb;   // k x 3 cluster means
+  std::vector<std::size_t> count;   // pixels per cluster
   std::vector<bool> cluster_is_water;
-  std::vector<std::uint8_t> water;    // per pixel: 1 = water
-  int iterations = 0;                 // Lloyd iterations run
-  bool converged = false;             // no assignment changed in the last iteration
-  double objective = 0.0;             // Eq. 15 with squared norms: sum |x - mu|^2
+  std::vector<std::uint8_t> water;  // per pixel: 1 = water
+  int iterations = 0;               // Lloyd iterations run
+  bool converged = false;           // no assignment changed in the last iteration
+  double objective = 0.0;           // Eq. 15 with squared norms: sum |x - mu|^2
 };
 
 // k-means over the pixels of `image` (RGB in 0..255). k in 1..32 and at most the pixel count;

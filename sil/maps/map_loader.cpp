@@ -162,20 +162,22 @@ Loaded<GreyRaster> read_pgm(const std::string& path) {
 Loaded<GreyRaster> parse_pgm(const std::string& data, const std::string& path) {
   using R = Loaded<GreyRaster>;
   if (data.size() < 2 || data[0] != 'P' || data[1] != '5') {
-    return R::failure(fail_msg(path, "bad magic '" + printable(data.substr(0, 2)) +
-                                         "' (expected binary PGM 'P5')"));
+    return R::failure(fail_msg(path, "bad magic '" + printable(data.substr(0, 2)) + "' (expected binary PGM 'P5')"));
   }
   std::size_t pos = 2;
   if (pos < data.size() && !is_space(data[pos]) && data[pos] != '#') {
-    return R::failure(fail_msg(path, "bad magic '" + printable(data.substr(0, 3)) + "' (expected 'P5' then whitespace)"));
+    return R::failure(
+        fail_msg(path, "bad magic '" + printable(data.substr(0, 3)) + "' (expected 'P5' then whitespace)"));
   }
   std::string tw, th, tm;
   if (!next_token(data, pos, tw) || !next_token(data, pos, th) || !next_token(data, pos, tm)) {
     return R::failure(fail_msg(path, "truncated header (expected width, height and maxval after 'P5')"));
   }
   unsigned long w = 0, h = 0, maxval = 0;
-  if (!parse_uint(tw, 65535, w) || w == 0) return R::failure(fail_msg(path, "bad width '" + printable(tw) + "' in header"));
-  if (!parse_uint(th, 65535, h) || h == 0) return R::failure(fail_msg(path, "bad height '" + printable(th) + "' in header"));
+  if (!parse_uint(tw, 65535, w) || w == 0)
+    return R::failure(fail_msg(path, "bad width '" + printable(tw) + "' in header"));
+  if (!parse_uint(th, 65535, h) || h == 0)
+    return R::failure(fail_msg(path, "bad height '" + printable(th) + "' in header"));
   if (!parse_uint(tm, 65535, maxval) || maxval == 0) {
     return R::failure(fail_msg(path, "bad maxval '" + printable(tm) + "' in header"));
   }
@@ -204,7 +206,8 @@ Loaded<GreyRaster> parse_pgm(const std::string& data, const std::string& path) {
 }
 
 std::string write_pgm(const std::string& path, const GreyRaster& raster, const std::string& comment) {
-  if (raster.pixels.size() != static_cast<std::size_t>(raster.rows) * raster.cols || raster.rows == 0 || raster.cols == 0) {
+  if (raster.pixels.size() != static_cast<std::size_t>(raster.rows) * raster.cols || raster.rows == 0 ||
+      raster.cols == 0) {
     return fail_msg(path, "raster size does not match its pixel count");
   }
   std::ofstream out(path, std::ios::binary);
@@ -253,7 +256,8 @@ Loaded<MapMetadata> parse_metadata(const std::string& data, const std::string& p
       m.name = value;
     } else if (key == "size") {
       if (!match_size(value, g[0], g[1], g[2])) {
-        return R::failure(fail_msg(path, where + "expected '<cols> x <rows> pixels, <cell> m/pixel', got '" + value + "'"));
+        return R::failure(
+            fail_msg(path, where + "expected '<cols> x <rows> pixels, <cell> m/pixel', got '" + value + "'"));
       }
       unsigned long c = 0, r = 0;
       if (!parse_uint(g[0], 65535, c) || !parse_uint(g[1], 65535, r) || c == 0 || r == 0) {
@@ -275,7 +279,8 @@ Loaded<MapMetadata> parse_metadata(const std::string& data, const std::string& p
         }
         unsigned long epsg = 0;
         if (!parse_uint(g[0], 99999, epsg) || !((epsg > 32600 && epsg <= 32660) || (epsg > 32700 && epsg <= 32760))) {
-          return R::failure(fail_msg(path, where + "EPSG '" + g[0] + "' is not a WGS84 UTM zone (32601-32660, 32701-32760)"));
+          return R::failure(
+              fail_msg(path, where + "EPSG '" + g[0] + "' is not a WGS84 UTM zone (32601-32660, 32701-32760)"));
         }
         m.epsg = static_cast<int>(epsg);
         const int zone = static_cast<int>(epsg % 100);
@@ -312,9 +317,10 @@ Loaded<MapMetadata> parse_metadata(const std::string& data, const std::string& p
   const double tol = 0.01 * m.cell_m;
   const double we = m.cols * m.cell_m, wn = m.rows * m.cell_m;
   if (std::fabs((m.e_max_m - m.e_min_m) - we) > tol || std::fabs((m.n_max_m - m.n_min_m) - wn) > tol) {
-    return R::failure(fail_msg(path, "extent " + fmt(m.e_max_m - m.e_min_m, 1) + " m x " + fmt(m.n_max_m - m.n_min_m, 1) +
-                                         " m (E x N) does not match size " + std::to_string(m.cols) + " x " +
-                                         std::to_string(m.rows) + " pixels at " + fmt(m.cell_m, 3) + " m/pixel"));
+    return R::failure(fail_msg(path, "extent " + fmt(m.e_max_m - m.e_min_m, 1) + " m x " +
+                                         fmt(m.n_max_m - m.n_min_m, 1) + " m (E x N) does not match size " +
+                                         std::to_string(m.cols) + " x " + std::to_string(m.rows) + " pixels at " +
+                                         fmt(m.cell_m, 3) + " m/pixel"));
   }
   return R::success(std::move(m));
 }
@@ -390,8 +396,8 @@ Loaded<LoadedMap> assemble_map(const Loaded<GreyRaster>& pgm, const Loaded<MapMe
   for (std::size_t i = 0; i < r.pixels.size(); ++i) {
     const std::uint8_t p = r.pixels[i];
     if (p != 0 && p != 255) {
-      return R::failure(fail_msg(pgm_path, "pixel value " + std::to_string(p) + " at row " + std::to_string(i / r.cols) +
-                                               ", column " + std::to_string(i % r.cols) +
+      return R::failure(fail_msg(pgm_path, "pixel value " + std::to_string(p) + " at row " +
+                                               std::to_string(i / r.cols) + ", column " + std::to_string(i % r.cols) +
                                                " (a mask holds only 0 = land and 255 = water)"));
     }
     out.water[i] = p == 255 ? 1u : 0u;
@@ -411,7 +417,8 @@ Loaded<LoadedMap> load_map(const std::string& pgm_path) {
   return assemble_map(pgm, meta, pgm_path, txt);
 }
 
-Loaded<LoadedMap> load_map_data(const std::string& pgm_bytes, const std::string& txt_text, const std::string& pgm_path) {
+Loaded<LoadedMap> load_map_data(const std::string& pgm_bytes, const std::string& txt_text,
+                                const std::string& pgm_path) {
   using R = Loaded<LoadedMap>;
   auto pgm = parse_pgm(pgm_bytes, pgm_path);
   if (!pgm.ok()) return R::failure(pgm.error());

@@ -55,7 +55,7 @@ struct MapMetadata {
   int epsg = 0;  // 0 for a local grid
   std::int16_t utm_zone = 0;
   double e_min_m = 0.0, e_max_m = 0.0, n_min_m = 0.0, n_max_m = 0.0;
-  double water_fraction = -1.0;  // from the file if it states one, else -1
+  double water_fraction = -1.0;                            // from the file if it states one, else -1
   std::vector<std::pair<std::string, std::string>> extra;  // other "key: value" lines, in order
 };
 

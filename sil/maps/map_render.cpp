@@ -144,12 +144,14 @@ std::string render_svg(const world::CoastMap& map, const RenderOptions& opt, std
     double x = 10;
     for (int b = 8; b >= 0; --b) {
       const Rgb c = field_colour(-(b + 0.5) * band, band);
-      svg.rect_px(x, ly, 22, 14, "fill:rgb(" + fmt("%.0f", c.r) + "," + fmt("%.0f", c.g) + "," + fmt("%.0f", c.b) + ")");
+      svg.rect_px(x, ly, 22, 14,
+                  "fill:rgb(" + fmt("%.0f", c.r) + "," + fmt("%.0f", c.g) + "," + fmt("%.0f", c.b) + ")");
       x += 22;
     }
     for (int b = 0; b <= 8; ++b) {
       const Rgb c = field_colour((b + 0.5) * band, band);
-      svg.rect_px(x, ly, 22, 14, "fill:rgb(" + fmt("%.0f", c.r) + "," + fmt("%.0f", c.g) + "," + fmt("%.0f", c.b) + ")");
+      svg.rect_px(x, ly, 22, 14,
+                  "fill:rgb(" + fmt("%.0f", c.r) + "," + fmt("%.0f", c.g) + "," + fmt("%.0f", c.b) + ")");
       x += 22;
     }
     svg.text_px(10, ly + 30, "-" + fmt("%g", 8 * band) + " m (land)", "font-size:11px");
@@ -163,8 +165,8 @@ std::string render_svg(const world::CoastMap& map, const RenderOptions& opt, std
     svg.rect_px(90, ly, 22, 14, "fill:rgb(150,135,105);stroke:black;stroke-width:0.5");
     svg.text_px(118, ly + 11, "land (and outside the raster)", "font-size:11px");
     svg.text_px(10, ly + 30,
-                std::to_string(map.rows()) + " x " + std::to_string(map.cols()) + " cells of " + fmt("%g", map.cell_m()) +
-                    " m; coast drawn where the field changes sign",
+                std::to_string(map.rows()) + " x " + std::to_string(map.cols()) + " cells of " +
+                    fmt("%g", map.cell_m()) + " m; coast drawn where the field changes sign",
                 "font-size:11px");
   }
   svg_out = svg.str(50);

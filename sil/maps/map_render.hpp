@@ -10,10 +10,10 @@
 namespace rdv::sil::maps {
 
 struct RenderOptions {
-  int scale = 2;            // output pixels per map cell
-  bool field = false;       // shade the signed distance field in bands instead of the plain mask
-  double band_m = 0.0;      // field band width; 0 = automatic (about 1/40 of the map side)
-  std::string title;        // SVG only
+  int scale = 2;        // output pixels per map cell
+  bool field = false;   // shade the signed distance field in bands instead of the plain mask
+  double band_m = 0.0;  // field band width; 0 = automatic (about 1/40 of the map side)
+  std::string title;    // SVG only
 };
 
 // The map (or its field) as an RGB image, north up, sampled with CoastMap::clearance_m at each

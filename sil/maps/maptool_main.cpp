@@ -59,14 +59,16 @@ int run_kmeans(const std::string& image_path, int k, std::uint64_t seed, int max
     mask.pixels[i] = res.water[i] ? 255 : 0;
     wet += res.water[i];
   }
-  const std::string comment = "k-means mask of " + image_path + " (k=" + std::to_string(k) + ", seed=" +
-                              std::to_string(seed) + ", rule=" + maps::to_string(opt.rule) + "), 255=water 0=land";
+  const std::string comment = "k-means mask of " + image_path + " (k=" + std::to_string(k) +
+                              ", seed=" + std::to_string(seed) + ", rule=" + maps::to_string(opt.rule) +
+                              "), 255=water 0=land";
   if (std::string e = maps::write_pgm(out_path, mask, comment); !e.empty()) {
     std::fprintf(stderr, "rdv-maptool: %s\n", e.c_str());
     return 1;
   }
   maps::MapMetadata meta;
-  const std::string base = out_path.substr(out_path.find_last_of('/') == std::string::npos ? 0 : out_path.find_last_of('/') + 1);
+  const std::string base =
+      out_path.substr(out_path.find_last_of('/') == std::string::npos ? 0 : out_path.find_last_of('/') + 1);
   meta.name = base.substr(0, base.find_last_of('.'));
   meta.rows = mask.rows;
   meta.cols = mask.cols;
@@ -179,9 +181,10 @@ int run_info(const std::string& map_path) {
     return 1;
   }
   const auto& lm = m.value();
-  std::printf("%s: %u x %u cells (cols x rows) of %g m, EPSG %d (zone %d), E %.1f .. %.1f, N %.1f .. %.1f, water %.4f\n",
-              map_path.c_str(), lm.cols, lm.rows, lm.cell_m, lm.meta.epsg, lm.meta.utm_zone, lm.meta.e_min_m,
-              lm.meta.e_max_m, lm.meta.n_min_m, lm.meta.n_max_m, lm.water_fraction());
+  std::printf(
+      "%s: %u x %u cells (cols x rows) of %g m, EPSG %d (zone %d), E %.1f .. %.1f, N %.1f .. %.1f, water %.4f\n",
+      map_path.c_str(), lm.cols, lm.rows, lm.cell_m, lm.meta.epsg, lm.meta.utm_zone, lm.meta.e_min_m, lm.meta.e_max_m,
+      lm.meta.n_min_m, lm.meta.n_max_m, lm.water_fraction());
   if (!load_into_map(map_path)) return 1;
   float lo = 0.0f, hi = 0.0f;
   for (std::uint16_t r = 0; r < g_map.rows(); ++r)

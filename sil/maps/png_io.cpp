@@ -45,7 +45,8 @@ bool decode(FILE* f, ErrorBox* box, std::vector<std::uint8_t>* out, std::uint32_
   const int depth = png_get_bit_depth(png, info);
   if (depth == 16) png_set_strip_16(png);
   if (color == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
-  if ((color == PNG_COLOR_TYPE_GRAY || color == PNG_COLOR_TYPE_GRAY_ALPHA) && depth < 8) png_set_expand_gray_1_2_4_to_8(png);
+  if ((color == PNG_COLOR_TYPE_GRAY || color == PNG_COLOR_TYPE_GRAY_ALPHA) && depth < 8)
+    png_set_expand_gray_1_2_4_to_8(png);
   if (png_get_valid(png, info, PNG_INFO_tRNS)) png_set_tRNS_to_alpha(png);
   if (color == PNG_COLOR_TYPE_GRAY || color == PNG_COLOR_TYPE_GRAY_ALPHA) png_set_gray_to_rgb(png);
   png_set_strip_alpha(png);
@@ -127,7 +128,8 @@ Loaded<RgbImage> read_png(const std::string& path) {
 }
 
 std::string write_png(const std::string& path, const RgbImage& image) {
-  if (image.width == 0 || image.height == 0 || image.rgb.size() != static_cast<std::size_t>(image.width) * image.height * 3u) {
+  if (image.width == 0 || image.height == 0 ||
+      image.rgb.size() != static_cast<std::size_t>(image.width) * image.height * 3u) {
     return path + ": image size does not match its pixel count";
   }
   FILE* f = std::fopen(path.c_str(), "wb");
@@ -142,7 +144,8 @@ std::string write_png(const std::string& path, const RgbImage& image) {
 
 std::string encode_png(const RgbImage& image, std::vector<std::uint8_t>& out) {
   out.clear();
-  if (image.width == 0 || image.height == 0 || image.rgb.size() != static_cast<std::size_t>(image.width) * image.height * 3u) {
+  if (image.width == 0 || image.height == 0 ||
+      image.rgb.size() != static_cast<std::size_t>(image.width) * image.height * 3u) {
     return "image size does not match its pixel count";
   }
   MemSink sink{&out};

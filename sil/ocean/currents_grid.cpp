@@ -106,9 +106,9 @@ ForecastGrid sample_forecast(const LambVortexField& field, const ForecastGridSpe
   for (int k = 0; k < spec.nz; ++k) {
     for (int j = 0; j < spec.ny; ++j) {
       for (int i = 0; i < spec.nx; ++i) {
-        const CurrentVelocity c = field.velocity(spec.origin_north_m + i * spec.spacing_xy_m,
-                                                 spec.origin_east_m + j * spec.spacing_xy_m,
-                                                 spec.origin_depth_m + k * spec.spacing_z_m);
+        const CurrentVelocity c =
+            field.velocity(spec.origin_north_m + i * spec.spacing_xy_m, spec.origin_east_m + j * spec.spacing_xy_m,
+                           spec.origin_depth_m + k * spec.spacing_z_m);
         const std::size_t q = g.index(i, j, k);
         g.u_mps[q] = static_cast<float>(c.u_mps);
         g.v_mps[q] = static_cast<float>(c.v_mps);
@@ -144,15 +144,20 @@ bool load_forecast_csv(const std::string& path, ForecastGrid& out, std::string& 
       if (f[1] != "1") return fail(lineno, "unsupported format version '" + f[1] + "' (this build reads 1)");
       stage = 1;
     } else if (stage == 1) {
-      const std::vector<std::string> want = {"nx", "ny", "nz", "spacing_xy_m", "spacing_z_m", "origin_north_m",
-                                             "origin_east_m", "origin_depth_m", "valid_at_s"};
-      if (f != want) return fail(lineno, "expected header 'nx,ny,nz,spacing_xy_m,spacing_z_m,origin_north_m,origin_east_m,origin_depth_m,valid_at_s'");
+      const std::vector<std::string> want = {
+          "nx",        "ny", "nz", "spacing_xy_m", "spacing_z_m", "origin_north_m", "origin_east_m", "origin_depth_m",
+          "valid_at_s"};
+      if (f != want)
+        return fail(lineno,
+                    "expected header "
+                    "'nx,ny,nz,spacing_xy_m,spacing_z_m,origin_north_m,origin_east_m,origin_depth_m,valid_at_s'");
       stage = 2;
     } else if (stage == 2) {
       if (f.size() != 9) return fail(lineno, "expected 9 header values, got " + std::to_string(f.size()));
       ForecastGridSpec s;
       double valid_s;
-      if (!to_int(f[0], s.nx) || !to_int(f[1], s.ny) || !to_int(f[2], s.nz)) return fail(lineno, "nx, ny, nz must be integers");
+      if (!to_int(f[0], s.nx) || !to_int(f[1], s.ny) || !to_int(f[2], s.nz))
+        return fail(lineno, "nx, ny, nz must be integers");
       if (!to_double(f[3], s.spacing_xy_m) || !to_double(f[4], s.spacing_z_m) || !to_double(f[5], s.origin_north_m) ||
           !to_double(f[6], s.origin_east_m) || !to_double(f[7], s.origin_depth_m) || !to_double(f[8], valid_s))
         return fail(lineno, "header values must be numbers");
@@ -173,13 +178,15 @@ bool load_forecast_csv(const std::string& path, ForecastGrid& out, std::string& 
         return fail(lineno, "expected node header 'i,j,k,u_mps,v_mps,w_mps'");
       stage = 4;
     } else {
-      if (f.size() != 6) return fail(lineno, "expected 6 fields 'i,j,k,u_mps,v_mps,w_mps', got " + std::to_string(f.size()));
+      if (f.size() != 6)
+        return fail(lineno, "expected 6 fields 'i,j,k,u_mps,v_mps,w_mps', got " + std::to_string(f.size()));
       int i, j, k;
       double u, v, w;
       if (!to_int(f[0], i) || !to_int(f[1], j) || !to_int(f[2], k)) return fail(lineno, "i, j, k must be integers");
       if (i < 0 || i >= out.spec.nx || j < 0 || j >= out.spec.ny || k < 0 || k >= out.spec.nz)
         return fail(lineno, "node index outside the grid");
-      if (!to_double(f[3], u) || !to_double(f[4], v) || !to_double(f[5], w)) return fail(lineno, "velocities must be numbers");
+      if (!to_double(f[3], u) || !to_double(f[4], v) || !to_double(f[5], w))
+        return fail(lineno, "velocities must be numbers");
       if (!std::isfinite(u) || !std::isfinite(v) || !std::isfinite(w)) return fail(lineno, "velocity not finite");
       const std::size_t q = out.index(i, j, k);
       if (seen[q]) return fail(lineno, "node (" + f[0] + "," + f[1] + "," + f[2] + ") given twice");
@@ -192,7 +199,8 @@ bool load_forecast_csv(const std::string& path, ForecastGrid& out, std::string& 
   }
   if (stage < 4) return fail(lineno, "file ends before the node table");
   if (seen_count != seen.size())
-    return fail(lineno, std::to_string(seen.size() - seen_count) + " of " + std::to_string(seen.size()) + " nodes missing");
+    return fail(lineno,
+                std::to_string(seen.size() - seen_count) + " of " + std::to_string(seen.size()) + " nodes missing");
   return true;
 }
 

@@ -42,7 +42,8 @@ struct ForecastGrid {
   std::vector<float> u_mps, v_mps, w_mps;  // index ((k*ny + j)*nx + i)
   hal::TimeUs valid_at_us = 0;
   std::size_t index(int i, int j, int k) const {
-    return (static_cast<std::size_t>(k) * spec.ny + static_cast<std::size_t>(j)) * spec.nx + static_cast<std::size_t>(i);
+    return (static_cast<std::size_t>(k) * spec.ny + static_cast<std::size_t>(j)) * spec.nx +
+           static_cast<std::size_t>(i);
   }
   // A view into this grid's arrays (valid while the grid lives and is not resized).
   hal::CurrentForecastView view() const;

@@ -26,9 +26,11 @@ struct FieldOptions {
 
 void add_field_options(CLI::App* cmd, FieldOptions& o) {
   cmd->add_option("--seed", o.params.seed, "scenario seed of the vortex field");
-  cmd->add_option("--time", o.time_s, "simulated time, s (Eq. 22 steps every update period)")->check(CLI::Range(0.0, 1e6));
+  cmd->add_option("--time", o.time_s, "simulated time, s (Eq. 22 steps every update period)")
+      ->check(CLI::Range(0.0, 1e6));
   cmd->add_option("--vortices", o.params.vortex_count, "number of Lamb vortices")->check(CLI::Range(1, 10000));
-  cmd->add_option("--peak", o.params.peak_speed_mps, "peak current speed at t = 0, m/s")->check(CLI::Range(0.001, 100.0));
+  cmd->add_option("--peak", o.params.peak_speed_mps, "peak current speed at t = 0, m/s")
+      ->check(CLI::Range(0.001, 100.0));
   cmd->add_option("--radius-min", o.params.radius_min_m, "smallest vortex radius l, m");
   cmd->add_option("--radius-max", o.params.radius_max_m, "largest vortex radius l, m");
   cmd->add_option("--time-noise", o.params.time_noise, "relative Eq. 22 noise (paper 0.1-0.8)");
@@ -93,11 +95,12 @@ bool draw(const std::string& out, const Area& a, double depth_m, int cells, int 
   std::snprintf(buf, sizeof buf, "%s, depth %.0f m: max %.2f m/s on this sampling; colour 0..%.2f m/s", title.c_str(),
                 depth_m, vmax, scale_mps);
   svg.text_px(6, vp.height_px + 16, rdv::plot::escape_xml(buf), "font-size:12px;font-family:sans-serif");
-  svg.text_px(6, vp.height_px + 32,
-              centres != nullptr
-                  ? "north up, east right; arrows: (u north, v east); dots: vortex centres (red G > 0 clockwise, blue G < 0)"
-                  : "north up, east right; arrows: (u north, v east)",
-              "font-size:11px;font-family:sans-serif");
+  svg.text_px(
+      6, vp.height_px + 32,
+      centres != nullptr
+          ? "north up, east right; arrows: (u north, v east); dots: vortex centres (red G > 0 clockwise, blue G < 0)"
+          : "north up, east right; arrows: (u north, v east)",
+      "font-size:11px;font-family:sans-serif");
   for (int i = 0; i < 20; ++i)
     svg.rect_px(420 + i * 10, vp.height_px + 38, 10, 8, "fill:" + ramp(i / 19.0) + ";stroke:none");
   if (!svg.write(out, 52)) {
@@ -171,7 +174,8 @@ int main(int argc, char** argv) {
                     static_cast<unsigned long long>(p.seed), cur.time_s);
       // Centres of the plane at or above the drawn depth.
       const int k = p.layers == 0 ? 0 : std::min(p.layers, static_cast<int>(depth_m / (p.depth_m / p.layers)));
-      return draw(cur_out, a, depth_m, cells, arrows, scale_mps, vel, title, centres ? &field.plane(k) : nullptr) ? 0 : 1;
+      return draw(cur_out, a, depth_m, cells, arrows, scale_mps, vel, title, centres ? &field.plane(k) : nullptr) ? 0
+                                                                                                                  : 1;
     }
     if (f->parsed()) {
       rdv::sil::LambVortexField field(fc.params);

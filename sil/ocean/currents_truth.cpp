@@ -144,9 +144,10 @@ LambVortexField::LambVortexField(const VortexFieldParams& params, const std::vec
   offsets_.assign(planes.size(), std::vector<Vortex>(planes[0].size()));
   for (std::size_t k = 1; k < planes.size(); ++k) {
     for (std::size_t i = 0; i < planes[0].size(); ++i) {
-      offsets_[k][i] = Vortex{planes[k][i].north_m - planes[k - 1][i].north_m, planes[k][i].east_m - planes[k - 1][i].east_m,
-                              planes[k][i].radius_m - planes[k - 1][i].radius_m,
-                              planes[k][i].strength_m2ps - planes[k - 1][i].strength_m2ps};
+      offsets_[k][i] =
+          Vortex{planes[k][i].north_m - planes[k - 1][i].north_m, planes[k][i].east_m - planes[k - 1][i].east_m,
+                 planes[k][i].radius_m - planes[k - 1][i].radius_m,
+                 planes[k][i].strength_m2ps - planes[k - 1][i].strength_m2ps};
     }
   }
   double rmin = planes[0][0].radius_m;
@@ -264,8 +265,10 @@ double LambVortexField::measure_peak_speed() const {
         Cand b = c;
         for (int a = -5; a <= 5; ++a) {
           for (int d = -5; d <= 5; ++d) {
-            const double n = std::clamp(c.n + span * a / 5.0, params_.north_min_m, params_.north_min_m + params_.north_size_m);
-            const double e = std::clamp(c.e + span * d / 5.0, params_.east_min_m, params_.east_min_m + params_.east_size_m);
+            const double n =
+                std::clamp(c.n + span * a / 5.0, params_.north_min_m, params_.north_min_m + params_.north_size_m);
+            const double e =
+                std::clamp(c.e + span * d / 5.0, params_.east_min_m, params_.east_min_m + params_.east_size_m);
             const double s = horizontal_speed(plane_velocity(k, n, e));
             if (s > b.speed) b = {s, n, e};
           }

@@ -19,20 +19,20 @@
 namespace rdv::sil {
 
 struct VortexFieldParams {
-  int vortex_count = 50;          // paper Sec. 6: 50 Lamb vortices
-  double peak_speed_mps = 1.0;    // the field's largest horizontal speed at t = 0 (MODEL.md)
-  double radius_min_m = 200.0;    // vortex radius l, drawn uniformly in [min, max]
+  int vortex_count = 50;        // paper Sec. 6: 50 Lamb vortices
+  double peak_speed_mps = 1.0;  // the field's largest horizontal speed at t = 0 (MODEL.md)
+  double radius_min_m = 200.0;  // vortex radius l, drawn uniformly in [min, max]
   double radius_max_m = 500.0;
-  double layer_noise = 0.1;       // relative sigma of the plane-to-plane step (recursive noise)
-  int layers = 10;                // depth layers; there are layers + 1 node planes
-  double depth_m = 1000.0;        // planes at k * depth_m / layers, k = 0..layers
-  double gamma = 0.01;            // Eq. 21 scale of the vertical component
-  double update_period_s = 4.0;   // Eq. 22 step every 4 s (paper Sec. 4.3)
-  double time_noise = 0.3;        // relative sigma of the Eq. 22 noise (paper range 0.1-0.8)
-  double update_rate = 0.05;      // U_R^C of Eq. 22: the fraction of that noise applied per step
+  double layer_noise = 0.1;      // relative sigma of the plane-to-plane step (recursive noise)
+  int layers = 10;               // depth layers; there are layers + 1 node planes
+  double depth_m = 1000.0;       // planes at k * depth_m / layers, k = 0..layers
+  double gamma = 0.01;           // Eq. 21 scale of the vertical component
+  double update_period_s = 4.0;  // Eq. 22 step every 4 s (paper Sec. 4.3)
+  double time_noise = 0.3;       // relative sigma of the Eq. 22 noise (paper range 0.1-0.8)
+  double update_rate = 0.05;     // U_R^C of Eq. 22: the fraction of that noise applied per step
   std::uint64_t seed = 1;
-  double north_min_m = 0.0;       // the operating area (vortex centres are drawn inside it,
-  double east_min_m = 0.0;        // and the peak speed is measured over it)
+  double north_min_m = 0.0;  // the operating area (vortex centres are drawn inside it,
+  double east_min_m = 0.0;   // and the peak speed is measured over it)
   double north_size_m = 3500.0;
   double east_size_m = 3500.0;
 };
@@ -97,10 +97,10 @@ class LambVortexField {
   void step_once();
 
   VortexFieldParams params_;
-  std::vector<Vortex> surface0_;                 // surface plane at t = 0
-  std::vector<Vortex> surface_;                  // surface plane now
-  std::vector<std::vector<Vortex>> offsets_;     // plane k = plane k-1 + offsets_[k] (k >= 1)
-  std::vector<std::vector<Vortex>> planes_;      // the planes now
+  std::vector<Vortex> surface0_;                                       // surface plane at t = 0
+  std::vector<Vortex> surface_;                                        // surface plane now
+  std::vector<std::vector<Vortex>> offsets_;                           // plane k = plane k-1 + offsets_[k] (k >= 1)
+  std::vector<std::vector<Vortex>> planes_;                            // the planes now
   std::vector<double> sigma_pos_m_, sigma_radius_m_, sigma_strength_;  // Eq. 22 sigmas per vortex
   Pcg32 time_rng0_, time_rng_;
   double strength_scale_ = 1.0;

@@ -25,7 +25,9 @@ using rdv::sil::ObstacleKind;
 // A stand-in current for the picture (the real field is sil/ocean/currents_truth): three Lamb
 // vortices (paper Eq. 20) with fixed parameters, so this tool depends on nothing else in work.
 Vec3d demo_current(double n, double e, double) {
-  struct V { double n, e, l, g; };
+  struct V {
+    double n, e, l, g;
+  };
   static const V vs[] = {{1200, 1500, 500, 3000}, {2500, 2400, 700, -4000}, {800, 2900, 400, 2000}};
   Vec3d c = Vec3d::Zero();
   for (const V& v : vs) {
@@ -136,7 +138,7 @@ int main(int argc, char** argv) {
 
   std::vector<std::vector<Vec3d>> truth_path(truth.size());
   std::vector<Vec3d> veh_path;
-  std::map<int, std::vector<Vec3d>> est_path;   // track id -> estimated centres
+  std::map<int, std::vector<Vec3d>> est_path;  // track id -> estimated centres
   std::map<int, rdv::world::ObstacleForecast> last_forecast;
   const int snapshots = 4;
   std::vector<std::vector<std::pair<Vec3d, double>>> snap(snapshots);  // (centre, boundary)
@@ -209,8 +211,7 @@ int main(int argc, char** argv) {
   vp.height_px = vp.width_px * (vp.y1 - vp.y0) / (vp.x1 - vp.x0);
   rdv::plot::Svg svg(vp);
   svg.rect_px(0, 0, vp.width_px, vp.height_px, "fill:white");
-  const char* titles[4] = {"quasi-static (Eq. 16): fixed centre, growing 2-sigma",
-                           "moving (Eq. 17): random walk",
+  const char* titles[4] = {"quasi-static (Eq. 16): fixed centre, growing 2-sigma", "moving (Eq. 17): random walk",
                            "dynamic (Eq. 18): self-propelled + current drift",
                            "tracker (zoom, dashed box): estimates (colour) vs truth (grey)"};
   for (int p = 0; p < 4; ++p) {
@@ -251,8 +252,10 @@ int main(int argc, char** argv) {
   auto zy = [&](const Vec3d& q) { return T.oy + W / 2 + (q.x() - zc.x()) * sc; };
   {
     char clip[256];
-    std::snprintf(clip, sizeof clip, "<defs><clipPath id=\"zoom\"><rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\"/></clipPath></defs>",
-                  vp.px(T.ox), vp.py(T.oy + W), vp.px(T.ox + W) - vp.px(T.ox), vp.py(T.oy) - vp.py(T.oy + W));
+    std::snprintf(
+        clip, sizeof clip,
+        "<defs><clipPath id=\"zoom\"><rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\"/></clipPath></defs>",
+        vp.px(T.ox), vp.py(T.oy + W), vp.px(T.ox + W) - vp.px(T.ox), vp.py(T.oy) - vp.py(T.oy + W));
     svg.raw(clip);
     svg.raw("<g clip-path=\"url(#zoom)\">");
   }
@@ -277,7 +280,8 @@ int main(int argc, char** argv) {
     path_of(path, 1, "stroke:" + col + ";stroke-width:1.2");
     const auto& f = last_forecast[id];
     const Vec3d c = f.position_m.cast<double>();
-    svg.circle(zx(c), zy(c), f.boundary_at(f.t0_s) * sc, "fill:none;stroke:" + col + ";stroke-dasharray:3,2;stroke-width:1.2");
+    svg.circle(zx(c), zy(c), f.boundary_at(f.t0_s) * sc,
+               "fill:none;stroke:" + col + ";stroke-dasharray:3,2;stroke-width:1.2");
   }
   svg.raw("</g>");
   svg.rect(T.ox, T.oy, W, W, "fill:none;stroke:#555;stroke-width:1");
@@ -303,14 +307,16 @@ int main(int argc, char** argv) {
 
   const auto& st = g_tracker.stats();
   std::printf("wrote %s\n", out.c_str());
-  std::printf("tracker: scans %u, contacts used %u, tracks started %u, confirmed %u, tentative dropped %u, "
-              "stale dropped %u, rejected full %u, volume %u, range %u, version %u\n",
-              st.scans_used, st.contacts_used, st.tracks_started, st.tracks_confirmed, st.tentative_dropped,
-              st.stale_dropped, st.rejected_full, st.rejected_volume, st.rejected_range, g_tracker.version());
+  std::printf(
+      "tracker: scans %u, contacts used %u, tracks started %u, confirmed %u, tentative dropped %u, "
+      "stale dropped %u, rejected full %u, volume %u, range %u, version %u\n",
+      st.scans_used, st.contacts_used, st.tracks_started, st.tracks_confirmed, st.tentative_dropped, st.stale_dropped,
+      st.rejected_full, st.rejected_volume, st.rejected_range, g_tracker.version());
   if (err_n > 0)
-    std::printf("confirmed-track centre error vs nearest truth: mean %.2f m over %.0f track-scans; "
-                "truth centre within 2 sigma0 in %.1f %%\n",
-                err_sum / err_n, err_n, 100.0 * inside / err_n);
+    std::printf(
+        "confirmed-track centre error vs nearest truth: mean %.2f m over %.0f track-scans; "
+        "truth centre within 2 sigma0 in %.1f %%\n",
+        err_sum / err_n, err_n, 100.0 * inside / err_n);
   int ghosts = 0;
   for (const auto& [id, miss] : birth_miss) ghosts += miss > 0.0 ? 1 : 0;
   std::printf("confirmed tracks outside every truth boundary when confirmed (ghosts): %d of %zu\n", ghosts,

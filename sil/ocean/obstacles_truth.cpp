@@ -73,8 +73,7 @@ void ObstacleTruth::add(const ObstacleTruthParams& p) {
   if (time_s_ != 0.0) throw std::invalid_argument("ObstacleTruth::add: only at t = 0");
   const int group = groups_++;
   // Streams: (kind, group, obstacle index) -> one generation and one motion stream each.
-  const std::uint64_t base = (static_cast<std::uint64_t>(p.kind) + 1u) << 40 |
-                             static_cast<std::uint64_t>(group) << 20;
+  const std::uint64_t base = (static_cast<std::uint64_t>(p.kind) + 1u) << 40 | static_cast<std::uint64_t>(group) << 20;
   const Vec3d leg = p.destination_m - p.start_m;
   const double leg_len = leg.norm();
   for (int i = 0; i < p.count; ++i) {

@@ -37,9 +37,9 @@ struct ObstacleTruthParams {
   ObstaclePlacement placement = ObstaclePlacement::AlongLeg;
   Vec3d start_m = Vec3d(500.0, 500.0, 100.0);
   Vec3d destination_m = Vec3d(3000.0, 3000.0, 100.0);
-  double lateral_sigma_m = 250.0;  // sigma1, horizontal offset (north and east)
-  double depth_sigma_m = 20.0;     // sigma1, depth offset
-  double keep_clear_m = 50.0;      // no boundary r0 + 2 sigma0 closer than this to start or destination
+  double lateral_sigma_m = 250.0;                  // sigma1, horizontal offset (north and east)
+  double depth_sigma_m = 20.0;                     // sigma1, depth offset
+  double keep_clear_m = 50.0;                      // no boundary r0 + 2 sigma0 closer than this to start or destination
   double north_min_m = 0.0, north_max_m = 3500.0;  // the operating volume; centres stay inside
   double east_min_m = 0.0, east_max_m = 3500.0;
   double depth_min_m = 0.0, depth_max_m = 1000.0;

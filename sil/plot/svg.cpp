@@ -40,7 +40,8 @@ void Svg::line(double xa, double ya, double xb, double yb, const std::string& st
 }
 void Svg::polyline(const std::vector<double>& xs, const std::vector<double>& ys, const std::string& style) {
   body_ << "<polyline fill=\"none\" style=\"" << style << "\" points=\"";
-  for (size_t i = 0; i < xs.size() && i < ys.size(); ++i) body_ << num(vp_.px(xs[i])) << ',' << num(vp_.py(ys[i])) << ' ';
+  for (size_t i = 0; i < xs.size() && i < ys.size(); ++i)
+    body_ << num(vp_.px(xs[i])) << ',' << num(vp_.py(ys[i])) << ' ';
   body_ << "\"/>\n";
 }
 void Svg::circle(double x, double y, double r_world, const std::string& style) {
@@ -52,9 +53,9 @@ void Svg::arrow(double x, double y, double dx, double dy, const std::string& sty
   const double xa = vp_.px(x), ya = vp_.py(y), xb = vp_.px(x + dx), yb = vp_.py(y + dy);
   const double ang = std::atan2(yb - ya, xb - xa), len = std::hypot(xb - xa, yb - ya), head = std::fmin(4.0, 0.4 * len);
   body_ << "<path style=\"" << style << "\" d=\"M" << num(xa) << ',' << num(ya) << " L" << num(xb) << ',' << num(yb)
-        << " M" << num(xb - head * std::cos(ang - 0.5)) << ',' << num(yb - head * std::sin(ang - 0.5)) << " L" << num(xb)
-        << ',' << num(yb) << " L" << num(xb - head * std::cos(ang + 0.5)) << ',' << num(yb - head * std::sin(ang + 0.5))
-        << "\"/>\n";
+        << " M" << num(xb - head * std::cos(ang - 0.5)) << ',' << num(yb - head * std::sin(ang - 0.5)) << " L"
+        << num(xb) << ',' << num(yb) << " L" << num(xb - head * std::cos(ang + 0.5)) << ','
+        << num(yb - head * std::sin(ang + 0.5)) << "\"/>\n";
 }
 void Svg::text(double x, double y, const std::string& s, const std::string& style) {
   text_px(vp_.px(x), vp_.py(y), s, style);

@@ -46,7 +46,8 @@ struct RunData {
   json summary, meta;
   std::vector<json> events;
   std::size_t bad_event_lines = 0;
-  CsvTable follower, leader, obstacles, tracks, modem, scheduler, convergence, states, plan_summary, currents, flown, land;
+  CsvTable follower, leader, obstacles, tracks, modem, scheduler, convergence, states, plan_summary, currents, flown,
+      land;
   std::vector<std::string> missing;
   // Derived.
   double north_extent = 1.0, east_extent = 1.0, cell = 10.0;
@@ -204,8 +205,10 @@ const std::vector<ObstacleRow>* frame_at(const std::vector<std::pair<double, std
                                          double t, double max_age_s) {
   const std::pair<double, std::vector<ObstacleRow>>* best = nullptr;
   for (const auto& f : frames) {
-    if (f.first <= t + 1e-6) best = &f;
-    else break;
+    if (f.first <= t + 1e-6)
+      best = &f;
+    else
+      break;
   }
   if (best == nullptr && !frames.empty() && frames.front().first - t <= max_age_s) best = &frames.front();
   if (best == nullptr || t - best->first > max_age_s) return nullptr;
@@ -242,9 +245,9 @@ std::string land_defs(const RunData& d, const std::string& id) {
   return o.str();
 }
 
-void polyline_px(std::ostringstream& o, const MapFrame& m, const std::vector<double>& north, const std::vector<double>& east,
-                 const std::string& style, const std::string& tooltip, std::size_t limit = SIZE_MAX,
-                 const std::string& cls = "data") {
+void polyline_px(std::ostringstream& o, const MapFrame& m, const std::vector<double>& north,
+                 const std::vector<double>& east, const std::string& style, const std::string& tooltip,
+                 std::size_t limit = SIZE_MAX, const std::string& cls = "data") {
   o << "<polyline class=\"" << cls << "\" fill=\"none\" style=\"" << style << "\" points=\"";
   for (std::size_t i = 0; i < north.size() && i < east.size() && i < limit; ++i)
     if (std::isfinite(north[i]) && std::isfinite(east[i])) o << num(m.px(east[i])) << ',' << num(m.py(north[i])) << ' ';
@@ -271,7 +274,7 @@ double max_current(const RunData& d) {
 }
 
 struct MapPanelOptions {
-  double t_s = -1.0;              // < 0: the overview (whole mission)
+  double t_s = -1.0;  // < 0: the overview (whole mission)
   const Snapshot* snapshot = nullptr;
   std::string land_id;
   std::string title;
@@ -297,16 +300,18 @@ void draw_map_panel(SvgDoc& doc, const RunData& d, const MapFrame& m, const MapP
   o << "<clipPath id=\"" << clip << "\"><rect x=\"" << num(m.x) << "\" y=\"" << num(m.y) << "\" width=\"" << num(m.w)
     << "\" height=\"" << num(m.h) << "\"/></clipPath>\n";
   if (!opt.title.empty())
-    o << "<text x=\"" << num(m.x) << "\" y=\"" << num(m.y - 6) << "\" class=\"ptitle\">" << esc(opt.title) << "</text>\n";
+    o << "<text x=\"" << num(m.x) << "\" y=\"" << num(m.y - 6) << "\" class=\"ptitle\">" << esc(opt.title)
+      << "</text>\n";
   o << "<g clip-path=\"url(#" << clip << ")\">\n";
   o << "<rect x=\"" << num(m.x) << "\" y=\"" << num(m.y) << "\" width=\"" << num(m.w) << "\" height=\"" << num(m.h)
     << "\" class=\"water\"/>\n";
   if (d.land.size() > 0)
-    o << "<use href=\"#" << opt.land_id << "\" class=\"land\" transform=\"translate(" << num(m.x, 2) << ',' << num(m.y, 2)
-      << ") scale(" << num(m.w / m.E, 5) << ',' << num(m.h / m.N, 5) << ")\"/>\n";
+    o << "<use href=\"#" << opt.land_id << "\" class=\"land\" transform=\"translate(" << num(m.x, 2) << ','
+      << num(m.y, 2) << ") scale(" << num(m.w / m.E, 5) << ',' << num(m.h / m.N, 5) << ")\"/>\n";
 
   // Current arrows (truth, at the follower's depth).
-  const Snapshot* snap = opt.snapshot != nullptr ? opt.snapshot : (d.snapshots.empty() ? nullptr : &d.snapshots.front());
+  const Snapshot* snap =
+      opt.snapshot != nullptr ? opt.snapshot : (d.snapshots.empty() ? nullptr : &d.snapshots.front());
   const double vmax = max_current(d);
   if (snap != nullptr && vmax > 0.0) {
     const double spacing = m.w / std::sqrt(std::max<double>(1.0, static_cast<double>(snap->cn.size())));
@@ -334,8 +339,8 @@ void draw_map_panel(SvgDoc& doc, const RunData& d, const MapFrame& m, const MapP
         polyline_px(o, m, tr.first, tr.second, "stroke:#2e8b57;stroke-width:1;stroke-dasharray:2,2",
                     "obstacle " + std::to_string(id) + " track");
       for (const ObstacleRow& r : d.obstacle_frames.front().second)
-        o << "<circle cx=\"" << num(m.px(r.east)) << "\" cy=\"" << num(m.py(r.north)) << "\" r=\"" << num(m.len(r.boundary))
-          << "\" class=\"obst0\"/>\n";
+        o << "<circle cx=\"" << num(m.px(r.east)) << "\" cy=\"" << num(m.py(r.north)) << "\" r=\""
+          << num(m.len(r.boundary)) << "\" class=\"obst0\"/>\n";
     }
     const std::vector<ObstacleRow>* rows =
         t < 0.0 ? &d.obstacle_frames.back().second : frame_at(d.obstacle_frames, t, 1e9);
@@ -374,13 +379,14 @@ void draw_map_panel(SvgDoc& doc, const RunData& d, const MapFrame& m, const MapP
     if (t >= 0.0 && path.t_s <= t + 1e-6) flown_plan = p;
   for (const auto& [p, path] : d.plans) {
     const std::string colour = sequence_colour(idx, np);
-    const std::string tip = "plan " + std::to_string(p) + " (episode " + std::to_string(path.episode) + "), accepted at " +
-                            num(path.t_s, 1) + " s";
+    const std::string tip = "plan " + std::to_string(p) + " (episode " + std::to_string(path.episode) +
+                            "), accepted at " + num(path.t_s, 1) + " s";
     if (t < 0.0) {
       if (p == d.plans.begin()->first) continue;  // the initial plan goes on top
       polyline_px(o, m, path.north, path.east, "stroke:" + colour + ";stroke-width:1;opacity:0.75", tip);
     } else if (path.t_s <= t + 1e-6) {
-      if (p == flown_plan) polyline_px(o, m, path.north, path.east, "stroke:" + colour + ";stroke-width:2.2", tip);
+      if (p == flown_plan)
+        polyline_px(o, m, path.north, path.east, "stroke:" + colour + ";stroke-width:2.2", tip);
       else if (p == d.plans.begin()->first)  // the initial plan, for comparison (Fig. 11 b, c)
         polyline_px(o, m, path.north, path.east, "stroke:#e07b00;stroke-width:1;stroke-dasharray:4,3", tip);
     }
@@ -416,9 +422,11 @@ void draw_map_panel(SvgDoc& doc, const RunData& d, const MapFrame& m, const MapP
   }
   if (d.meta.contains("start") && d.meta["start"].is_array() && d.meta["start"].size() >= 2) {
     const double X = m.px(d.meta["start"][1].get<double>()), Y = m.py(d.meta["start"][0].get<double>());
-    o << "<circle cx=\"" << num(X) << "\" cy=\"" << num(Y) << "\" r=\"5\" class=\"startpt\"><title>start</title></circle>\n";
+    o << "<circle cx=\"" << num(X) << "\" cy=\"" << num(Y)
+      << "\" r=\"5\" class=\"startpt\"><title>start</title></circle>\n";
   } else if (!fn.empty()) {
-    o << "<circle cx=\"" << num(m.px(fe.front())) << "\" cy=\"" << num(m.py(fn.front())) << "\" r=\"5\" class=\"startpt\"/>\n";
+    o << "<circle cx=\"" << num(m.px(fe.front())) << "\" cy=\"" << num(m.py(fn.front()))
+      << "\" r=\"5\" class=\"startpt\"/>\n";
   }
   auto square = [&](const json& p, const std::string& tip, const char* cls) {
     if (!p.is_array() || p.size() < 2) return;
@@ -429,8 +437,8 @@ void draw_map_panel(SvgDoc& doc, const RunData& d, const MapFrame& m, const MapP
   if (d.meta.contains("rendezvous_point")) square(d.meta["rendezvous_point"], "rendezvous point", "rdvpt");
   if (d.meta.contains("new_point") && (t < 0.0 || t >= jnum(d.meta, "new_request_time_s", 0.0)))
     square(d.meta["new_point"], "moved rendezvous point", "rdvpt2");
-  o << "</g>\n<rect x=\"" << num(m.x) << "\" y=\"" << num(m.y) << "\" width=\"" << num(m.w) << "\" height=\"" << num(m.h)
-    << "\" class=\"frame\"/>\n";
+  o << "</g>\n<rect x=\"" << num(m.x) << "\" y=\"" << num(m.y) << "\" width=\"" << num(m.w) << "\" height=\""
+    << num(m.h) << "\" class=\"frame\"/>\n";
 }
 
 std::string figure_map(const RunData& d) {
@@ -441,7 +449,8 @@ std::string figure_map(const RunData& d) {
   const MapFrame m{50.0, 22.0, w, h, d.north_extent, d.east_extent};
   MapPanelOptions opt;
   opt.land_id = "land-shape-map";
-  opt.title = d.snapshots.empty() ? "whole mission" : "whole mission; current (truth) at t = " + num(d.snapshots.front().t_s, 0) + " s";
+  opt.title = d.snapshots.empty() ? "whole mission"
+                                  : "whole mission; current (truth) at t = " + num(d.snapshots.front().t_s, 0) + " s";
   draw_map_panel(doc, d, m, opt);
   // Axes in km along the frame.
   std::ostringstream& o = doc.out();
@@ -451,7 +460,8 @@ std::string figure_map(const RunData& d) {
   for (double v : nice_ticks(0.0, d.north_extent, 7))
     o << "<text x=\"" << num(m.x - 4) << "\" y=\"" << num(m.py(v) + 4) << "\" class=\"tick\" text-anchor=\"end\">"
       << num(v / 1000.0, 1) << "</text>\n";
-  o << "<text x=\"" << num(m.x + w / 2) << "\" y=\"" << num(m.y + h + 30) << "\" class=\"axlabel\" text-anchor=\"middle\">"
+  o << "<text x=\"" << num(m.x + w / 2) << "\" y=\"" << num(m.y + h + 30)
+    << "\" class=\"axlabel\" text-anchor=\"middle\">"
     << "east (km)</text>\n<text transform=\"translate(16," << num(m.y + h / 2) << ") rotate(-90)\" class=\"axlabel\" "
     << "text-anchor=\"middle\">north (km)</text>\n";
   // The arrow scale.
@@ -482,8 +492,8 @@ std::string figure_map_steps(const RunData& d) {
   }
   doc.out() << land_defs(d, "land-shape-steps");
   for (int i = 0; i < n; ++i) {
-    const MapFrame m{gap + (i % per_row) * (pw + gap), top + (i / per_row) * (ph + top + 10), pw, ph, d.north_extent,
-                     d.east_extent};
+    const MapFrame m{
+        gap + (i % per_row) * (pw + gap), top + (i / per_row) * (ph + top + 10), pw, ph, d.north_extent, d.east_extent};
     MapPanelOptions opt;
     opt.t_s = steps[static_cast<std::size_t>(i)]->t_s;
     opt.snapshot = steps[static_cast<std::size_t>(i)];
@@ -515,7 +525,8 @@ std::string figure_convergence(const RunData& d) {
     x.cost.push_back(c.num(r, cc));
     x.viol.push_back(c.num(r, cv));
   }
-  SvgDoc doc("fig-convergence", 1120, s.empty() ? 50 : 330, "cost and constraint violation per iteration for each accepted plan");
+  SvgDoc doc("fig-convergence", 1120, s.empty() ? 50 : 330,
+             "cost and constraint violation per iteration for each accepted plan");
   if (s.empty()) {
     doc.out() << no_data(d, "convergence.csv", "convergence records (no accepted plan)");
     return doc.str();
@@ -717,12 +728,18 @@ bool event_style(const json& e, EventStyle& out) {
   if (src == "channel" || src == "sil" || src == "truth") return false;  // frames are drawn from modem.csv
   if (type == "replan_started") return false;
   if (src == "leader") {
-    if (type == "request_sent") out = {0, 's', "fill:#f2c200;stroke:#000", "request"};
-    else if (type == "request_refused") out = {0, 'x', "stroke:#b00;stroke-width:2", "refused"};
-    else if (type == "proceed_received") out = {0, 'o', "fill:#2ca02c;stroke:#000", "proceed rx"};
-    else if (type == "cancel_received") out = {0, 'o', "fill:#d62728;stroke:#000", "cancel rx"};
-    else if (type.find("given_up") != std::string::npos) out = {0, 'x', "stroke:#800;stroke-width:2.5", "given up"};
-    else out = {0, 'o', "fill:#bbb;stroke:#555", ""};
+    if (type == "request_sent")
+      out = {0, 's', "fill:#f2c200;stroke:#000", "request"};
+    else if (type == "request_refused")
+      out = {0, 'x', "stroke:#b00;stroke-width:2", "refused"};
+    else if (type == "proceed_received")
+      out = {0, 'o', "fill:#2ca02c;stroke:#000", "proceed rx"};
+    else if (type == "cancel_received")
+      out = {0, 'o', "fill:#d62728;stroke:#000", "cancel rx"};
+    else if (type.find("given_up") != std::string::npos)
+      out = {0, 'x', "stroke:#800;stroke-width:2.5", "given up"};
+    else
+      out = {0, 'o', "fill:#bbb;stroke:#555", ""};
     return true;
   }
   if (type == "plan_accepted" || type == "replan_accepted" || type == "avoidance_accepted") {
@@ -733,17 +750,28 @@ bool event_style(const json& e, EventStyle& out) {
     out = {4, '|', "stroke:#bbb;stroke-width:1", ""};
     return true;
   }
-  if (type == "request_received") out = {3, 's', "fill:#f2c200;stroke:#000", "request rx"};
-  else if (type == "proceed_sent") out = {3, '^', "fill:#2ca02c;stroke:#000", "proceed"};
-  else if (type == "cancel_sent") out = {3, '^', "fill:#d62728;stroke:#000", "cancel"};
-  else if (type == "message_queued") out = {3, '|', "stroke:#777;stroke-width:1.5", ""};
-  else if (type == "message_acked") out = {3, 'o', "fill:#1f77b4;stroke:#000", "ack"};
-  else if (type.find("retr") != std::string::npos) out = {3, '^', "fill:#ff7f0e;stroke:#000", "retry"};
-  else if (type.find("given_up") != std::string::npos) out = {3, 'x', "stroke:#800;stroke-width:2.5", "given up"};
-  else if (type == "evade_hold") out = {3, 's', "fill:#ff7f0e;stroke:#000", "evade"};
-  else if (type == "evade_end") out = {3, 's', "fill:#fff;stroke:#ff7f0e;stroke-width:2", "evade end"};
-  else if (type == "arrived" || type == "rendezvous" || type == "met") out = {3, 's', "fill:#111;stroke:#111", type == "arrived" ? "arrived" : "met"};
-  else out = {3, 'o', "fill:#ddd;stroke:#777", ""};
+  if (type == "request_received")
+    out = {3, 's', "fill:#f2c200;stroke:#000", "request rx"};
+  else if (type == "proceed_sent")
+    out = {3, '^', "fill:#2ca02c;stroke:#000", "proceed"};
+  else if (type == "cancel_sent")
+    out = {3, '^', "fill:#d62728;stroke:#000", "cancel"};
+  else if (type == "message_queued")
+    out = {3, '|', "stroke:#777;stroke-width:1.5", ""};
+  else if (type == "message_acked")
+    out = {3, 'o', "fill:#1f77b4;stroke:#000", "ack"};
+  else if (type.find("retr") != std::string::npos)
+    out = {3, '^', "fill:#ff7f0e;stroke:#000", "retry"};
+  else if (type.find("given_up") != std::string::npos)
+    out = {3, 'x', "stroke:#800;stroke-width:2.5", "given up"};
+  else if (type == "evade_hold")
+    out = {3, 's', "fill:#ff7f0e;stroke:#000", "evade"};
+  else if (type == "evade_end")
+    out = {3, 's', "fill:#fff;stroke:#ff7f0e;stroke-width:2", "evade end"};
+  else if (type == "arrived" || type == "rendezvous" || type == "met")
+    out = {3, 's', "fill:#111;stroke:#111", type == "arrived" ? "arrived" : "met"};
+  else
+    out = {3, 'o', "fill:#ddd;stroke:#777", ""};
   return true;
 }
 
@@ -788,7 +816,8 @@ void message_panel(SvgDoc& doc, const RunData& d, double y, double t0, double t1
         << "\" height=\"18\" style=\"fill:" << state_colour(s) << "\"><title>" << esc(s) << " from " << num(a, 1)
         << " s to " << num(b, 1) << " s</title></rect>\n";
       if (xb - xa > 7.0 * static_cast<double>(s.size()))
-        o << "<text x=\"" << num(xa + 3) << "\" y=\"" << num(lane_y + 4) << "\" class=\"bandlabel\">" << esc(s) << "</text>\n";
+        o << "<text x=\"" << num(xa + 3) << "\" y=\"" << num(lane_y + 4) << "\" class=\"bandlabel\">" << esc(s)
+          << "</text>\n";
     };
     for (std::size_t r = 0; r < d.follower.size(); ++r) {
       const std::string& s = d.follower.str(r, cs);
@@ -855,11 +884,12 @@ std::string figure_messages(const RunData& d) {
   const double z0 = std::max(0.0, tq - 5.0), z1 = std::min(d.end_s, z0 + 120.0);
   message_panel(doc, d, 24 + 6 * 26 + 62, z0, z1, true,
                 "zoom: " + num(z0, 0) + " s to " + num(z1, 0) + " s (the handshake after the first request)");
-  doc.out() << "<text x=\"150\" y=\"446\" class=\"legend\">frames: blue dot = sent and delivered (bar: in flight), red "
-               "cross = lost (a lost frame followed by another of the same sender is the link's retry)</text>\n"
-               "<text x=\"150\" y=\"461\" class=\"legend\">events: ■ yellow request, ▲ green proceed, ▲ red cancel, "
-               "▲ orange retry, ● blue ack, ✕ dark red given up; planner: green = plan accepted, grey = re-plan rejected"
-               "</text>\n";
+  doc.out()
+      << "<text x=\"150\" y=\"446\" class=\"legend\">frames: blue dot = sent and delivered (bar: in flight), red "
+         "cross = lost (a lost frame followed by another of the same sender is the link's retry)</text>\n"
+         "<text x=\"150\" y=\"461\" class=\"legend\">events: ■ yellow request, ▲ green proceed, ▲ red cancel, "
+         "▲ orange retry, ● blue ack, ✕ dark red given up; planner: green = plan accepted, grey = re-plan rejected"
+         "</text>\n";
   return doc.str();
 }
 
@@ -869,8 +899,10 @@ std::string fmt_value(const json& v) {
   if (v.is_number_float()) {
     const double x = v.get<double>();
     char b[48];
-    if (std::fabs(x) >= 1e8) std::snprintf(b, sizeof b, "%.3g", x);
-    else std::snprintf(b, sizeof b, "%.1f", x);
+    if (std::fabs(x) >= 1e8)
+      std::snprintf(b, sizeof b, "%.3g", x);
+    else
+      std::snprintf(b, sizeof b, "%.1f", x);
     return b;
   }
   if (v.is_string()) return v.get<std::string>();
@@ -895,13 +927,15 @@ std::string table_summary(const RunData& d) {
   row("outcome", val("outcome") + (jstr(s, "cancel_reason").size() > 2 ? " (" + jstr(s, "cancel_reason") + ")" : ""));
   row("rendezvous time Tr (mission time)", val("tr_abs_s") + " s ± " + val("eps_s") + " s");
   row("met at / tf / from Tr", val("met_time_s") + " s / " + val("tf_s") + " s / " + val("arrival_error_s") + " s");
-  row("minimum clearance: coast / obstacles (truth)", val("min_coast_clearance_m") + " m / " + val("min_obstacle_clearance_m") + " m");
+  row("minimum clearance: coast / obstacles (truth)",
+      val("min_coast_clearance_m") + " m / " + val("min_obstacle_clearance_m") + " m");
   row("collisions", val("collisions"));
   row("plans accepted / re-plans started", val("plans_accepted") + " / " + val("replans"));
   row("first feasible plan at evaluation", val("first_feasible_eval"));
   row("modem frames sent / lost, retries, given up",
       val("frames_sent") + " / " + val("frames_lost") + ", " + val("retries") + ", " + val("given_up"));
-  row("scheduler overruns / skips / frame overruns", val("sched_overruns") + " / " + val("sched_skips") + " / " + val("frame_overruns"));
+  row("scheduler overruns / skips / frame overruns",
+      val("sched_overruns") + " / " + val("sched_skips") + " / " + val("frame_overruns"));
   row("simulated time", val("sim_time_s") + " s");
   o << "</tbody></table>\n";
   return o.str();
@@ -945,14 +979,16 @@ std::string table_messages(const RunData& d) {
   std::vector<Row> rows;
   const CsvTable& m = d.modem;
   for (std::size_t r = 0; r < m.size(); ++r)
-    rows.push_back({m.num(r, m.col("t_s")),
-                    "frame " + m.str(r, m.col("frame_id")) + " " + m.str(r, m.col("from")) + " → " + m.str(r, m.col("to")),
-                    m.str(r, m.col("fate")) + ", " + m.str(r, m.col("length")) + " B, range " + m.str(r, m.col("range_m")) +
-                        " m, p_delivery " + m.str(r, m.col("p_delivery")) +
-                        (m.str(r, m.col("fate")) == "delivered" ? ", arrives " + m.str(r, m.col("arrival_s")) + " s" : "")});
+    rows.push_back(
+        {m.num(r, m.col("t_s")),
+         "frame " + m.str(r, m.col("frame_id")) + " " + m.str(r, m.col("from")) + " → " + m.str(r, m.col("to")),
+         m.str(r, m.col("fate")) + ", " + m.str(r, m.col("length")) + " B, range " + m.str(r, m.col("range_m")) +
+             " m, p_delivery " + m.str(r, m.col("p_delivery")) +
+             (m.str(r, m.col("fate")) == "delivered" ? ", arrives " + m.str(r, m.col("arrival_s")) + " s" : "")});
   for (const json& e : d.events) {
     const std::string type = jstr(e, "type"), src = jstr(e, "source");
-    if (type.rfind("replan", 0) == 0 || type == "plan_accepted" || type == "summary" || type == "message_lost") continue;
+    if (type.rfind("replan", 0) == 0 || type == "plan_accepted" || type == "summary" || type == "message_lost")
+      continue;
     std::string detail;
     for (auto it = e.begin(); it != e.end(); ++it) {
       if (it.key() == "source" || it.key() == "type" || it.key() == "time_s" || it.key() == "t") continue;
@@ -981,14 +1017,16 @@ std::string table_plans(const RunData& d) {
   std::vector<std::string> reasons;
   for (const json& e : d.events) {
     const std::string type = jstr(e, "type");
-    if (type == "plan_accepted") reasons.push_back("first plan of request " + num(jnum(e, "request", 0.0), 0));
-    else if (type == "replan_accepted") reasons.push_back(jstr(e, "reason"));
-    else if (type == "avoidance_accepted") reasons.push_back(jstr(e, "reason") + " (late but collision-free)");
+    if (type == "plan_accepted")
+      reasons.push_back("first plan of request " + num(jnum(e, "request", 0.0), 0));
+    else if (type == "replan_accepted")
+      reasons.push_back(jstr(e, "reason"));
+    else if (type == "avoidance_accepted")
+      reasons.push_back(jstr(e, "reason") + " (late but collision-free)");
   }
   const CsvTable& t = d.plan_summary;
   std::vector<std::vector<std::string>> extra;
-  for (std::size_t r = 0; r < t.size(); ++r)
-    extra.push_back({reasons.size() == t.size() ? reasons[r] : std::string()});
+  for (std::size_t r = 0; r < t.size(); ++r) extra.push_back({reasons.size() == t.size() ? reasons[r] : std::string()});
   return table_from_csv("table-plans", t, {"reason"}, extra);
 }
 
@@ -1023,8 +1061,8 @@ svg .replanpt{fill:#ffd700;stroke:#333;stroke-width:0.7}svg .vehicle{fill:#ffd70
 }  // namespace
 
 const std::vector<std::string>& report_element_ids() {
-  static const std::vector<std::string> ids = {"table-summary", "fig-map",         "fig-map-steps",  "fig-convergence",
-                                               "fig-states",    "fig-messages",    "table-messages", "table-scheduler"};
+  static const std::vector<std::string> ids = {"table-summary", "fig-map",      "fig-map-steps",  "fig-convergence",
+                                               "fig-states",    "fig-messages", "table-messages", "table-scheduler"};
   return ids;
 }
 
@@ -1041,35 +1079,41 @@ bool render_report(const std::string& dir, std::string& html, std::string& error
     << "<body data-report-check=\"pending\">\n<main>\n";
   o << "<h1>Mission report: " << esc(jstr(d.summary, "scenario")) << " <span class=\"badge " << (success ? "ok" : "bad")
     << "\">" << esc(outcome) << "</span></h1>\n";
-  o << "<p class=\"note\">rdv-sim SIL run in <code>" << esc(dir) << "</code>; algorithm " << esc(jstr(d.summary, "algorithm"))
-    << ", seed " << esc(jstr(d.summary, "seed")) << ". One self-contained page: every figure is static inline SVG "
+  o << "<p class=\"note\">rdv-sim SIL run in <code>" << esc(dir) << "</code>; algorithm "
+    << esc(jstr(d.summary, "algorithm")) << ", seed " << esc(jstr(d.summary, "seed"))
+    << ". One self-contained page: every figure is static inline SVG "
     << "(hover an element for its values).</p>\n";
   if (!d.missing.empty()) {
     o << "<p class=\"note\">Logs not found (their figures are empty): ";
     for (const std::string& m : d.missing) o << "<code>" << esc(m) << "</code> ";
     o << "</p>\n";
   }
-  if (d.bad_event_lines > 0) o << "<p class=\"note\">" << d.bad_event_lines << " unreadable lines in events.jsonl skipped.</p>\n";
+  if (d.bad_event_lines > 0)
+    o << "<p class=\"note\">" << d.bad_event_lines << " unreadable lines in events.jsonl skipped.</p>\n";
 
   o << "<h2>Summary</h2>\n" << table_summary(d);
 
   o << "<h2>Map: currents, obstacles, plans and the flown path (paper Fig. 9, 11, 13, 15)</h2>\n"
     << "<div class=\"legend-row\"><span><i class=\"sw\" style=\"border-color:#b0171f\"></i>flown (truth)</span>"
     << "<span><i class=\"sw\" style=\"border-color:#e07b00;border-top-style:dashed\"></i>initial plan</span>"
-    << "<span><i class=\"sw\" style=\"border-color:" << sequence_colour(1, 3) << "\"></i>re-plans (orange first, purple "
+    << "<span><i class=\"sw\" style=\"border-color:" << sequence_colour(1, 3)
+    << "\"></i>re-plans (orange first, purple "
     << "last; ▲ where each starts)</span><span><i class=\"sw\" style=\"border-color:#2e8b57\"></i>obstacles: 2-sigma "
-    << "boundary (dashed: at start, filled: at end; dots: track)</span><span><i class=\"sw\" style=\"border-color:#3a6ea5\">"
+    << "boundary (dashed: at start, filled: at end; dots: track)</span><span><i class=\"sw\" "
+       "style=\"border-color:#3a6ea5\">"
     << "</i>current (truth, at the follower's depth)</span><span>● start ■ rendezvous</span>"
     << "<span><i class=\"sw\" style=\"border-color:#555;border-top-style:dashed\"></i>leader</span></div>\n"
     << figure_map(d);
   o << "<p>Time steps: the truth current field every " << num(jnum(d.meta, "current_snapshot_period_s", 300.0), 0)
     << " s (it changes every " << num(jnum(d.meta, "current_update_period_s", 0.0), 0)
     << " s, Eq. 22), the obstacles' 2-sigma boundaries then (filled; dotted black: the firmware's own track), the plan "
-       "being flown then (colour), the initial plan (thin dashed orange), the path flown so far and the follower (▲).</p>\n"
+       "being flown then (colour), the initial plan (thin dashed orange), the path flown so far and the follower "
+       "(▲).</p>\n"
     << figure_map_steps(d);
 
   o << "<h2>Convergence: cost and constraint violation per iteration (paper Fig. 10, 12, 14, 17)</h2>\n"
-    << "<p>The optimizer's per-generation record of every accepted plan: the best cost so far and the violation of that "
+    << "<p>The optimizer's per-generation record of every accepted plan: the best cost so far and the violation of "
+       "that "
        "solution (log scales). The budget is population × iterations evaluations per episode.</p>\n"
     << figure_convergence(d);
 
@@ -1080,14 +1124,15 @@ bool render_report(const std::string& dir, std::string& html, std::string& error
     << num(jnum(lim, "u_max_mps"), 1) << " m/s, v<sub>max</sub> " << num(jnum(lim, "v_max_mps"), 1)
     << " m/s, θ<sub>max</sub> " << num(jnum(lim, "theta_max_rad") * kDeg, 0) << "°, r<sub>max</sub> "
     << num(jnum(lim, "r_max_radps") * kDeg, 0) << "°/s, depth " << num(jnum(lim, "depth_min_m"), 0) << "–"
-    << num(jnum(lim, "depth_max_m"), 0) << " m (Eq. 11). u, v, w are the body-frame components of the ground velocity "
+    << num(jnum(lim, "depth_max_m"), 0)
+    << " m (Eq. 11). u, v, w are the body-frame components of the ground velocity "
        "(MODEL.md).</p>\n"
     << figure_states(d);
 
   o << "<h2>Messages</h2>\n<p>Acoustic frames on the channel and the mission's message events; the planner lane marks "
        "each accepted plan and each rejected re-plan; the mission lane its state.</p>\n"
-    << figure_messages(d) << "<details><summary>every frame and message event</summary>\n" << table_messages(d)
-    << "</details>\n";
+    << figure_messages(d) << "<details><summary>every frame and message event</summary>\n"
+    << table_messages(d) << "</details>\n";
 
   o << "<h2>Scheduler</h2>\n<p>Task statistics of the firmware's scheduler over the run (in lockstep SIL the task time "
        "is simulated, so times are what the SIL clock charged).</p>\n"
@@ -1103,7 +1148,8 @@ bool render_report(const std::string& dir, std::string& html, std::string& error
   // Missing or blank figure: "missing:<ids>"; a figure that exists but has no data series
   // (e.g. no plan was ever accepted) is listed in data-report-empty.
   o << "];\n  var bad=[],empty=[];\n  ids.forEach(function(id){var e=document.getElementById(id);\n"
-       "    if(!e||e.childElementCount===0)bad.push(id);else if(e.querySelectorAll('.data').length===0)empty.push(id);});\n"
+       "    if(!e||e.childElementCount===0)bad.push(id);else "
+       "if(e.querySelectorAll('.data').length===0)empty.push(id);});\n"
        "  var ok=bad.length===0;\n  document.body.setAttribute('data-report-check',ok?'ok':'missing:'+bad.join(','));\n"
        "  document.body.setAttribute('data-report-empty',empty.join(','));\n"
        "  document.getElementById('report-check').textContent='self-check: '+(ok?'every figure present':'missing '+"

@@ -82,14 +82,20 @@ void ReportLogs::open(const std::string& dir, const run::Scenario& s, const maps
   m["description"] = s.description;
   m["algorithm"] = s.algorithm;
   m["seed"] = s.seed;
-  m["map"] = {{"rows", map.rows}, {"cols", map.cols}, {"cell_m", f_->cell_m}, {"north_extent_m", map.rows * f_->cell_m},
-              {"east_extent_m", map.cols * f_->cell_m}, {"name", map.meta.name}};
-  m["limits"] = {{"speed_mps", pc.limits.speed_mps},       {"u_max_mps", pc.limits.u_max_mps},
-                 {"v_max_mps", pc.limits.v_max_mps},       {"theta_max_rad", pc.limits.theta_max_rad},
-                 {"r_max_radps", pc.limits.r_max_radps},   {"depth_min_m", pc.limits.depth_min_m},
+  m["map"] = {{"rows", map.rows},
+              {"cols", map.cols},
+              {"cell_m", f_->cell_m},
+              {"north_extent_m", map.rows * f_->cell_m},
+              {"east_extent_m", map.cols * f_->cell_m},
+              {"name", map.meta.name}};
+  m["limits"] = {{"speed_mps", pc.limits.speed_mps},     {"u_max_mps", pc.limits.u_max_mps},
+                 {"v_max_mps", pc.limits.v_max_mps},     {"theta_max_rad", pc.limits.theta_max_rad},
+                 {"r_max_radps", pc.limits.r_max_radps}, {"depth_min_m", pc.limits.depth_min_m},
                  {"depth_max_m", pc.limits.depth_max_m}};
-  m["planner"] = {{"population", pc.optimizer.population}, {"iterations", pc.optimizer.iterations},
-                  {"control_points", pc.control_points},   {"samples", pc.samples},
+  m["planner"] = {{"population", pc.optimizer.population},
+                  {"iterations", pc.optimizer.iterations},
+                  {"control_points", pc.control_points},
+                  {"samples", pc.samples},
                   {"evaluations_per_slice", pc.evaluations_per_slice}};
   m["start"] = {s.follower.start[0], s.follower.start[1], s.follower.start[2]};
   m["rendezvous_point"] = {rendezvous_point[0], rendezvous_point[1], rendezvous_point[2]};
@@ -140,31 +146,35 @@ void ReportLogs::plan_accepted(double t_s, std::size_t plan_index, const app::Ve
   wv.obstacle_count = tracker.ready() ? tracker.forecasts(forecasts, cap::kMaxTracks) : 0;
   wv.obstacles = forecasts;
   float sil_violation = -1.0f;
-  if (cost_->configure(planner.basis(), cur.problem, planner.config().limits, planner.config().weights, wv) == Status::Ok) {
+  if (cost_->configure(planner.basis(), cur.problem, planner.config().limits, planner.config().weights, wv) ==
+      Status::Ok) {
     const plan::CostBreakdown b = cost_->evaluate_controls(cur.control_m, history_.get());
     sil_violation = b.violation;
     const plan::TrajectoryHistory& h = *history_;
     for (std::uint16_t k = 0; k < h.samples; ++k) {
       f_->states << fx(t_s, 3) << ',' << plan_index << ',' << cur.episode << ',' << k << ','
-                 << fx(static_cast<double>(cur.t0_s + h.t_s[k]), 2) << ',' << fx(static_cast<double>(h.position_m[k].x()), 2)
-                 << ',' << fx(static_cast<double>(h.position_m[k].y()), 2) << ','
-                 << fx(static_cast<double>(h.position_m[k].z()), 2) << ',' << fx(static_cast<double>(h.u_mps[k]), 4) << ','
-                 << fx(static_cast<double>(h.v_mps[k]), 4) << ',' << fx(static_cast<double>(h.w_mps[k]), 4) << ','
-                 << fx(static_cast<double>(h.theta_rad[k]), 5) << ',' << fx(static_cast<double>(h.psi_rad[k]), 5) << ','
-                 << fx(static_cast<double>(h.r_radps[k]), 6) << ',' << fx(static_cast<double>(h.ground_speed_mps[k]), 4)
-                 << '\n';
+                 << fx(static_cast<double>(cur.t0_s + h.t_s[k]), 2) << ','
+                 << fx(static_cast<double>(h.position_m[k].x()), 2) << ','
+                 << fx(static_cast<double>(h.position_m[k].y()), 2) << ','
+                 << fx(static_cast<double>(h.position_m[k].z()), 2) << ',' << fx(static_cast<double>(h.u_mps[k]), 4)
+                 << ',' << fx(static_cast<double>(h.v_mps[k]), 4) << ',' << fx(static_cast<double>(h.w_mps[k]), 4)
+                 << ',' << fx(static_cast<double>(h.theta_rad[k]), 5) << ',' << fx(static_cast<double>(h.psi_rad[k]), 5)
+                 << ',' << fx(static_cast<double>(h.r_radps[k]), 6) << ','
+                 << fx(static_cast<double>(h.ground_speed_mps[k]), 4) << '\n';
     }
   }
   const plan::CostBreakdown& b = cur.breakdown;
-  f_->plan_summary << fx(t_s, 3) << ',' << plan_index << ',' << cur.episode << ',' << fx(static_cast<double>(cur.t0_s), 2)
-                   << ',' << fx(static_cast<double>(b.tf_s), 2) << ',' << gx(static_cast<double>(b.total)) << ','
-                   << gx(static_cast<double>(b.violation)) << ',' << cur.evaluations << ','
-                   << (cur.first_feasible_evaluation == 0xffffffffu ? -1 : static_cast<long long>(cur.first_feasible_evaluation))
+  f_->plan_summary << fx(t_s, 3) << ',' << plan_index << ',' << cur.episode << ','
+                   << fx(static_cast<double>(cur.t0_s), 2) << ',' << fx(static_cast<double>(b.tf_s), 2) << ','
+                   << gx(static_cast<double>(b.total)) << ',' << gx(static_cast<double>(b.violation)) << ','
+                   << cur.evaluations << ','
+                   << (cur.first_feasible_evaluation == 0xffffffffu
+                           ? -1
+                           : static_cast<long long>(cur.first_feasible_evaluation))
                    << ',' << (cur.warm_started ? 1 : 0) << ',' << (records_ok ? opt.records() : 0) << ','
                    << opt.record_stride() << ',' << fx(static_cast<double>(b.min_coast_clearance_m), 1) << ','
                    << (b.min_obstacle_clearance_m < 1e29f ? fx(static_cast<double>(b.min_obstacle_clearance_m), 1) : "")
-                   << ',' << gx(static_cast<double>(sil_violation))
-                   << '\n';
+                   << ',' << gx(static_cast<double>(sil_violation)) << '\n';
 }
 
 void ReportLogs::frame(double t_s, std::uint64_t frame, const sim::VehiclePose& pose, const LambVortexField* currents) {
@@ -183,7 +193,8 @@ void ReportLogs::frame(double t_s, std::uint64_t frame, const sim::VehiclePose& 
       }
     next_snapshot_s_ += kCurrentSnapshotPeriodS;
   }
-  const double r = prev_t_ >= 0.0 && t_s > prev_t_ ? fm::wrap_pi(pose.heading_rad - prev_heading_) / (t_s - prev_t_) : 0.0;
+  const double r =
+      prev_t_ >= 0.0 && t_s > prev_t_ ? fm::wrap_pi(pose.heading_rad - prev_heading_) / (t_s - prev_t_) : 0.0;
   prev_heading_ = pose.heading_rad;
   prev_t_ = t_s;
   if (frame % 10 != 0) return;

@@ -45,7 +45,7 @@ class ReportLogs {
  private:
   struct Files;
   std::unique_ptr<Files> f_;
-  std::unique_ptr<plan::RendezvousCost> cost_;         // the SIL-side copy of the cost (Fig. 18)
+  std::unique_ptr<plan::RendezvousCost> cost_;  // the SIL-side copy of the cost (Fig. 18)
   std::unique_ptr<plan::TrajectoryHistory> history_;
   std::unique_ptr<world::ObstacleForecast[]> forecasts_;  // the tracker's snapshot for the cost
   std::string dir_;

@@ -72,7 +72,8 @@ struct Line {  // a fixed buffer the handler formats into
 
 const char* exception_name(int code) {
   switch (code) {
-    case FPE_FLTINV: return "invalid operation (FE_INVALID: a NaN was produced or compared, or an out-of-range conversion)";
+    case FPE_FLTINV:
+      return "invalid operation (FE_INVALID: a NaN was produced or compared, or an out-of-range conversion)";
     case FPE_FLTDIV: return "division by zero (FE_DIVBYZERO)";
     case FPE_FLTOVF: return "overflow (FE_OVERFLOW)";
     case FPE_FLTUND: return "underflow (FE_UNDERFLOW)";

@@ -54,7 +54,9 @@ int Fields::integer(const std::string& key, int def, int lo, int hi) {
   const nlohmann::json& v = at(key);
   if (!v.is_number_integer()) throw ScenarioError(where(key), "must be an integer");
   const long long d = v.get<long long>();
-  if (d < lo || d > hi) throw ScenarioError(where(key), "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(d));
+  if (d < lo || d > hi)
+    throw ScenarioError(
+        where(key), "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(d));
   return static_cast<int>(d);
 }
 
@@ -93,13 +95,15 @@ std::vector<double> Fields::numbers(const std::string& key, std::size_t count, d
   if (!has(key)) throw ScenarioError(where(key), "is required");
   const nlohmann::json& v = at(key);
   if (!v.is_array() || (count != 0 && v.size() != count))
-    throw ScenarioError(where(key), count != 0 ? "must be an array of " + std::to_string(count) + " numbers" : "must be an array of numbers");
+    throw ScenarioError(where(key), count != 0 ? "must be an array of " + std::to_string(count) + " numbers"
+                                               : "must be an array of numbers");
   std::vector<double> out;
   for (std::size_t i = 0; i < v.size(); ++i) {
     if (!v[i].is_number()) throw ScenarioError(where(key) + "[" + std::to_string(i) + "]", "must be a number");
     const double d = v[i].get<double>();
     if (!std::isfinite(d) || d < lo || d > hi)
-      throw ScenarioError(where(key) + "[" + std::to_string(i) + "]", "must be in [" + fmt(lo) + ", " + fmt(hi) + "], got " + fmt(d));
+      throw ScenarioError(where(key) + "[" + std::to_string(i) + "]",
+                          "must be in [" + fmt(lo) + ", " + fmt(hi) + "], got " + fmt(d));
     out.push_back(d);
   }
   return out;

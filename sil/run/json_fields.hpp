@@ -36,7 +36,7 @@ class Fields {
   std::string choice(const std::string& key, const std::string& def, const std::vector<std::string>& allowed);
   std::vector<double> numbers(const std::string& key, std::size_t count, double lo, double hi);  // required
   std::vector<double> numbers_or(const std::string& key, const std::vector<double>& def, double lo, double hi);
-  Fields object(const std::string& key);            // {} when absent
+  Fields object(const std::string& key);                // {} when absent
   std::vector<Fields> objects(const std::string& key);  // [] when absent
   const nlohmann::json* raw(const std::string& key);
   // Throws for any key present in the object that no accessor asked for.

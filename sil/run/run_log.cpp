@@ -19,8 +19,10 @@ nlohmann::json parse_key_values(const std::string& text) {
     const std::string k = tok.substr(0, eq), v = tok.substr(eq + 1);
     char* end = nullptr;
     const double d = std::strtod(v.c_str(), &end);
-    if (!v.empty() && end != nullptr && *end == '\0') j[k] = d;
-    else j[k] = v;
+    if (!v.empty() && end != nullptr && *end == '\0')
+      j[k] = d;
+    else
+      j[k] = v;
   }
   return j;
 }

@@ -14,7 +14,11 @@ void add_run_command(CLI::App& app, RunCli& cli, CLI::App*& cmd) {
       ->check(CLI::IsMember({"pso", "bbo", "de", "fa"}));
   // Any 64-bit seed, so a campaign run (its summary.json "seed") can be re-run as it was.
   cmd->add_option_function<std::uint64_t>(
-      "--seed", [&cli](const std::uint64_t& v) { cli.seed = v; cli.seed_given = true; },
+      "--seed",
+      [&cli](const std::uint64_t& v) {
+        cli.seed = v;
+        cli.seed_given = true;
+      },
       "base seed, 0..2^64-1: re-derives every component seed (default: the scenario's)");
   cmd->add_option("--out", cli.out, "output directory for logs (CSV, JSON lines, summary, SVG)");
   cmd->add_flag("--quiet", cli.quiet, "no event lines, only the summary");
@@ -55,14 +59,17 @@ int run_command(const RunCli& cli) {
   }
   std::printf("\nsummary: %s\n", r.outcome.c_str());
   std::printf("  rendezvous: Tr %.0f s (mission time %.0f s) +- %.0f s; ", s.rendezvous.tr_s, r.tr_abs_s, r.eps_s);
-  if (r.met_time_s >= 0) std::printf("met at %.1f s, tf %.1f s, %+.1f s from Tr\n", r.met_time_s, r.tf_s, r.arrival_error_s);
-  else std::printf("not met%s%s\n", r.cancel_reason.empty() ? "" : ", cancelled: ", r.cancel_reason.c_str());
-  std::printf("  minimum clearance (truth): coast %.1f m, obstacles %.1f m", r.min_coast_clearance_m, r.min_obstacle_clearance_m);
+  if (r.met_time_s >= 0)
+    std::printf("met at %.1f s, tf %.1f s, %+.1f s from Tr\n", r.met_time_s, r.tf_s, r.arrival_error_s);
+  else
+    std::printf("not met%s%s\n", r.cancel_reason.empty() ? "" : ", cancelled: ", r.cancel_reason.c_str());
+  std::printf("  minimum clearance (truth): coast %.1f m, obstacles %.1f m", r.min_coast_clearance_m,
+              r.min_obstacle_clearance_m);
   for (std::size_t i = 0; i < r.min_clearance_per_obstacle_m.size(); ++i)
     std::printf("%s%zu:%.0f", i == 0 ? " [" : " ", i, r.min_clearance_per_obstacle_m[i]);
   std::printf("%s; collisions %d\n", r.min_clearance_per_obstacle_m.empty() ? "" : "]", r.collisions);
-  std::printf("  plans accepted %u (first feasible at evaluation %u), re-plans %u\n", r.plans_accepted, r.first_feasible_eval,
-              r.replans);
+  std::printf("  plans accepted %u (first feasible at evaluation %u), re-plans %u\n", r.plans_accepted,
+              r.first_feasible_eval, r.replans);
   std::printf("  modem: frames sent %llu, lost %llu, retries %llu, given up %llu\n",
               static_cast<unsigned long long>(r.frames_sent), static_cast<unsigned long long>(r.frames_lost),
               static_cast<unsigned long long>(r.retries), static_cast<unsigned long long>(r.given_up));
@@ -70,16 +77,17 @@ int run_command(const RunCli& cli) {
               r.link_rejected, r.link_bad_crc, r.link_bad_tag, r.link_duplicates, r.link_stale, r.sensor_rejections);
   if (r.faults_configured) {
     const sim::FaultCounters& f = r.faults;
-    std::printf("  faults: corrupted %llu, forged %llu (accepted %llu), replayed %llu (accepted %llu), NaN values %llu, "
-                "HADCP dropped %llu, sonar dropped %llu, leader frames suppressed %llu\n",
-                static_cast<unsigned long long>(f.corrupted), static_cast<unsigned long long>(f.forged_injected),
-                static_cast<unsigned long long>(f.forged_accepted), static_cast<unsigned long long>(f.replayed_injected),
-                static_cast<unsigned long long>(f.replayed_accepted), static_cast<unsigned long long>(f.nan_values),
-                static_cast<unsigned long long>(f.hadcp_dropped), static_cast<unsigned long long>(f.sonar_dropped),
-                static_cast<unsigned long long>(f.leader_frames_suppressed));
+    std::printf(
+        "  faults: corrupted %llu, forged %llu (accepted %llu), replayed %llu (accepted %llu), NaN values %llu, "
+        "HADCP dropped %llu, sonar dropped %llu, leader frames suppressed %llu\n",
+        static_cast<unsigned long long>(f.corrupted), static_cast<unsigned long long>(f.forged_injected),
+        static_cast<unsigned long long>(f.forged_accepted), static_cast<unsigned long long>(f.replayed_injected),
+        static_cast<unsigned long long>(f.replayed_accepted), static_cast<unsigned long long>(f.nan_values),
+        static_cast<unsigned long long>(f.hadcp_dropped), static_cast<unsigned long long>(f.sonar_dropped),
+        static_cast<unsigned long long>(f.leader_frames_suppressed));
   }
-  std::printf("  scheduler: overruns %u, skips %u, frame overruns %u (lockstep: task time is simulated)\n", r.sched_overruns,
-              r.sched_skips, r.frame_overruns);
+  std::printf("  scheduler: overruns %u, skips %u, frame overruns %u (lockstep: task time is simulated)\n",
+              r.sched_overruns, r.sched_skips, r.frame_overruns);
   std::printf("  %.0f s simulated in %.2f s wall: %.0fx real time\n", r.sim_time_s, r.wall_s,
               r.wall_s > 0 ? r.sim_time_s / r.wall_s : 0.0);
   std::printf("  logs: %s/ (summary.json, events.jsonl, *.csv, map.svg, log.txt)\n", cli.out.c_str());

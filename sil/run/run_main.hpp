@@ -12,14 +12,14 @@ namespace rdv::sil::run {
 
 struct RunCli {
   std::string scenario;
-  std::string algo;   // empty: the scenario's
+  std::string algo;  // empty: the scenario's
   std::uint64_t seed = 0;
   bool seed_given = false;  // false: the scenario's seed
   std::string out = "out/run";
   bool quiet = false;
-  bool report = false;  // also write DIR/report.html (sil/report)
+  bool report = false;                 // also write DIR/report.html (sil/report)
   bool fp_traps = fp_traps_default();  // --fp-traps / --no-fp-traps; default on in Debug builds
-  std::vector<std::string> faults;  // --fault KEY=VALUE items (issue 7)
+  std::vector<std::string> faults;     // --fault KEY=VALUE items (issue 7)
 };
 
 void add_run_command(CLI::App& app, RunCli& cli, CLI::App*& cmd);

@@ -98,8 +98,9 @@ Eigen::Vector3d current_at(const World& w, double n, double e, double d) {
   return Eigen::Vector3d(c.u_mps, c.v_mps, c.w_mps);
 }
 
-void write_svg(const World& w, const Scenario& s, const RunSummary& sum, const std::vector<std::array<double, 3>>& flown,
-               const std::array<double, 3>& point, const std::string& path) {
+void write_svg(const World& w, const Scenario& s, const RunSummary& sum,
+               const std::vector<std::array<double, 3>>& flown, const std::array<double, 3>& point,
+               const std::string& path) {
   plot::Viewport vp;
   vp.x0 = 0.0;
   vp.x1 = w.map.cols * w.map.cell_m;
@@ -144,7 +145,8 @@ void write_svg(const World& w, const Scenario& s, const RunSummary& sum, const s
       xs.push_back(p[1]);
       ys.push_back(p[0]);
     }
-    svg.polyline(xs, ys, i == 0 ? "stroke:#e07b00;stroke-width:2;stroke-dasharray:6,3" : "stroke:#f0b060;stroke-width:1");
+    svg.polyline(xs, ys,
+                 i == 0 ? "stroke:#e07b00;stroke-width:2;stroke-dasharray:6,3" : "stroke:#f0b060;stroke-width:1");
   }
   std::vector<double> fx, fy;
   for (const auto& p : flown) {
@@ -154,7 +156,8 @@ void write_svg(const World& w, const Scenario& s, const RunSummary& sum, const s
   svg.polyline(fx, fy, "stroke:#b0171f;stroke-width:2.5");
   svg.circle(s.follower.start[1], s.follower.start[0], 30, "fill:#b0171f");
   svg.rect(point[1] - 30, point[0] - 30, 60, 60, "fill:#ffd700;stroke:#000");
-  svg.text_px(8, vp.height_px + 16, s.name + " / " + sum.algorithm + " / seed " + std::to_string(sum.seed) + ": " + sum.outcome,
+  svg.text_px(8, vp.height_px + 16,
+              s.name + " / " + sum.algorithm + " / seed " + std::to_string(sum.seed) + ": " + sum.outcome,
               "font-size:13px");
   svg.text_px(8, vp.height_px + 34,
               "red: flown; orange dashed: first plan; light orange: re-plans; green: obstacles (2-sigma); "
@@ -207,13 +210,18 @@ std::string summary_json(const RunSummary& s) {
   j["water_distance_m"] = s.water_distance_m;
   j["ground_distance_m"] = s.ground_distance_m;
   j["along_track_current_mps"] = s.along_track_current_mps;
-  j["link"] = {{"bad_crc", s.link_bad_crc}, {"bad_tag", s.link_bad_tag}, {"duplicates", s.link_duplicates},
-               {"stale", s.link_stale}, {"rejected", s.link_rejected}, {"sensor_rejections", s.sensor_rejections}};
+  j["link"] = {{"bad_crc", s.link_bad_crc}, {"bad_tag", s.link_bad_tag},   {"duplicates", s.link_duplicates},
+               {"stale", s.link_stale},     {"rejected", s.link_rejected}, {"sensor_rejections", s.sensor_rejections}};
   if (s.faults_configured) {
     const sim::FaultCounters& f = s.faults;
-    j["faults"] = {{"corrupted", f.corrupted}, {"forged_injected", f.forged_injected}, {"forged_accepted", f.forged_accepted},
-                   {"replayed_injected", f.replayed_injected}, {"replayed_accepted", f.replayed_accepted},
-                   {"nan_values", f.nan_values}, {"hadcp_dropped", f.hadcp_dropped}, {"sonar_dropped", f.sonar_dropped},
+    j["faults"] = {{"corrupted", f.corrupted},
+                   {"forged_injected", f.forged_injected},
+                   {"forged_accepted", f.forged_accepted},
+                   {"replayed_injected", f.replayed_injected},
+                   {"replayed_accepted", f.replayed_accepted},
+                   {"nan_values", f.nan_values},
+                   {"hadcp_dropped", f.hadcp_dropped},
+                   {"sonar_dropped", f.sonar_dropped},
                    {"leader_frames_suppressed", f.leader_frames_suppressed}};
   }
   return j.dump(2);
@@ -258,8 +266,9 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
   // --- the rendezvous and the leader --------------------------------------------------------
   const double tr_abs = s.rendezvous.request_time_s + s.rendezvous.tr_s;
   sim::LeaderParams lp;
-  lp.corners = sim::LeaderParams::rectangle_corners(Eigen::Vector2d(s.leader.centre_north_m, s.leader.centre_east_m),
-                                                    s.leader.length_m, s.leader.width_m, s.leader.course_deg * kPi / 180.0);
+  lp.corners =
+      sim::LeaderParams::rectangle_corners(Eigen::Vector2d(s.leader.centre_north_m, s.leader.centre_east_m),
+                                           s.leader.length_m, s.leader.width_m, s.leader.course_deg * kPi / 180.0);
   lp.speed_mps = s.leader.speed_mps;
   lp.depth_m = s.leader.depth_m;
   w->leader = std::make_unique<sim::Leader>(lp);
@@ -345,7 +354,8 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
   cfg.planner.limits.depth_min_m = 0.0f;
   cfg.planner.limits.depth_max_m = static_cast<float>(s.depth_max_m);
   cfg.mission.volume_min_m = Vec3f(0.0f, 0.0f, 0.0f);
-  cfg.mission.volume_max_m = Vec3f(static_cast<float>(extent_n), static_cast<float>(extent_e), static_cast<float>(s.depth_max_m));
+  cfg.mission.volume_max_m =
+      Vec3f(static_cast<float>(extent_n), static_cast<float>(extent_e), static_cast<float>(s.depth_max_m));
   cfg.mission.loiter_centre_m = Vec3f(static_cast<float>(s.follower.start[0]), static_cast<float>(s.follower.start[1]),
                                       static_cast<float>(s.follower.start[2]));
   cfg.mission.loiter_radius_m = static_cast<float>(s.follower.loiter_radius_m);
@@ -363,8 +373,8 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
     }
     cfg.link.authenticator = &w->follower_auth;
   }
-  w->app = std::make_unique<app::VehicleApp>(app::VehicleHal{w->clock, *w->faulty_nav, *w->faulty_sonar, *w->faulty_hadcp,
-                                                             *w->faulty_modem, w->autopilot, *w->log, w->data});
+  w->app = std::make_unique<app::VehicleApp>(app::VehicleHal{
+      w->clock, *w->faulty_nav, *w->faulty_sonar, *w->faulty_hadcp, *w->faulty_modem, w->autopilot, *w->log, w->data});
   Status init_status;
   {
     set_fp_trap_context("the firmware's init", 0);
@@ -391,9 +401,11 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
   f_nav.open(opt.out_dir, "navigation.csv", "t_s,north_m,east_m,depth_m,heading_rad,error_m");
   f_setpoint.open(opt.out_dir, "setpoint.csv", "t_s,heading_rad,speed_mps,depth_m,cross_track_m");
   f_leader.open(opt.out_dir, "leader.csv", "t_s,north_m,east_m,depth_m,course_rad");
-  f_obstacles.open(opt.out_dir, "obstacles.csv", "t_s,id,kind,north_m,east_m,depth_m,radius_m,sigma_m,boundary_m,clearance_m");
+  f_obstacles.open(opt.out_dir, "obstacles.csv",
+                   "t_s,id,kind,north_m,east_m,depth_m,radius_m,sigma_m,boundary_m,clearance_m");
   f_tracks.open(opt.out_dir, "tracks.csv", "t_s,track_id,north_m,east_m,depth_m,boundary_m");
-  f_modem.open(opt.out_dir, "modem.csv", "t_s,frame_id,from,to,length,range_m,p_delivery,fate,reason,arrival_s,bit_flips");
+  f_modem.open(opt.out_dir, "modem.csv",
+               "t_s,frame_id,from,to,length,range_m,p_delivery,fate,reason,arrival_s,bit_flips");
   f_plans.open(opt.out_dir, "plans.csv", "t_s,plan,episode,point,planned_t_s,north_m,east_m,depth_m");
   // --- report logs (sil/report/run_logs.hpp): convergence, planned and flown states, current
   // snapshots, land mask, limits. Read-only hooks; no-ops without an output directory. ----------
@@ -437,8 +449,13 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
     r.rendezvous_time_s = tr;
     r.tolerance_s = s.rendezvous.eps_s;
     const Result<std::uint32_t> sent = w->leader_link->send(comms::Message::of(r), kFollowerId, w->clock.now_us());
-    w->log->event("leader", {{"type", sent.ok() ? "request_sent" : "request_refused"}, {"request", request_id},
-                             {"north_m", p[0]}, {"east_m", p[1]}, {"depth_m", p[2]}, {"tr_s", tr}, {"eps_s", s.rendezvous.eps_s}});
+    w->log->event("leader", {{"type", sent.ok() ? "request_sent" : "request_refused"},
+                             {"request", request_id},
+                             {"north_m", p[0]},
+                             {"east_m", p[1]},
+                             {"depth_m", p[2]},
+                             {"tr_s", tr},
+                             {"eps_s", s.rendezvous.eps_s}});
   };
 
   std::uint64_t f = 0;
@@ -450,8 +467,11 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
     if (w->currents) w->currents->advance_to(t);
     w->obstacles->advance(dt, [&w](double n, double e, double d) { return current_at(*w, n, e, d); });
     if (f > 0) {
-      const hal::AutopilotSetpoint sp = w->autopilot.has_setpoint() ? w->autopilot.setpoint() : hal::AutopilotSetpoint{
-          t_us, static_cast<float>(fs.heading_rad), static_cast<float>(fs.water_speed_mps), static_cast<float>(s.follower.start[2])};
+      const hal::AutopilotSetpoint sp =
+          w->autopilot.has_setpoint()
+              ? w->autopilot.setpoint()
+              : hal::AutopilotSetpoint{t_us, static_cast<float>(fs.heading_rad), static_cast<float>(fs.water_speed_mps),
+                                       static_cast<float>(s.follower.start[2])};
       w->follower->step(dt, t - dt, sp, current_fn);
     }
     const sim::VehiclePose pose = w->follower->pose();
@@ -473,7 +493,9 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
       ++sum.frames_sent;
       if (rec.fate == sim::FrameFate::Lost) {
         ++sum.frames_lost;
-        w->log->event("channel", {{"type", "message_lost"}, {"frame", rec.id}, {"from", sim::to_string(rec.from)},
+        w->log->event("channel", {{"type", "message_lost"},
+                                  {"frame", rec.id},
+                                  {"from", sim::to_string(rec.from)},
                                   {"range_m", std::round(rec.range_m)}});
       }
     }
@@ -505,7 +527,8 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
       resend_at = -1.0;
       send_request(point, current_tr_abs);
     }
-    if (!leader_silent && s.rendezvous.new_request_time_s >= 0.0 && !new_request_sent && t >= s.rendezvous.new_request_time_s) {
+    if (!leader_silent && s.rendezvous.new_request_time_s >= 0.0 && !new_request_sent &&
+        t >= s.rendezvous.new_request_time_s) {
       new_request_sent = true;
       ++request_id;
       point = s.rendezvous.new_point;
@@ -530,10 +553,12 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
       if (rx.message.type == comms::MessageType::Proceed || rx.message.type == comms::MessageType::Cancel)
         reply_received = true;
       if (rx.message.type == comms::MessageType::Proceed)
-        w->log->event("leader", {{"type", "proceed_received"}, {"request", rx.message.proceed.request_id},
+        w->log->event("leader", {{"type", "proceed_received"},
+                                 {"request", rx.message.proceed.request_id},
                                  {"eta_s", rx.message.proceed.eta_s}});
       else if (rx.message.type == comms::MessageType::Cancel) {
-        w->log->event("leader", {{"type", "cancel_received"}, {"request", rx.message.cancel.request_id},
+        w->log->event("leader", {{"type", "cancel_received"},
+                                 {"request", rx.message.cancel.request_id},
                                  {"reason", comms::to_string(rx.message.cancel.reason)}});
       }
     }
@@ -614,7 +639,8 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
       if (gs > 1e-6) along_integral += c.head<2>().dot(g / gs) * dt;
     }
     // Truth clearances: the follower against the coast and every obstacle's physical sphere.
-    const double coast = w->truth_coast->clearance_m(static_cast<float>(pose.position_m.x()), static_cast<float>(pose.position_m.y()));
+    const double coast =
+        w->truth_coast->clearance_m(static_cast<float>(pose.position_m.x()), static_cast<float>(pose.position_m.y()));
     sum.min_coast_clearance_m = std::min(sum.min_coast_clearance_m, coast);
     if (coast < 0.0 && !on_land) ++sum.collisions;
     on_land = coast < 0.0;
@@ -632,10 +658,11 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
     // Streams at 2 Hz (obstacles and tracks at 0.5 Hz).
     if (f % 10 == 0) {
       const Eigen::Vector3d c = current_at(*w, pose.position_m.x(), pose.position_m.y(), pose.position_m.z());
-      f_follower.row(fixed(t, 2), fixed(pose.position_m.x(), 2), fixed(pose.position_m.y(), 2), fixed(pose.position_m.z(), 2),
-                     fixed(pose.heading_rad, 4), fixed(pose.pitch_rad, 4), fixed(pose.water_speed_mps, 3),
-                     fixed(pose.ground_velocity_mps.head<2>().norm(), 3), fixed(c.x(), 3), fixed(c.y(), 3), fixed(c.z(), 4),
-                     fixed(coast, 1), mission::to_string(w->app->mission().state()));
+      f_follower.row(fixed(t, 2), fixed(pose.position_m.x(), 2), fixed(pose.position_m.y(), 2),
+                     fixed(pose.position_m.z(), 2), fixed(pose.heading_rad, 4), fixed(pose.pitch_rad, 4),
+                     fixed(pose.water_speed_mps, 3), fixed(pose.ground_velocity_mps.head<2>().norm(), 3),
+                     fixed(c.x(), 3), fixed(c.y(), 3), fixed(c.z(), 4), fixed(coast, 1),
+                     mission::to_string(w->app->mission().state()));
       const hal::NavEstimate& n = w->app->nav();
       f_nav.row(fixed(t, 2), fixed(n.north_m, 2), fixed(n.east_m, 2), fixed(n.depth_m, 2), fixed(n.heading_rad, 4),
                 fixed(std::hypot(n.north_m - pose.position_m.x(), n.east_m - pose.position_m.y()), 2));
@@ -650,7 +677,8 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
       for (std::size_t i = 0; i < w->obstacles->size(); ++i) {
         const TruthObstacle& o = (*w->obstacles)[i];
         f_obstacles.row(fixed(t, 2), o.id, to_string(o.kind), fixed(o.position_m.x(), 2), fixed(o.position_m.y(), 2),
-                        fixed(o.position_m.z(), 2), fixed(o.nominal_radius_m, 2), fixed(o.sigma_m, 2), fixed(o.boundary_m(), 2),
+                        fixed(o.position_m.z(), 2), fixed(o.nominal_radius_m, 2), fixed(o.sigma_m, 2),
+                        fixed(o.boundary_m(), 2),
                         fixed((pose.position_m - o.position_m).norm() - o.nominal_radius_m, 1));
       }
       world::ObstacleForecast fc[cap::kMaxTracks];
@@ -714,15 +742,25 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
     sum.tf_s = sum.met_time_s - s.rendezvous.request_time_s;
   }
   const bool in_window = sum.met_time_s >= 0.0 && std::fabs(sum.arrival_error_s) <= s.rendezvous.eps_s;
-  if (sum.collisions > 0) sum.outcome = "collision";
-  else if (ms == mission::MissionState::Met) sum.outcome = in_window ? "met" : "met_late";
-  else if (ms == mission::MissionState::Failsafe) sum.outcome = "failsafe";
-  else if (!sum.cancel_reason.empty()) sum.outcome = "cancelled";
-  else sum.outcome = "timeout";
+  if (sum.collisions > 0)
+    sum.outcome = "collision";
+  else if (ms == mission::MissionState::Met)
+    sum.outcome = in_window ? "met" : "met_late";
+  else if (ms == mission::MissionState::Failsafe)
+    sum.outcome = "failsafe";
+  else if (!sum.cancel_reason.empty())
+    sum.outcome = "cancelled";
+  else
+    sum.outcome = "timeout";
   sum.success = sum.outcome == "met";
-  w->log->event("sil", {{"type", "summary"}, {"outcome", sum.outcome}, {"tf_s", sum.tf_s}, {"tr_s", s.rendezvous.tr_s},
-                        {"arrival_error_s", sum.arrival_error_s}, {"min_coast_clearance_m", sum.min_coast_clearance_m},
-                        {"min_obstacle_clearance_m", sum.min_obstacle_clearance_m}, {"replans", sum.replans}});
+  w->log->event("sil", {{"type", "summary"},
+                        {"outcome", sum.outcome},
+                        {"tf_s", sum.tf_s},
+                        {"tr_s", s.rendezvous.tr_s},
+                        {"arrival_error_s", sum.arrival_error_s},
+                        {"min_coast_clearance_m", sum.min_coast_clearance_m},
+                        {"min_obstacle_clearance_m", sum.min_obstacle_clearance_m},
+                        {"replans", sum.replans}});
   if (!opt.out_dir.empty()) {
     std::ofstream sj(opt.out_dir + "/summary.json");
     sj << summary_json(sum) << '\n';
@@ -731,8 +769,8 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
     for (std::size_t i = 0; i < w->app->task_count(); ++i) {
       const auto& t = w->app->task(i);
       const auto& st = w->app->task_stats(i);
-      sc << t.name << ',' << t.rate_hz << ',' << t.budget_us << ',' << st.runs << ',' << st.slips << ',' << st.overruns << ','
-         << st.skips << ',' << st.max_us << ',' << st.mean_us() << '\n';
+      sc << t.name << ',' << t.rate_hz << ',' << t.budget_us << ',' << st.runs << ',' << st.slips << ',' << st.overruns
+         << ',' << st.skips << ',' << st.max_us << ',' << st.mean_us() << '\n';
     }
     if (opt.write_svg) write_svg(*w, s, sum, flown, point, opt.out_dir + "/map.svg");
     // GeoJSON in WGS84 (PROJ, from the map's UTM metadata) for QGIS; a map without a UTM
@@ -743,8 +781,8 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
       if (georef.open(view, gerr)) {
         std::vector<geo::GeoPath> paths;
         for (std::size_t i = 0; i < sum.plans.size(); ++i)
-          paths.push_back(geo::planned_path(static_cast<int>(i), sum.plans[i].accepted_s, sum.plans[i].tf_s, sum.plans[i].cost,
-                                            sum.plans[i].points));
+          paths.push_back(geo::planned_path(static_cast<int>(i), sum.plans[i].accepted_s, sum.plans[i].tf_s,
+                                            sum.plans[i].cost, sum.plans[i].points));
         paths.push_back(geo::flown_path(flown));
         std::vector<geo::GeoCircle> circles;
         for (const TruthObstacle& o : w->obstacles->obstacles()) {

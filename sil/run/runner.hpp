@@ -13,13 +13,13 @@
 namespace rdv::sil::run {
 
 struct RunOptions {
-  std::string out_dir;     // where logs go (created); empty: no files
-  bool quiet = false;      // no per-event lines on stdout
+  std::string out_dir;  // where logs go (created); empty: no files
+  bool quiet = false;   // no per-event lines on stdout
   bool write_svg = true;
   bool fp_traps = fp_traps_default();  // trap FE_INVALID/DIVBYZERO/OVERFLOW in firmware code (sil/run/fp_traps.hpp)
 };
 
-struct PathRecord {            // one accepted plan, sampled, for plots and exports
+struct PathRecord {  // one accepted plan, sampled, for plots and exports
   double accepted_s = 0.0;
   std::uint32_t episode = 0;
   double tf_s = 0.0;
@@ -33,17 +33,17 @@ struct RunSummary {
   std::string scenario;
   std::string algorithm;
   std::uint64_t seed = 0;
-  std::string outcome;          // met | cancelled | failsafe | timeout | collision | init_failed
-  bool success = false;         // met within eps, no collision
-  double tr_abs_s = 0.0;        // rendezvous mission time
+  std::string outcome;    // met | cancelled | failsafe | timeout | collision | init_failed
+  bool success = false;   // met within eps, no collision
+  double tr_abs_s = 0.0;  // rendezvous mission time
   double eps_s = 0.0;
-  double met_time_s = -1.0;     // mission time of the rendezvous (or -1)
-  double tf_s = -1.0;           // met time minus the first request's reception
-  double arrival_error_s = 0.0; // met time minus Tr
+  double met_time_s = -1.0;      // mission time of the rendezvous (or -1)
+  double tf_s = -1.0;            // met time minus the first request's reception
+  double arrival_error_s = 0.0;  // met time minus Tr
   double min_coast_clearance_m = 1e9;
   double min_obstacle_clearance_m = 1e9;
   std::vector<double> min_clearance_per_obstacle_m;
-  int collisions = 0;           // frames in contact with land or an obstacle (truth)
+  int collisions = 0;  // frames in contact with land or an obstacle (truth)
   std::uint32_t replans = 0;
   std::uint32_t plans_accepted = 0;
   std::uint32_t first_feasible_eval = 0;
@@ -60,9 +60,9 @@ struct RunSummary {
   std::uint32_t link_bad_crc = 0, link_bad_tag = 0, link_duplicates = 0, link_stale = 0, link_rejected = 0;
   std::uint32_t sensor_rejections = 0;  // NaN navigation estimates the app refused
   bool faults_configured = false;
-  sim::FaultCounters faults{};      // what was injected, and what the link accepted of it
+  sim::FaultCounters faults{};  // what was injected, and what the link accepted of it
   double sim_time_s = 0.0;
-  double wall_s = 0.0;              // not written to files (not reproducible)
+  double wall_s = 0.0;  // not written to files (not reproducible)
   std::vector<PathRecord> plans;
 };
 

@@ -40,7 +40,9 @@ void read_currents(Fields f, Scenario& s) {
 ObstacleTruthParams read_obstacle_group(Fields f, const Scenario& s, std::size_t index) {
   ObstacleTruthParams p;
   const std::string kind = f.choice("kind", "quasi_static", {"quasi_static", "moving", "dynamic"});
-  p.kind = kind == "moving" ? ObstacleKind::Moving : kind == "dynamic" ? ObstacleKind::Dynamic : ObstacleKind::QuasiStatic;
+  p.kind = kind == "moving"    ? ObstacleKind::Moving
+           : kind == "dynamic" ? ObstacleKind::Dynamic
+                               : ObstacleKind::QuasiStatic;
   p.count = f.integer("count", p.count, 0, 64);
   p.radius_min_m = f.number("radius_min_m", p.radius_min_m, 0.1, 1000.0);
   p.radius_max_m = f.number("radius_max_m", p.radius_max_m, p.radius_min_m, 1000.0);
@@ -72,7 +74,8 @@ void read_planner(Fields f, Scenario& s) {
       static_cast<std::uint16_t>(f.integer("replan_iterations", s.firmware.mission.replan_iterations, 1, 1000));
   p.control_points = static_cast<std::uint8_t>(f.integer("control_points", p.control_points, 3, 10));
   p.samples = static_cast<std::uint16_t>(f.integer("samples", p.samples, 8, 128));
-  p.evaluations_per_slice = static_cast<std::uint32_t>(f.integer("evaluations_per_slice", static_cast<int>(p.evaluations_per_slice), 1, 100000));
+  p.evaluations_per_slice = static_cast<std::uint32_t>(
+      f.integer("evaluations_per_slice", static_cast<int>(p.evaluations_per_slice), 1, 100000));
   p.optimizer.seed = f.seed("seed", splitmix64(s.seed ^ 0x91A7u));
   s.firmware.mission.replan_min_interval_s =
       static_cast<float>(f.number("replan_min_interval_s", s.firmware.mission.replan_min_interval_s, 0.0, 3600.0));
@@ -100,7 +103,8 @@ void read_limits(Fields f, Scenario& s) {
 
 sim::FaultWindow window(Fields& f, const std::string& key, const sim::FaultWindow& def) {
   const std::vector<double> v = f.numbers_or(key, {def.start_s, def.duration_s}, -1.0, 1e6);
-  if (v.size() != 2) throw ScenarioError(f.path().empty() ? key : f.path() + "." + key, "must be [start_s, duration_s]");
+  if (v.size() != 2)
+    throw ScenarioError(f.path().empty() ? key : f.path() + "." + key, "must be [start_s, duration_s]");
   return sim::FaultWindow{v[0], v[1]};
 }
 
@@ -120,7 +124,8 @@ void read_faults(Fields f, sim::FaultParams& p) {
   p.nan_probability = f.number("nan_probability", p.nan_probability, 0.0, 1.0);
   p.nav_jump_time_s = f.number("nav_jump_time_s", p.nav_jump_time_s, -1.0, 86400.0);
   const std::vector<double> jump = f.numbers_or("nav_jump_m", {p.nav_jump_m[0], p.nav_jump_m[1]}, -1e4, 1e4);
-  if (jump.size() != 2) throw ScenarioError(f.path().empty() ? "nav_jump_m" : f.path() + ".nav_jump_m", "must be [north_m, east_m]");
+  if (jump.size() != 2)
+    throw ScenarioError(f.path().empty() ? "nav_jump_m" : f.path() + ".nav_jump_m", "must be [north_m, east_m]");
   p.nav_jump_m = {jump[0], jump[1]};
   p.nav_jump_duration_s = f.number("nav_jump_duration_s", p.nav_jump_duration_s, -1.0, 86400.0);
   p.planner_budget_scale = f.number("planner_budget_scale", p.planner_budget_scale, 0.01, 1.0);
@@ -202,11 +207,16 @@ bool apply_fault_options(Scenario& s, const std::vector<std::string>& items, std
 
 bool set_algorithm(Scenario& s, const std::string& name) {
   using plan::Algorithm;
-  if (name == "pso") s.firmware.planner.optimizer.algorithm = Algorithm::Pso;
-  else if (name == "bbo") s.firmware.planner.optimizer.algorithm = Algorithm::Bbo;
-  else if (name == "de") s.firmware.planner.optimizer.algorithm = Algorithm::De;
-  else if (name == "fa") s.firmware.planner.optimizer.algorithm = Algorithm::Fa;
-  else return false;
+  if (name == "pso")
+    s.firmware.planner.optimizer.algorithm = Algorithm::Pso;
+  else if (name == "bbo")
+    s.firmware.planner.optimizer.algorithm = Algorithm::Bbo;
+  else if (name == "de")
+    s.firmware.planner.optimizer.algorithm = Algorithm::De;
+  else if (name == "fa")
+    s.firmware.planner.optimizer.algorithm = Algorithm::Fa;
+  else
+    return false;
   s.algorithm = name;
   // BBO keeps 40 and makes 40 by migration at the paper's 100; scale for smaller populations.
   const std::uint16_t pop = s.firmware.planner.optimizer.population;
@@ -333,7 +343,8 @@ LoadResult load_scenario_text(const std::string& text, const std::string& path) 
     s.modem.bit_error_rate = mo.number("bit_error_rate", s.modem.bit_error_rate, 0.0, 0.1);
     s.firmware.link.retry_interval_us =
         static_cast<hal::TimeUs>(mo.number("retry_interval_s", 20.0, 1.0, 3600.0) * 1e6);
-    s.firmware.link.max_retries = static_cast<std::uint8_t>(mo.integer("max_retries", s.firmware.link.max_retries, 0, 255));
+    s.firmware.link.max_retries =
+        static_cast<std::uint8_t>(mo.integer("max_retries", s.firmware.link.max_retries, 0, 255));
     // Keys are configuration, never in source: the scenario carries the pre-shared key.
     s.link_key_hex = mo.text("link_key", "");
     if (!s.link_key_hex.empty()) {

@@ -19,18 +19,18 @@
 namespace rdv::sil::run {
 
 struct MapSpec {
-  std::string file;          // PGM path (relative to the scenario file or the source tree), or empty
-  bool open_water = false;   // no coast: an all-water raster of size_m at cell_m
+  std::string file;         // PGM path (relative to the scenario file or the source tree), or empty
+  bool open_water = false;  // no coast: an all-water raster of size_m at cell_m
   double size_north_m = 3500.0, size_east_m = 3500.0, cell_m = 10.0;
 };
 
 struct RendezvousSpec {
-  double request_time_s = 20.0;   // the leader's first broadcast
-  double tr_s = 1800.0;           // Tr, counted from the first broadcast
-  double eps_s = 300.0;           // Eq. 12 threshold
+  double request_time_s = 20.0;                // the leader's first broadcast
+  double tr_s = 1800.0;                        // Tr, counted from the first broadcast
+  double eps_s = 300.0;                        // Eq. 12 threshold
   std::optional<std::array<double, 3>> point;  // default: where the leader will be at Tr
-  double status_period_s = 120.0;  // leader heartbeats (LeaderStatus)
-  double new_request_time_s = -1.0;  // < 0: none; else the leader moves the rendezvous then
+  double status_period_s = 120.0;              // leader heartbeats (LeaderStatus)
+  double new_request_time_s = -1.0;            // < 0: none; else the leader moves the rendezvous then
   std::array<double, 3> new_point{0.0, 0.0, 0.0};
   double new_tr_s = 0.0;
 };
@@ -45,18 +45,18 @@ struct FollowerSpec {
   std::array<double, 3> start{500.0, 500.0, 30.0};
   double heading_deg = 0.0;
   double loiter_radius_m = 150.0;
-  double evade_distance_m = 60.0;   // firmware MissionConfig::evade_distance_m (docs/mission.md)
+  double evade_distance_m = 60.0;  // firmware MissionConfig::evade_distance_m (docs/mission.md)
   sim::FollowerParams dynamics{};
 };
 
 struct Scenario {
-  std::string file;         // where it was read from
+  std::string file;  // where it was read from
   std::string name;
   std::string description;
   // Campaigns derive run seeds from this key instead of the file's name when set, so variants of
   // a scenario (the fault files) meet the same instances as the scenario itself.
   std::string instance_key;
-  std::uint64_t seed = 1;   // base seed: every component seed is derived from it unless given
+  std::uint64_t seed = 1;  // base seed: every component seed is derived from it unless given
   double duration_s = 2400.0;
   double depth_max_m = 200.0;  // operating volume depth (MODEL.md allows 1000 m)
   MapSpec map;

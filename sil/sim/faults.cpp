@@ -59,7 +59,8 @@ bool FaultyModem::make_forgery(hal::ModemFrame& out) {
   r.depth_m = 20.0;
   r.rendezvous_time_s = ctx_.time_s() + 1200.0;
   r.tolerance_s = 300.0;
-  if (comms::encode_frame(comms::Message::of(r), leader_id_, follower_id_, 0x00F00000u + forge_count_, out) != Status::Ok)
+  if (comms::encode_frame(comms::Message::of(r), leader_id_, follower_id_, 0x00F00000u + forge_count_, out) !=
+      Status::Ok)
     return false;
   if (mode == 0u) {
     const std::uint64_t tag = (static_cast<std::uint64_t>(ctx_.rng().next_u32()) << 32) | ctx_.rng().next_u32();
@@ -186,10 +187,14 @@ bool FaultyHadcp::poll(hal::HadcpProfile& out) {
     }
     if (p.nan_probability > 0.0 && ctx_.rng().uniform01() < p.nan_probability) {
       const std::uint32_t which = ctx_.rng().bounded(out.count + 2u);
-      if (which == out.count) out.beam_heading_rad = kNaNf;
-      else if (which == out.count + 1u) out.depth_m = kNaNf;
-      else if (ctx_.rng().bounded(2u) == 0u) out.cells[which].vel_north_mps = kNaNf;
-      else out.cells[which].vel_east_mps = kNaNf;
+      if (which == out.count)
+        out.beam_heading_rad = kNaNf;
+      else if (which == out.count + 1u)
+        out.depth_m = kNaNf;
+      else if (ctx_.rng().bounded(2u) == 0u)
+        out.cells[which].vel_north_mps = kNaNf;
+      else
+        out.cells[which].vel_east_mps = kNaNf;
       ++ctx_.counters().nan_values;
     }
     return true;

@@ -33,23 +33,23 @@ struct FaultWindow {
 
 struct FaultParams {
   // --- modem (the runner applies these three to ModemChannelParams) -------------------------
-  double modem_loss = 0.0;            // extra independent loss, both directions, 0..0.95
-  double burst_rate = 0.0;            // Gilbert-Elliott good -> bad per frame (0: keep the scenario's)
-  double burst_mean_frames = 5.0;     // mean burst length (bad -> good = 1 / this); lost in bad: all
+  double modem_loss = 0.0;         // extra independent loss, both directions, 0..0.95
+  double burst_rate = 0.0;         // Gilbert-Elliott good -> bad per frame (0: keep the scenario's)
+  double burst_mean_frames = 5.0;  // mean burst length (bad -> good = 1 / this); lost in bad: all
   // --- the follower's receiver (FaultyModem) -------------------------------------------------
-  double corrupt_probability = 0.0;   // a received frame gets 1..4 random bytes overwritten
-  double forged_period_s = 0.0;       // > 0: a forged request every period (wrong key, or no tag)
-  double replay_period_s = 0.0;       // > 0: an earlier leader frame, verbatim, every period
-  double attack_start_s = 60.0;       // forgeries and replays start then
+  double corrupt_probability = 0.0;  // a received frame gets 1..4 random bytes overwritten
+  double forged_period_s = 0.0;      // > 0: a forged request every period (wrong key, or no tag)
+  double replay_period_s = 0.0;      // > 0: an earlier leader frame, verbatim, every period
+  double attack_start_s = 60.0;      // forgeries and replays start then
   // --- the leader ------------------------------------------------------------------------------
-  double leader_silent_s = -1.0;      // >= 0: the leader transmits nothing (and hears nothing) from then
+  double leader_silent_s = -1.0;  // >= 0: the leader transmits nothing (and hears nothing) from then
   // --- sensors -------------------------------------------------------------------------------
-  FaultWindow hadcp_dropout;          // no HADCP profile reaches the firmware
-  FaultWindow sonar_dropout;          // no sonar scan reaches the firmware
-  double nan_probability = 0.0;       // per nav estimate / scan / profile: one value becomes NaN
-  double nav_jump_time_s = -1.0;      // >= 0: the navigation estimate jumps by nav_jump_m then
+  FaultWindow hadcp_dropout;                   // no HADCP profile reaches the firmware
+  FaultWindow sonar_dropout;                   // no sonar scan reaches the firmware
+  double nan_probability = 0.0;                // per nav estimate / scan / profile: one value becomes NaN
+  double nav_jump_time_s = -1.0;               // >= 0: the navigation estimate jumps by nav_jump_m then
   std::array<double, 2> nav_jump_m{0.0, 0.0};  // north, east
-  double nav_jump_duration_s = -1.0;  // < 0: the offset stays; else it is corrected after this long
+  double nav_jump_duration_s = -1.0;           // < 0: the offset stays; else it is corrected after this long
   // --- the CPU -------------------------------------------------------------------------------
   double planner_budget_scale = 1.0;  // evaluations per scheduler slice x this (0.5: a busier CPU)
   // --- the host ------------------------------------------------------------------------------
@@ -64,21 +64,22 @@ struct FaultParams {
 
 // What was injected and what the firmware's link accepted of it.
 struct FaultCounters {
-  std::uint64_t corrupted = 0;         // frames corrupted on the way in
+  std::uint64_t corrupted = 0;  // frames corrupted on the way in
   std::uint64_t forged_injected = 0;
-  std::uint64_t forged_accepted = 0;   // target: 0
+  std::uint64_t forged_accepted = 0;  // target: 0
   std::uint64_t replayed_injected = 0;
-  std::uint64_t replayed_accepted = 0; // target: 0
-  std::uint64_t nan_values = 0;        // sensor values set to NaN
-  std::uint64_t hadcp_dropped = 0;     // profiles withheld by the dropout
-  std::uint64_t sonar_dropped = 0;     // scans withheld by the dropout
+  std::uint64_t replayed_accepted = 0;         // target: 0
+  std::uint64_t nan_values = 0;                // sensor values set to NaN
+  std::uint64_t hadcp_dropped = 0;             // profiles withheld by the dropout
+  std::uint64_t sonar_dropped = 0;             // scans withheld by the dropout
   std::uint64_t leader_frames_suppressed = 0;  // what the silent leader did not send
 };
 
 // Shared state of one run's faults: parameters, the random stream, the counters, the time.
 class FaultContext {
  public:
-  FaultContext(const FaultParams& params, std::uint64_t seed) : params_(params), rng_(derive_rng(seed, stream::kFaults)) {}
+  FaultContext(const FaultParams& params, std::uint64_t seed)
+      : params_(params), rng_(derive_rng(seed, stream::kFaults)) {}
   const FaultParams& params() const { return params_; }
   FaultCounters& counters() { return counters_; }
   const FaultCounters& counters() const { return counters_; }
@@ -120,7 +121,7 @@ class FaultyModem final : public hal::Modem {
   const comms::Link* link_ = nullptr;
   Origin last_origin_ = Origin::None;
   std::uint32_t received_before_ = 0;
-  static constexpr std::size_t kHeard = 32;  // the attacker's recording: the last intact frames
+  static constexpr std::size_t kHeard = 32;      // the attacker's recording: the last intact frames
   std::array<hal::ModemFrame, kHeard> heard_{};  // fixed: nothing allocates inside a firmware frame
   std::size_t heard_next_ = 0, heard_count_ = 0;
   hal::ModemFrame last_frame_{};  // the last channel frame, before any corruption

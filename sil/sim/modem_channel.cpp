@@ -49,7 +49,7 @@ ModemChannelParams ModemChannelParams::dune_defaults() {
   p.size_sigma_bytes = 200.0;  // DUNE "Size Standard Deviation" default
   p.max_range_m = 3000.0;      // DUNE c_max_range
   p.extra_loss_probability = 0.0;
-  p.p_good_to_bad = 0.0;       // DUNE has no burst loss and no bit errors
+  p.p_good_to_bad = 0.0;  // DUNE has no burst loss and no bit errors
   p.loss_in_good = 0.0;
   p.bit_error_rate = 0.0;
   return p;
@@ -191,11 +191,12 @@ bool ModemChannel::transmit(Endpoint from, const hal::ModemFrame& frame, hal::Ti
   f.record = static_cast<std::uint32_t>(records_.size());
   records_.push_back(r);
   tx_[index(from)].push_back(Interval{now, now + air_us});
-  const auto pos = std::upper_bound(in_flight_.begin(), in_flight_.end(), f, [this](const InFlight& a, const InFlight& b) {
-    const FrameRecord& ra = records_[a.record];
-    const FrameRecord& rb = records_[b.record];
-    return ra.arrival_us != rb.arrival_us ? ra.arrival_us < rb.arrival_us : ra.id < rb.id;
-  });
+  const auto pos =
+      std::upper_bound(in_flight_.begin(), in_flight_.end(), f, [this](const InFlight& a, const InFlight& b) {
+        const FrameRecord& ra = records_[a.record];
+        const FrameRecord& rb = records_[b.record];
+        return ra.arrival_us != rb.arrival_us ? ra.arrival_us < rb.arrival_us : ra.id < rb.id;
+      });
   in_flight_.insert(pos, f);
   ++stats_.sent;
   return true;

@@ -21,9 +21,9 @@ enum class Endpoint : std::uint8_t { Leader = 0, Follower = 1 };
 const char* to_string(Endpoint e);
 
 struct ModemChannelParams {
-  double sound_speed_mps = 1500.0;   // nominal sea-water sound speed (MODEL.md)
-  double bitrate_bps = 80.0;         // WHOI Micro-Modem rate 0 (FH-FSK): 32 bytes in 3.2 s
-  int overhead_bits = 0;             // added to 8 * length for the airtime (preamble, header)
+  double sound_speed_mps = 1500.0;  // nominal sea-water sound speed (MODEL.md)
+  double bitrate_bps = 80.0;        // WHOI Micro-Modem rate 0 (FH-FSK): 32 bytes in 3.2 s
+  int overhead_bits = 0;            // added to 8 * length for the airtime (preamble, header)
   // DUNE (src/Simulators/AcousticModem/SimulatedDriver.hpp, deliverySucceeds):
   //   P = exp(-d^2 / (2 range_sigma^2)) * exp(-n^2 / (2 size_sigma^2)), and 0 beyond max_range.
   // DUNE's defaults are 750 m, 200 bytes and 3000 m, for its short-range modems; a rate-0
@@ -39,7 +39,7 @@ struct ModemChannelParams {
   double p_bad_to_good = 0.3;
   double loss_in_good = 0.0;
   double loss_in_bad = 0.8;
-  double bit_error_rate = 1e-5;       // independent flips of delivered bits
+  double bit_error_rate = 1e-5;  // independent flips of delivered bits
 
   static ModemChannelParams dune_defaults();
   // A link that loses nothing and flips nothing (delay and half duplex only), for tests.
@@ -59,19 +59,19 @@ const char* to_string(LossReason r);
 const char* to_string(FrameFate f);
 
 struct FrameRecord {
-  std::uint32_t id = 0;            // send order, from 1
+  std::uint32_t id = 0;  // send order, from 1
   Endpoint from = Endpoint::Leader;
   Endpoint to = Endpoint::Follower;
   hal::TimeUs send_us = 0;
-  hal::TimeUs rx_start_us = 0;     // first bit at the receiver: send + range / c
-  hal::TimeUs arrival_us = 0;      // last bit: rx_start + airtime (when delivered, if delivered)
+  hal::TimeUs rx_start_us = 0;  // first bit at the receiver: send + range / c
+  hal::TimeUs arrival_us = 0;   // last bit: rx_start + airtime (when delivered, if delivered)
   std::uint8_t length = 0;
-  double range_m = 0.0;            // between the endpoints at send time (3-D)
-  double p_delivery = 0.0;         // DUNE's range-and-size probability
-  bool burst_bad_state = false;    // the Gilbert-Elliott state the frame was sent in
+  double range_m = 0.0;          // between the endpoints at send time (3-D)
+  double p_delivery = 0.0;       // DUNE's range-and-size probability
+  bool burst_bad_state = false;  // the Gilbert-Elliott state the frame was sent in
   FrameFate fate = FrameFate::InFlight;
   LossReason reason = LossReason::None;
-  std::uint16_t bit_flips = 0;     // flips applied (delivered frames only)
+  std::uint16_t bit_flips = 0;  // flips applied (delivered frames only)
 };
 
 struct ModemChannelStats {
@@ -83,8 +83,8 @@ struct ModemChannelStats {
   std::uint64_t invalid_refusals = 0;    // transmit() refused: length 0 or > kModemFrameBytes, time back
   std::uint64_t frames_with_bit_errors = 0;
   std::uint64_t bit_flips = 0;
-  std::uint64_t rx_queue_dropped = 0;    // delivered frames pushed out of a full receive queue
-  std::uint64_t events_dropped = 0;      // settled records pushed out of a full event queue
+  std::uint64_t rx_queue_dropped = 0;  // delivered frames pushed out of a full receive queue
+  std::uint64_t events_dropped = 0;    // settled records pushed out of a full event queue
 };
 
 // The calls the firmware reaches through hal::Modem (transmit, receive) do not allocate in
@@ -92,8 +92,8 @@ struct ModemChannelStats {
 // frames at construction (beyond that it grows).
 class ModemChannel {
  public:
-  static constexpr std::size_t kRxQueueFrames = 16;   // per endpoint, like a modem's buffer
-  static constexpr std::size_t kEventQueue = 256;     // settled records waiting for pop_event
+  static constexpr std::size_t kRxQueueFrames = 16;  // per endpoint, like a modem's buffer
+  static constexpr std::size_t kEventQueue = 256;    // settled records waiting for pop_event
   static constexpr std::size_t kReservedRecords = 8192;
 
   // Throws std::invalid_argument on bad parameters. Streams: derive_rng(seed,
@@ -151,11 +151,11 @@ class ModemChannel {
   void prune_tx_history();
 
   ModemChannelParams params_;
-  Pcg32 rng_[2];             // by sender
+  Pcg32 rng_[2];                        // by sender
   bool burst_bad_[2] = {false, false};  // Gilbert-Elliott state by sender
   Eigen::Vector3d position_[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
-  std::vector<Interval> tx_[2];          // recent transmissions by endpoint
-  std::vector<InFlight> in_flight_;      // kept sorted by (arrival, id)
+  std::vector<Interval> tx_[2];                        // recent transmissions by endpoint
+  std::vector<InFlight> in_flight_;                    // kept sorted by (arrival, id)
   RingBuffer<hal::ModemFrame, kRxQueueFrames> rx_[2];  // delivered, waiting for receive()
   RingBuffer<FrameRecord, kEventQueue> events_;
   std::vector<FrameRecord> records_;

@@ -117,7 +117,8 @@ int main(int argc, char** argv) {
   double ly = vp.height_px + 20;
   auto legend = [&](const std::string& style, const std::string& label, bool dot) {
     if (dot)
-      svg.raw("<circle cx=\"40\" cy=\"" + std::to_string(ly - 4) + "\" r=\"4\" style=\"fill:#2ca02c;stroke:black;stroke-width:0.5\"/>");
+      svg.raw("<circle cx=\"40\" cy=\"" + std::to_string(ly - 4) +
+              "\" r=\"4\" style=\"fill:#2ca02c;stroke:black;stroke-width:0.5\"/>");
     else
       svg.raw("<line x1=\"20\" y1=\"" + std::to_string(ly - 4) + "\" x2=\"60\" y2=\"" + std::to_string(ly - 4) +
               "\" style=\"" + style + "\"/>");
@@ -127,8 +128,9 @@ int main(int argc, char** argv) {
   for (const Curve& c : curves) legend(c.style, c.label, false);
   legend("stroke:#2ca02c;stroke-width:1.5;stroke-dasharray:2,3",
          "default, 32 bytes, times (1 - Gilbert-Elliott stationary loss) (1 - extra loss)", false);
-  legend("", "measured through ModemChannel: " + std::to_string(frames) + " frames per point, seed " +
-                 std::to_string(seed) + " x 1000 + point (all loss terms)",
+  legend("",
+         "measured through ModemChannel: " + std::to_string(frames) + " frames per point, seed " +
+             std::to_string(seed) + " x 1000 + point (all loss terms)",
          true);
   if (!svg.write(out, 110)) {
     std::fprintf(stderr, "rdv-modemplot: cannot write %s\n", out.c_str());

@@ -64,8 +64,8 @@ SonarSim::SonarSim(const SonarParams& p, std::uint64_t seed, std::uint64_t strea
           "sonar sigmas must be finite and >= 0");
   require(finite_nonneg(p.false_contacts_per_ping) && p.false_contacts_per_ping <= 100.0,
           "sonar false_contacts_per_ping in [0, 100]");
-  require(finite_pos(p.min_radius_m) && finite_nonneg(p.false_radius_min_m) &&
-              finite(p.false_radius_max_m) && p.false_radius_min_m <= p.false_radius_max_m,
+  require(finite_pos(p.min_radius_m) && finite_nonneg(p.false_radius_min_m) && finite(p.false_radius_max_m) &&
+              p.false_radius_min_m <= p.false_radius_max_m,
           "sonar radius limits");
 }
 
@@ -82,8 +82,7 @@ SonarGeometry SonarSim::geometry(const VehiclePose& v, const TruthObstacle& o) c
   const double hh = 0.5 * params_.horizontal_fov_deg * kDegToRad;
   const double hv = 0.5 * params_.vertical_fov_deg * kDegToRad;
   g.in_view = g.surface_range_m >= params_.min_range_m && g.surface_range_m <= params_.max_range_m &&
-              std::fabs(g.bearing_rad) - g.half_angle_rad <= hh &&
-              std::fabs(g.elevation_rad) - g.half_angle_rad <= hv;
+              std::fabs(g.bearing_rad) - g.half_angle_rad <= hh && std::fabs(g.elevation_rad) - g.half_angle_rad <= hv;
   return g;
 }
 
@@ -185,7 +184,8 @@ hal::HadcpProfile HadcpSim::ping(hal::TimeUs t_us, const VehiclePose& v, const C
     const bool bad = rng_.uniform01() < p.bad_cell_probability;
     const double du = rng_.normal(0.0, sigma), dv = rng_.normal(0.0, sigma);
     const double frac = (p.cell_count > 1) ? (r - r_first) / (r_last - r_first) : 0.0;
-    double corr = p.correlation_near + (p.correlation_far - p.correlation_near) * frac + rng_.normal(0.0, p.correlation_sigma);
+    double corr =
+        p.correlation_near + (p.correlation_far - p.correlation_near) * frac + rng_.normal(0.0, p.correlation_sigma);
     hal::HadcpCell& cell = prof.cells[i];
     cell.range_m = static_cast<float>(r);
     if (bad) {
@@ -234,7 +234,8 @@ hal::NavEstimate NavigationSim::sample(hal::TimeUs t_us, const VehiclePose& trut
   nav.north_m = truth.position_m.x() + error_.x();
   nav.east_m = truth.position_m.y() + error_.y();
   nav.depth_m = std::max(0.0, truth.position_m.z() + rng_.normal(0.0, p.depth_sigma_m));
-  nav.heading_rad = static_cast<float>(fm::wrap_pi(truth.heading_rad + rng_.normal(0.0, p.heading_sigma_deg * kDegToRad)));
+  nav.heading_rad =
+      static_cast<float>(fm::wrap_pi(truth.heading_rad + rng_.normal(0.0, p.heading_sigma_deg * kDegToRad)));
   nav.pitch_rad = static_cast<float>(truth.pitch_rad + rng_.normal(0.0, p.pitch_sigma_deg * kDegToRad));
   nav.vel_north_mps = static_cast<float>(truth.ground_velocity_mps.x() + rng_.normal(0.0, p.velocity_sigma_mps));
   nav.vel_east_mps = static_cast<float>(truth.ground_velocity_mps.y() + rng_.normal(0.0, p.velocity_sigma_mps));

@@ -21,17 +21,17 @@ int poisson(Pcg32& rng, double mean);
 // ---- Forward-looking sonar -------------------------------------------------------------------
 
 struct SonarParams {
-  double rate_hz = 2.0;                  // pings per second (used by the HAL backend)
-  double horizontal_fov_deg = 120.0;     // full angle, centred on the heading
-  double vertical_fov_deg = 20.0;        // full angle, centred on the vehicle's x axis
-  double min_range_m = 1.0;              // blanking
-  double max_range_m = 120.0;            // to the obstacle's near surface
-  double p_detect = 0.9;                 // per obstacle in view per ping
-  double range_sigma_m = 0.5;            // 1-sigma, Gaussian
+  double rate_hz = 2.0;               // pings per second (used by the HAL backend)
+  double horizontal_fov_deg = 120.0;  // full angle, centred on the heading
+  double vertical_fov_deg = 20.0;     // full angle, centred on the vehicle's x axis
+  double min_range_m = 1.0;           // blanking
+  double max_range_m = 120.0;         // to the obstacle's near surface
+  double p_detect = 0.9;              // per obstacle in view per ping
+  double range_sigma_m = 0.5;         // 1-sigma, Gaussian
   double bearing_sigma_deg = 0.5;
   double elevation_sigma_deg = 0.5;
   double radius_sigma_m = 1.0;
-  double min_radius_m = 0.5;             // reported radii are floored here
+  double min_radius_m = 0.5;  // reported radii are floored here
   // Clutter: a Poisson number of false contacts per ping with this mean, uniform over the area
   // of the horizontal sector [min_range, max_range] x FOV and uniform in elevation.
   double false_contacts_per_ping = 0.2;
@@ -44,11 +44,11 @@ struct SonarParams {
 
 struct SonarStats {
   std::uint64_t pings = 0;
-  std::uint64_t in_view = 0;         // obstacle-pings inside the FOV and range
+  std::uint64_t in_view = 0;  // obstacle-pings inside the FOV and range
   std::uint64_t detected = 0;
   std::uint64_t missed = 0;
   std::uint64_t false_contacts = 0;
-  std::uint64_t dropped_cap = 0;     // contacts beyond hal::kSonarMaxContacts (farthest dropped)
+  std::uint64_t dropped_cap = 0;  // contacts beyond hal::kSonarMaxContacts (farthest dropped)
 };
 
 // Geometry of one obstacle seen from the vehicle (no noise): body-frame bearing and elevation of
@@ -87,11 +87,11 @@ class SonarSim {
 // ---- Horizontal ADCP -------------------------------------------------------------------------
 
 struct HadcpParams {
-  double ping_period_s = 4.0;           // paper Sec. 4.3 / 6: current update every 4 s
-  double mount_angle_deg = 0.0;         // beam direction relative to the heading (0 = ahead)
-  double blank_m = 2.0;                 // distance to the first cell's near edge
-  double cell_m = 4.0;                  // cell length along the beam
-  int cell_count = 22;                  // 2 + 22 * 4 = 90 m (a 600 kHz ChannelMaster's reach)
+  double ping_period_s = 4.0;    // paper Sec. 4.3 / 6: current update every 4 s
+  double mount_angle_deg = 0.0;  // beam direction relative to the heading (0 = ahead)
+  double blank_m = 2.0;          // distance to the first cell's near edge
+  double cell_m = 4.0;           // cell length along the beam
+  int cell_count = 22;           // 2 + 22 * 4 = 90 m (a 600 kHz ChannelMaster's reach)
   // Per-component 1-sigma velocity noise = noise_fraction * speed + noise_floor_mps, after the
   // ChannelMaster accuracy figure (+-0.5 % of the measured velocity, +-2 mm/s). "speed" is the
   // horizontal water speed relative to the instrument (what a Doppler profiler measures) when
@@ -107,7 +107,7 @@ struct HadcpParams {
   // correlation uniform in [0, 0.4] (below the firmware's acceptance threshold of 0.5).
   double bad_cell_probability = 0.0;
   double bad_cell_speed_mps = 2.0;
-  double heading_sigma_deg = 0.0;       // compass error on the reported beam heading
+  double heading_sigma_deg = 0.0;  // compass error on the reported beam heading
 };
 
 struct HadcpStats {
@@ -145,14 +145,14 @@ class HadcpSim {
 // starting at zero (a fresh surface fix) and clamped radially to position_bound_m, so the drift
 // is bounded; white noise on depth (pressure), heading (compass/AHRS), pitch and velocity.
 struct NavigationParams {
-  double rate_hz = 10.0;                 // estimates per second (used by the HAL backend)
-  double position_sigma_m = 3.0;         // stationary 1-sigma of the error per horizontal axis
+  double rate_hz = 10.0;          // estimates per second (used by the HAL backend)
+  double position_sigma_m = 3.0;  // stationary 1-sigma of the error per horizontal axis
   double correlation_time_s = 300.0;
-  double position_bound_m = 10.0;        // the horizontal error never exceeds this radius
+  double position_bound_m = 10.0;  // the horizontal error never exceeds this radius
   double depth_sigma_m = 0.1;
   double heading_sigma_deg = 0.5;
   double pitch_sigma_deg = 0.2;
-  double velocity_sigma_mps = 0.02;      // per axis, white
+  double velocity_sigma_mps = 0.02;  // per axis, white
   // Reported NavEstimate::position_sigma_m; negative = report position_sigma_m.
   double claimed_sigma_m = -1.0;
 };

@@ -92,9 +92,7 @@ class SilModem final : public hal::Modem {
   SilModem(ModemChannel& channel, Endpoint endpoint, const hal::Clock& clock)
       : channel_(channel), endpoint_(endpoint), clock_(clock) {}
   bool receive(hal::ModemFrame& out) override { return channel_.receive(endpoint_, clock_.now_us(), out); }
-  bool transmit(const hal::ModemFrame& frame) override {
-    return channel_.transmit(endpoint_, frame, clock_.now_us());
-  }
+  bool transmit(const hal::ModemFrame& frame) override { return channel_.transmit(endpoint_, frame, clock_.now_us()); }
   Endpoint endpoint() const { return endpoint_; }
 
  private:

@@ -27,10 +27,10 @@ struct TruthObstacle {
 
 // The true kinematic state of a vehicle at one instant, as sensors need it.
 struct VehiclePose {
-  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  // north, east, depth (down)
-  double heading_rad = 0.0;                              // yaw, 0 = north, positive towards east
-  double pitch_rad = 0.0;                                // positive nose up
-  double water_speed_mps = 0.0;                          // surge through the water
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();           // north, east, depth (down)
+  double heading_rad = 0.0;                                       // yaw, 0 = north, positive towards east
+  double pitch_rad = 0.0;                                         // positive nose up
+  double water_speed_mps = 0.0;                                   // surge through the water
   Eigen::Vector3d ground_velocity_mps = Eigen::Vector3d::Zero();  // NED, over ground
 };
 
@@ -38,9 +38,9 @@ struct VehiclePose {
 // sensor instance (add the instance index for a second sensor of a kind) and one per modem
 // direction, so adding draws to one sensor never shifts the numbers another one sees.
 namespace stream {
-inline constexpr std::uint64_t kSonar = 0x534F4E4152000000ULL;          // "SONAR"
-inline constexpr std::uint64_t kHadcp = 0x4841444350000000ULL;          // "HADCP"
-inline constexpr std::uint64_t kNavigation = 0x4E41560000000000ULL;     // "NAV"
+inline constexpr std::uint64_t kSonar = 0x534F4E4152000000ULL;                // "SONAR"
+inline constexpr std::uint64_t kHadcp = 0x4841444350000000ULL;                // "HADCP"
+inline constexpr std::uint64_t kNavigation = 0x4E41560000000000ULL;           // "NAV"
 inline constexpr std::uint64_t kModemLeaderToFollower = 0x4D4F44454D4C46ULL;  // "MODEMLF"
 inline constexpr std::uint64_t kModemFollowerToLeader = 0x4D4F44454D464CULL;  // "MODEMFL"
 }  // namespace stream

@@ -29,9 +29,15 @@ double clamp_abs(double x, double limit) { return std::clamp(x, -limit, limit); 
 // ---- Follower --------------------------------------------------------------------------------
 
 Follower::Follower(const FollowerParams& p, const FollowerState& s) : params_(p), state_(s) {
-  const double positives[] = {p.u_max_mps, p.yaw_rate_max_dps, p.pitch_max_deg, p.pitch_rate_max_dps,
-                              p.heading_time_constant_s, p.speed_time_constant_s, p.pitch_time_constant_s,
-                              p.depth_lookahead_m, p.max_substep_s};
+  const double positives[] = {p.u_max_mps,
+                              p.yaw_rate_max_dps,
+                              p.pitch_max_deg,
+                              p.pitch_rate_max_dps,
+                              p.heading_time_constant_s,
+                              p.speed_time_constant_s,
+                              p.pitch_time_constant_s,
+                              p.depth_lookahead_m,
+                              p.max_substep_s};
   for (double v : positives) require(finite(v) && v > 0.0, "follower parameters must be finite and > 0");
   require(finite(p.depth_min_m) && finite(p.depth_max_m) && p.depth_min_m < p.depth_max_m,
           "follower depth range must be finite and non-empty");
@@ -72,7 +78,8 @@ void Follower::substep(double h, const Eigen::Vector3d& c) {
   const FollowerParams& p = params_;
   // Heading: first order towards the setpoint along the shorter way, then the yaw-rate limit.
   const double err = fm::wrap_pi(static_cast<double>(active_.heading_rad) - state_.heading_rad);
-  const double dpsi = clamp_abs(err * first_order_gain(h, p.heading_time_constant_s), p.yaw_rate_max_dps * kDegToRad * h);
+  const double dpsi =
+      clamp_abs(err * first_order_gain(h, p.heading_time_constant_s), p.yaw_rate_max_dps * kDegToRad * h);
   state_.heading_rad = fm::wrap_pi(state_.heading_rad + dpsi);
   state_.yaw_rate_rps = dpsi / h;
 
@@ -125,7 +132,7 @@ void Follower::step(double dt_s, double t_s, const hal::AutopilotSetpoint& sp, c
 std::vector<Eigen::Vector2d> LeaderParams::rectangle_corners(const Eigen::Vector2d& centre, double length_m,
                                                              double width_m, double course_rad) {
   const Eigen::Vector2d a(fm::cos(course_rad), fm::sin(course_rad));  // along the first leg
-  const Eigen::Vector2d b(-a.y(), a.x());                              // to starboard of it (NED)
+  const Eigen::Vector2d b(-a.y(), a.x());                             // to starboard of it (NED)
   const Eigen::Vector2d c0 = centre - 0.5 * length_m * a - 0.5 * width_m * b;
   const Eigen::Vector2d c1 = c0 + length_m * a;
   const Eigen::Vector2d c2 = c1 + width_m * b;

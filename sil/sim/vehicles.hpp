@@ -16,27 +16,27 @@ namespace rdv::sil::sim {
 // The follower's low-level autopilot and its limits. Rate limits are MODEL.md's state bounds
 // (Eq. 11 defaults); the time constants are those of a small AUV (a few seconds).
 struct FollowerParams {
-  double u_max_mps = 3.5;             // MODEL.md u_max: commanded water speed is clamped to it
-  double yaw_rate_max_dps = 15.0;     // MODEL.md r_max
-  double pitch_max_deg = 20.0;        // MODEL.md theta_max
-  double pitch_rate_max_dps = 10.0;   // elevator authority
+  double u_max_mps = 3.5;                // MODEL.md u_max: commanded water speed is clamped to it
+  double yaw_rate_max_dps = 15.0;        // MODEL.md r_max
+  double pitch_max_deg = 20.0;           // MODEL.md theta_max
+  double pitch_rate_max_dps = 10.0;      // elevator authority
   double heading_time_constant_s = 2.0;  // first-order heading response (before the rate limit)
   double speed_time_constant_s = 3.0;    // first-order surge response
   double pitch_time_constant_s = 1.5;    // first-order pitch response to the pitch command
   // Depth by pitch: pitch command = -atan(depth error / lookahead), clamped to pitch_max. A
   // shorter lookahead dives harder; 20 m gives full pitch beyond ~7 m of depth error.
   double depth_lookahead_m = 20.0;
-  double depth_min_m = 0.0;           // depth setpoints are clamped to the volume
+  double depth_min_m = 0.0;  // depth setpoints are clamped to the volume
   double depth_max_m = 1000.0;
-  double max_substep_s = 0.05;        // integration step limit inside step()
+  double max_substep_s = 0.05;  // integration step limit inside step()
 };
 
 struct FollowerState {
-  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  // north, east, depth (down)
-  double heading_rad = 0.0;          // yaw, 0 = north, positive towards east, in (-pi, pi]
-  double pitch_rad = 0.0;            // positive nose up
-  double water_speed_mps = 0.0;      // surge u through the water
-  double yaw_rate_rps = 0.0;         // over the last substep
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();           // north, east, depth (down)
+  double heading_rad = 0.0;                                       // yaw, 0 = north, positive towards east, in (-pi, pi]
+  double pitch_rad = 0.0;                                         // positive nose up
+  double water_speed_mps = 0.0;                                   // surge u through the water
+  double yaw_rate_rps = 0.0;                                      // over the last substep
   Eigen::Vector3d ground_velocity_mps = Eigen::Vector3d::Zero();  // Eq. 3, over the last substep
 };
 
@@ -81,22 +81,22 @@ class Follower {
 struct LeaderParams {
   // Corners (north, east) in flight order; the pattern closes from the last back to the first.
   std::vector<Eigen::Vector2d> corners = rectangle_corners(Eigen::Vector2d(2500.0, 2500.0), 800.0, 400.0, 0.0);
-  double speed_mps = 1.5;      // over ground
+  double speed_mps = 1.5;  // over ground
   double depth_m = 50.0;
   double start_offset_m = 0.0;  // distance along the pattern from corners[0] at t = 0
 
   // A rectangle centred on `centre` whose first leg (length_m) runs along course_rad, then turns
   // to starboard for width_m: c0 -> c1 (course), c1 -> c2 (course + 90 deg), c2 -> c3, c3 -> c0.
-  static std::vector<Eigen::Vector2d> rectangle_corners(const Eigen::Vector2d& centre, double length_m,
-                                                        double width_m, double course_rad);
+  static std::vector<Eigen::Vector2d> rectangle_corners(const Eigen::Vector2d& centre, double length_m, double width_m,
+                                                        double course_rad);
 };
 
 struct LeaderState {
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  // north, east, depth
-  double course_rad = 0.0;  // over ground, 0 = north, positive towards east, in (-pi, pi]
+  double course_rad = 0.0;                               // over ground, 0 = north, positive towards east, in (-pi, pi]
   double speed_mps = 0.0;
   Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();
-  int leg = 0;              // index of the corner the current leg starts at
+  int leg = 0;  // index of the corner the current leg starts at
 };
 
 class Leader {

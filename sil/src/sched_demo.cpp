@@ -58,22 +58,21 @@ int run_sched_demo(const SchedDemoOptions& o) {
   ctx.load = o.load;
   sched::Scheduler<DemoContext, kDemoTable.size()> s(kDemoTable, kLoopHz, clock, log, ctx);
   const auto frames = static_cast<std::uint64_t>(o.seconds * kLoopHz);
-  std::printf("scheduler demo: %zu tasks, loop %u Hz, %.1f s simulated, seed %llu, load x%.2f\n",
-              kDemoTable.size(), kLoopHz, o.seconds, static_cast<unsigned long long>(o.seed), o.load);
+  std::printf("scheduler demo: %zu tasks, loop %u Hz, %.1f s simulated, seed %llu, load x%.2f\n", kDemoTable.size(),
+              kLoopHz, o.seconds, static_cast<unsigned long long>(o.seed), o.load);
   for (std::uint64_t f = 0; f < frames; ++f) {
     clock.set_frame_start(f * s.frame_us());
     s.run_frame();
   }
-  std::printf("\n%-11s %6s %8s %6s %6s %6s %8s %8s %9s\n", "task", "rate", "budget", "runs", "slips",
-              "overr", "skips", "max_us", "mean_us");
+  std::printf("\n%-11s %6s %8s %6s %6s %6s %8s %8s %9s\n", "task", "rate", "budget", "runs", "slips", "overr", "skips",
+              "max_us", "mean_us");
   for (std::size_t i = 0; i < s.size(); ++i) {
     const auto& t = s.task(i);
     const auto& st = s.stats(i);
-    std::printf("%-11s %4uHz %6uus %6u %6u %6u %8u %8u %9u\n", t.name, t.rate_hz, t.budget_us, st.runs,
-                st.slips, st.overruns, st.skips, st.max_us, st.mean_us());
+    std::printf("%-11s %4uHz %6uus %6u %6u %6u %8u %8u %9u\n", t.name, t.rate_hz, t.budget_us, st.runs, st.slips,
+                st.overruns, st.skips, st.max_us, st.mean_us());
   }
-  std::printf("frames %llu, frame overruns %u\n", static_cast<unsigned long long>(s.frames()),
-              s.frame_overruns());
+  std::printf("frames %llu, frame overruns %u\n", static_cast<unsigned long long>(s.frames()), s.frame_overruns());
   return 0;
 }
 

@@ -59,8 +59,8 @@ RendezvousRequest a_request() {
 }
 
 // A frame as the leader would send it (independently of the Link under test).
-hal::ModemFrame from_leader(const Message& m, std::uint32_t counter,
-                            std::uint8_t dst = kFollower, std::uint8_t src = kLeader) {
+hal::ModemFrame from_leader(const Message& m, std::uint32_t counter, std::uint8_t dst = kFollower,
+                            std::uint8_t src = kLeader) {
   hal::ModemFrame f;
   CHECK(encode_frame(m, src, dst, counter, f) == Status::Ok);
   return f;
@@ -77,9 +77,7 @@ DecodedFrame decode_sent(const hal::ModemFrame& f) {
   return d;
 }
 
-std::uint32_t rejected(const Link& l, FrameError e) {
-  return l.counters().rejected[static_cast<std::size_t>(e)];
-}
+std::uint32_t rejected(const Link& l, FrameError e) { return l.counters().rejected[static_cast<std::size_t>(e)]; }
 
 // Polls from `from_us` to `to_us` (exclusive) every 100 ms, like a 10 Hz modem task.
 void poll_span(Link& link, hal::TimeUs from_us, hal::TimeUs to_us) {
@@ -353,7 +351,7 @@ TEST(LinkReceive, CountersArePerSource) {
 
 TEST(LinkReceive, BroadcastIsDeliveredButNotAckedAndOthersTrafficIgnored) {
   modem.inbox.push_back(from_leader(Message::of(a_request()), 10, kBroadcastId));
-  modem.inbox.push_back(from_leader(Message::of(a_request()), 11, 9));        // for vehicle 9
+  modem.inbox.push_back(from_leader(Message::of(a_request()), 11, 9));                   // for vehicle 9
   modem.inbox.push_back(from_leader(Message::of(a_request()), 12, kLeader, kFollower));  // echo
   link.poll(0);
   poll_span(link, 1, kSecond);
@@ -405,8 +403,7 @@ TEST(LinkReceive, FullDeliveryQueueDropsWithoutAckSoTheRetryGetsIn) {
   UNSIGNED_LONGS_EQUAL(1, link.counters().rx_queue_full);
   UNSIGNED_LONGS_EQUAL(cap::kModemRxQueue, acks_sent().size());
   ReceivedMessage r;
-  while (link.receive(r)) {
-  }
+  while (link.receive(r)) {}
   modem.inbox.push_back(from_leader(Message::of(a_request()), cap::kModemRxQueue + 1));
   link.poll(3 * kSecond);
   CHECK_TRUE(link.receive(r));  // not a duplicate: it was never accepted
@@ -479,7 +476,7 @@ TEST_GROUP(LinkPair) {
   Channel ch;
   Link leader{ch.a};
   Link follower{ch.b};
-  void configure(FrameAuthenticator* la, FrameAuthenticator* fa) {
+  void configure(FrameAuthenticator * la, FrameAuthenticator * fa) {
     LinkConfig lc = follower_config(5);
     lc.own_id = kLeader;
     lc.first_counter = 1000;

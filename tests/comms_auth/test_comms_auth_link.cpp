@@ -459,8 +459,7 @@ TEST(AuthRestart, RecordLayoutIsTheDocumentedOne) {
   const std::vector<std::uint8_t>& r = md.records.at(kRecordKey);
   // 'L', format 1, bound 1 + 32 (u64 BE), 1 peer: id 1, newest 0x01020304 (BE), seen 1 (BE),
   // CRC-16/CCITT-FALSE (BE) computed here bit by bit.
-  std::vector<std::uint8_t> want = {0x4C, 1, 0, 0, 0, 0, 0, 0, 0, 33, 1, kLeader,
-                                    1,    2, 3, 4, 0, 0, 0, 1};
+  std::vector<std::uint8_t> want = {0x4C, 1, 0, 0, 0, 0, 0, 0, 0, 33, 1, kLeader, 1, 2, 3, 4, 0, 0, 0, 1};
   std::uint16_t crc = 0xFFFF;
   for (std::uint8_t b : want) {
     crc = static_cast<std::uint16_t>(crc ^ (b << 8));

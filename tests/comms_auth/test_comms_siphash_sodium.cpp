@@ -32,9 +32,10 @@ void random_bytes(Pcg32& rng, std::uint8_t* p, std::size_t n) {
 
 }  // namespace
 
-TEST_GROUP(SipHashSodium) {
-  void setup() override { CHECK(sodium_init() >= 0); }
-};
+TEST_GROUP(SipHashSodium){void setup() override{CHECK(sodium_init() >= 0);
+}
+}
+;
 
 TEST(SipHashSodium, RandomKeysEveryLengthUpTo128) {
   Pcg32 rng(2024, 7);

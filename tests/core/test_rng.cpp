@@ -29,8 +29,7 @@ TEST_GROUP(Pcg32){};
 // pcg32-demo from pcg-c-basic (pcg32_srandom_r(&rng, 42u, 54u)), "Round 1" line.
 TEST(Pcg32, MatchesPublishedReferenceStream) {
   Pcg32 r(42u, 54u);
-  const std::uint32_t expected[6] = {0xa15c02b7u, 0x7b47f409u, 0xba1d3330u,
-                                     0x83d2f293u, 0xbfa4784bu, 0xcbed606eu};
+  const std::uint32_t expected[6] = {0xa15c02b7u, 0x7b47f409u, 0xba1d3330u, 0x83d2f293u, 0xbfa4784bu, 0xcbed606eu};
   for (std::uint32_t e : expected) UNSIGNED_LONGS_EQUAL(e, r.next_u32());
 }
 
@@ -107,9 +106,9 @@ TEST(Distributions, NormalMomentsMatchStandardNormal) {
     beyond2 += std::fabs(x) > 2.0;
   }
   const double mean = sum / n, var = sum2 / n - mean * mean, kurt = sum4 / n;
-  DOUBLES_EQUAL(0.0, mean, 0.01);          // sigma of the mean: 0.0022
-  DOUBLES_EQUAL(1.0, var, 0.015);          // sigma of the variance: 0.0032
-  DOUBLES_EQUAL(3.0, kurt, 0.06);          // fourth moment of N(0,1)
+  DOUBLES_EQUAL(0.0, mean, 0.01);  // sigma of the mean: 0.0022
+  DOUBLES_EQUAL(1.0, var, 0.015);  // sigma of the variance: 0.0032
+  DOUBLES_EQUAL(3.0, kurt, 0.06);  // fourth moment of N(0,1)
   DOUBLES_EQUAL(0.0455, static_cast<double>(beyond2) / n, 0.003);
 }
 

@@ -154,13 +154,11 @@ void drain(Link& link, bool keyed) {
       continue;
     }
     hal::ModemFrame f{};
-    FUZZ_CHECK(encode_frame(r.message, r.header.source_id, r.header.destination_id, r.header.counter, f) ==
-               Status::Ok);
+    FUZZ_CHECK(encode_frame(r.message, r.header.source_id, r.header.destination_id, r.header.counter, f) == Status::Ok);
     FUZZ_CHECK(g_auth.tag(f.bytes, kMacCoveredBytes) == r.header.tag);
   }
   SendOutcome o;
-  while (link.pop_outcome(o)) {
-  }
+  while (link.pop_outcome(o)) {}
 }
 
 }  // namespace

@@ -223,7 +223,8 @@ void sonar_record(ByteReader& in, const hal::NavEstimate& nav) {
     for (std::size_t c = 0; c < n; ++c) {
       const hal::SonarContact& k = scan.contacts[c];
       std::printf("  contact r=%.9g b=%.9g el=%.9g rad=%.9g\n", static_cast<double>(k.range_m),
-                  static_cast<double>(k.bearing_rad), static_cast<double>(k.elevation_rad), static_cast<double>(k.radius_m));
+                  static_cast<double>(k.bearing_rad), static_cast<double>(k.elevation_rad),
+                  static_cast<double>(k.radius_m));
     }
     for (std::size_t i = 0; i < g_tracker.track_count(); ++i) {
       const world::ObstacleTrack& t = g_tracker.track(i);
@@ -237,11 +238,11 @@ void sonar_record(ByteReader& in, const hal::NavEstimate& nav) {
   FUZZ_CHECK((a.scans_used - b.scans_used) + (a.scans_rejected - b.scans_rejected) == 1);
   if (s == Status::Ok) {
     FUZZ_CHECK(scan.count <= hal::kSonarMaxContacts);
-    const std::uint64_t counted =
-        std::uint64_t{a.contacts_used - b.contacts_used} + (a.rejected_not_finite - b.rejected_not_finite) +
-        (a.rejected_range - b.rejected_range) + (a.rejected_radius - b.rejected_radius) +
-        (a.rejected_volume - b.rejected_volume) + (a.rejected_full - b.rejected_full) +
-        (a.rejected_numeric - b.rejected_numeric);
+    const std::uint64_t counted = std::uint64_t{a.contacts_used - b.contacts_used} +
+                                  (a.rejected_not_finite - b.rejected_not_finite) +
+                                  (a.rejected_range - b.rejected_range) + (a.rejected_radius - b.rejected_radius) +
+                                  (a.rejected_volume - b.rejected_volume) + (a.rejected_full - b.rejected_full) +
+                                  (a.rejected_numeric - b.rejected_numeric);
     FUZZ_CHECK(counted >= scan.count);  // a contact may be counted twice (a failed merge), never zero times
   }
   check_tracker();

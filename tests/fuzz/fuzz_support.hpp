@@ -13,12 +13,12 @@
 #include <vector>
 
 // A broken property is a crash for libFuzzer: print what and where, then abort.
-#define FUZZ_CHECK(cond)                                                                     \
-  do {                                                                                       \
-    if (!(cond)) {                                                                           \
-      std::fprintf(stderr, "FUZZ_CHECK failed: %s (%s:%d)\n", #cond, __FILE__, __LINE__);   \
-      std::abort();                                                                          \
-    }                                                                                        \
+#define FUZZ_CHECK(cond)                                                                  \
+  do {                                                                                    \
+    if (!(cond)) {                                                                        \
+      std::fprintf(stderr, "FUZZ_CHECK failed: %s (%s:%d)\n", #cond, __FILE__, __LINE__); \
+      std::abort();                                                                       \
+    }                                                                                     \
   } while (0)
 
 namespace rdv::fuzz {
@@ -69,14 +69,21 @@ class ByteReader {
 
   static double special(std::uint8_t which) {
     constexpr double kSpecials[] = {
-        std::numeric_limits<double>::quiet_NaN(),   std::numeric_limits<double>::infinity(),
-        -std::numeric_limits<double>::infinity(),   std::numeric_limits<double>::max(),
-        -std::numeric_limits<double>::max(),        static_cast<double>(std::numeric_limits<float>::max()),
+        std::numeric_limits<double>::quiet_NaN(),
+        std::numeric_limits<double>::infinity(),
+        -std::numeric_limits<double>::infinity(),
+        std::numeric_limits<double>::max(),
+        -std::numeric_limits<double>::max(),
+        static_cast<double>(std::numeric_limits<float>::max()),
         -static_cast<double>(std::numeric_limits<float>::max()),
-        std::numeric_limits<double>::denorm_min(),  static_cast<double>(std::numeric_limits<float>::denorm_min()),
-        -0.0,                                       0.0,
-        1e30,                                       -1e30,
-        1e-30,                                      4294967296.0,
+        std::numeric_limits<double>::denorm_min(),
+        static_cast<double>(std::numeric_limits<float>::denorm_min()),
+        -0.0,
+        0.0,
+        1e30,
+        -1e30,
+        1e-30,
+        4294967296.0,
         -9.3e18,
     };
     return kSpecials[which % (sizeof kSpecials / sizeof kSpecials[0])];
@@ -105,8 +112,13 @@ class ByteWriter {
     t = t < 0.0 ? 0.0 : t > 65535.0 ? 65535.0 : t;
     be(static_cast<std::uint64_t>(std::lround(t)), 2);
   }
-  void f32(float v, float lo, float hi) { f64(static_cast<double>(v), static_cast<double>(lo), static_cast<double>(hi)); }
-  void special(std::uint8_t which) { u8(0xE0); u8(which); }
+  void f32(float v, float lo, float hi) {
+    f64(static_cast<double>(v), static_cast<double>(lo), static_cast<double>(hi));
+  }
+  void special(std::uint8_t which) {
+    u8(0xE0);
+    u8(which);
+  }
   std::vector<std::uint8_t> bytes;
 };
 

@@ -237,7 +237,8 @@ RunResult run_mission(plan::Algorithm a) {
   // The follower's link keeps its replay windows in g_data across these restarts, so each
   // mission's request carries a new leader counter (the same counter again is a replay).
   static std::uint32_t leader_counter = 0;
-  CHECK(comms::encode_frame(comms::Message::of(req), app::AppConfig{}.leader_id, 1, ++leader_counter, frame) == Status::Ok);
+  CHECK(comms::encode_frame(comms::Message::of(req), app::AppConfig{}.leader_id, 1, ++leader_counter, frame) ==
+        Status::Ok);
   const Vec3f obstacle(500.0f, 420.0f, 20.0f);
 
   test::alloc_counter_arm();
@@ -260,7 +261,8 @@ RunResult run_mission(plan::Algorithm a) {
 TEST_GROUP(NoHeapVehicleApp){};
 
 TEST(NoHeapVehicleApp, WholeMissionWithEveryOptimizerAllocatesNothing) {
-  const plan::Algorithm algos[4] = {plan::Algorithm::Pso, plan::Algorithm::Bbo, plan::Algorithm::De, plan::Algorithm::Fa};
+  const plan::Algorithm algos[4] = {plan::Algorithm::Pso, plan::Algorithm::Bbo, plan::Algorithm::De,
+                                    plan::Algorithm::Fa};
   for (plan::Algorithm a : algos) {
     const RunResult r = run_mission(a);
     std::printf("\n  %s: state %s, %u re-plans, %llu planning episodes, 0 == %zu allocations", rdv::plan::to_string(a),

@@ -39,8 +39,7 @@ double cox_de_boor(int i, int p, double u, int n, int degree) {
   const double d1 = ref_knot(i + p, n, degree) - ref_knot(i, n, degree);
   const double d2 = ref_knot(i + p + 1, n, degree) - ref_knot(i + 1, n, degree);
   if (d1 > 0.0) value += (u - ref_knot(i, n, degree)) / d1 * cox_de_boor(i, p - 1, u, n, degree);
-  if (d2 > 0.0)
-    value += (ref_knot(i + p + 1, n, degree) - u) / d2 * cox_de_boor(i + 1, p - 1, u, n, degree);
+  if (d2 > 0.0) value += (ref_knot(i + p + 1, n, degree) - u) / d2 * cox_de_boor(i + 1, p - 1, u, n, degree);
   return value;
 }
 
@@ -55,8 +54,8 @@ void check_against_recursion(int n, int p, int s) {
       const double got = g_basis.weight(static_cast<std::uint16_t>(k), static_cast<std::uint8_t>(i));
       if (std::fabs(expected - got) > 2e-7) {
         char msg[160];
-        std::snprintf(msg, sizeof msg, "n=%d p=%d S=%d k=%d i=%d: recursion %.9g, basis %.9g", n, p, s, k,
-                      i, expected, got);
+        std::snprintf(msg, sizeof msg, "n=%d p=%d S=%d k=%d i=%d: recursion %.9g, basis %.9g", n, p, s, k, i, expected,
+                      got);
         FAIL(msg);
       }
     }
@@ -68,8 +67,8 @@ void check_against_recursion(int n, int p, int s) {
 TEST_GROUP(BSplineBasis){};
 
 TEST(BSplineBasis, MatchesPlainCoxDeBoorRecursion) {
-  const int cases[][3] = {{7, 3, 64}, {7, 3, 128}, {4, 3, 16}, {10, 3, 33}, {7, 2, 20},
-                          {5, 1, 9},  {10, 9, 40}, {10, 6, 50}, {2, 1, 2},  {3, 2, 7}};
+  const int cases[][3] = {{7, 3, 64}, {7, 3, 128}, {4, 3, 16},  {10, 3, 33}, {7, 2, 20},
+                          {5, 1, 9},  {10, 9, 40}, {10, 6, 50}, {2, 1, 2},   {3, 2, 7}};
   for (const auto& c : cases) check_against_recursion(c[0], c[1], c[2]);
 }
 
@@ -79,8 +78,8 @@ TEST(BSplineBasis, MatchesScipyGoldenBasis) {
                        static_cast<std::uint16_t>(c.samples)) == Status::Ok);
     for (int k = 0; k < c.samples; ++k)
       for (int i = 0; i < c.n; ++i)
-        DOUBLES_EQUAL(c.basis[k * c.n + i],
-                      g_basis.weight(static_cast<std::uint16_t>(k), static_cast<std::uint8_t>(i)), 2e-7);
+        DOUBLES_EQUAL(c.basis[k * c.n + i], g_basis.weight(static_cast<std::uint16_t>(k), static_cast<std::uint8_t>(i)),
+                      2e-7);
   }
 }
 
@@ -103,7 +102,8 @@ TEST(BSplineBasis, InterpolatesEndpointsExactly) {
                        static_cast<std::uint16_t>(c[2])) == Status::Ok);
     Vec3f control[rdv::cap::kMaxControlPoints];
     for (int i = 0; i < c[0]; ++i)
-      control[i] = Vec3f(100.5f * static_cast<float>(i) - 7.25f, 3.0f * static_cast<float>(i * i), -11.0f + static_cast<float>(i));
+      control[i] = Vec3f(100.5f * static_cast<float>(i) - 7.25f, 3.0f * static_cast<float>(i * i),
+                         -11.0f + static_cast<float>(i));
     static Vec3f path[rdv::cap::kMaxSamples];
     g_basis.evaluate(control, path);
     CHECK(path[0] == control[0]);  // bit-exact: B_0(0) = 1, every other weight 0

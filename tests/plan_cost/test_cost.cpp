@@ -215,7 +215,7 @@ TEST(CostClearance, ObstacleMovingIntoThePathIsCaughtOnlyWhenItGetsThere) {
   world::ObstacleForecast ob;
   ob.radius_m = 10.0f;
   ob.sigma0_m = 2.0f;
-  ob.velocity_mps = Vec3f(0.0f, 1.0f, 0.0f);  // drifting east at 1 m/s
+  ob.velocity_mps = Vec3f(0.0f, 1.0f, 0.0f);                // drifting east at 1 m/s
   ob.position_m = Vec3f(1600.0f, 1000.0f - 600.0f, 50.0f);  // reaches the path at t = 600 s
   WorldView w;
   w.obstacles = &ob;

@@ -20,12 +20,10 @@ int main(int argc, char** argv) {
   const int iterations = argc > 3 ? std::atoi(argv[3]) : 100;
   std::vector<int> dims_list = {10, 24};
   if (argc > 4) dims_list = {std::atoi(argv[4])};
-  const plan::Algorithm algs[] = {plan::Algorithm::Pso, plan::Algorithm::Bbo, plan::Algorithm::De,
-                                  plan::Algorithm::Fa};
-  const test::Benchmark fns[] = {test::Benchmark::Sphere, test::Benchmark::Rosenbrock,
-                                 test::Benchmark::Rastrigin, test::Benchmark::Ackley};
-  std::printf("# P=%d iterations=%d seeds=1..%d: final best cost, median [min, max]\n", population,
-              iterations, seeds);
+  const plan::Algorithm algs[] = {plan::Algorithm::Pso, plan::Algorithm::Bbo, plan::Algorithm::De, plan::Algorithm::Fa};
+  const test::Benchmark fns[] = {test::Benchmark::Sphere, test::Benchmark::Rosenbrock, test::Benchmark::Rastrigin,
+                                 test::Benchmark::Ackley};
+  std::printf("# P=%d iterations=%d seeds=1..%d: final best cost, median [min, max]\n", population, iterations, seeds);
   for (int d : dims_list) {
     for (auto f : fns) {
       {  // baseline: the best of population x iterations uniform random points
@@ -41,8 +39,8 @@ int main(int argc, char** argv) {
           v.push_back(best);
         }
         std::sort(v.begin(), v.end());
-        std::printf("D=%2d %-10s %-3s median %10.4g  min %10.4g  max %10.4g\n", d, test::to_string(f),
-                    "rnd", v[v.size() / 2], v.front(), v.back());
+        std::printf("D=%2d %-10s %-3s median %10.4g  min %10.4g  max %10.4g\n", d, test::to_string(f), "rnd",
+                    v[v.size() / 2], v.front(), v.back());
       }
       for (auto a : algs) {
         std::vector<double> v;
@@ -66,8 +64,8 @@ int main(int argc, char** argv) {
         const double ms =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / seeds;
         std::sort(v.begin(), v.end());
-        std::printf("D=%2d %-10s %-3s median %10.4g  min %10.4g  max %10.4g  (%.2f ms/run)\n", d,
-                    test::to_string(f), plan::to_string(a), v[v.size() / 2], v.front(), v.back(), ms);
+        std::printf("D=%2d %-10s %-3s median %10.4g  min %10.4g  max %10.4g  (%.2f ms/run)\n", d, test::to_string(f),
+                    plan::to_string(a), v[v.size() / 2], v.front(), v.back(), ms);
       }
     }
   }

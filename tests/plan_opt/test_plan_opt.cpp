@@ -67,9 +67,8 @@ void check_reaches(Algorithm a, Benchmark f, std::uint16_t dims, int seeds, doub
     for (std::uint16_t j = 0; j < dims; ++j) CHECK(g_a.best()[j] >= 0.0f && g_a.best()[j] <= 1.0f);
     if (!(g_a.best_cost() <= tolerance)) {
       char msg[200];
-      std::snprintf(msg, sizeof msg, "%s on %s D=%d seed %d: final %.6g above tolerance %.6g",
-                    rdv::plan::to_string(a), rdv::test::to_string(f), dims, seed,
-                    static_cast<double>(g_a.best_cost()), tolerance);
+      std::snprintf(msg, sizeof msg, "%s on %s D=%d seed %d: final %.6g above tolerance %.6g", rdv::plan::to_string(a),
+                    rdv::test::to_string(f), dims, seed, static_cast<double>(g_a.best_cost()), tolerance);
       FAIL(msg);
     }
   }
@@ -350,8 +349,7 @@ TEST(OptimizerRecords, ViolationAndFirstFeasibleAreTracked) {
     const OptimizerSettings s = settings(a, 6, 11, 40, 40);
     CHECK(g_a.start(s, cost) == Status::Ok);
     UNSIGNED_LONGS_EQUAL(UINT32_MAX, g_a.first_feasible_evaluation());
-    while (g_a.step(13) > 0) {
-    }
+    while (g_a.step(13) > 0) {}
     // The optimizer reports what the cost function itself saw.
     UNSIGNED_LONGS_EQUAL(cost.first_feasible, g_a.first_feasible_evaluation());
     CHECK(g_a.first_feasible_evaluation() != UINT32_MAX);

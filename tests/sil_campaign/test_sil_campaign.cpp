@@ -74,10 +74,11 @@ struct FakeRun {
 
 std::string summary(std::uint64_t seed, const FakeRun& r, double tr) {
   const bool met = r.tf >= 0;
-  return std::string("{\"scenario\":\"x\",\"algorithm\":\"y\",\"seed\":") + std::to_string(seed) + ",\"outcome\":\"" + r.outcome +
-         "\",\"success\":" + (r.outcome == "met" ? "true" : "false") + ",\"tf_s\":" + std::to_string(r.tf) +
+  return std::string("{\"scenario\":\"x\",\"algorithm\":\"y\",\"seed\":") + std::to_string(seed) + ",\"outcome\":\"" +
+         r.outcome + "\",\"success\":" + (r.outcome == "met" ? "true" : "false") + ",\"tf_s\":" + std::to_string(r.tf) +
          ",\"arrival_error_s\":" + std::to_string(met ? r.tf - tr : 0.0) +
-         ",\"min_coast_clearance_m\":" + std::to_string(r.coast) + ",\"min_obstacle_clearance_m\":" + std::to_string(r.obstacle) +
+         ",\"min_coast_clearance_m\":" + std::to_string(r.coast) +
+         ",\"min_obstacle_clearance_m\":" + std::to_string(r.obstacle) +
          ",\"collisions\":" + std::to_string(r.collisions) + ",\"replans\":" + std::to_string(r.replans) +
          ",\"plans_accepted\":" + std::to_string(r.plans) + ",\"first_feasible_eval\":" + std::to_string(r.ffe) +
          ",\"cancel_reason\":\"" + r.cancel + "\"}";
@@ -100,7 +101,8 @@ std::string make_campaign(const std::string& name) {
     const std::string d = run_dir(dir, spec, id);
     write(d + "/summary.json", summary(run_seed(spec.base_seed, spec.scenarios[id.scenario].key, id.index),
                                        special ? de_runs[id.index] : plain, 500.0));
-    write(d + "/timing.json", "{\"first_plan_wall_ms\": " + std::to_string(10.0 * (id.index + 1)) + ", \"wall_s\": 2.0}");
+    write(d + "/timing.json",
+          "{\"first_plan_wall_ms\": " + std::to_string(10.0 * (id.index + 1)) + ", \"wall_s\": 2.0}");
     shard[g % 2].push_back(g);
   }
   for (int i = 0; i < 2; ++i) {
@@ -126,8 +128,8 @@ TEST(CampaignSeeds, RunSeedIsTheDocumentedSplitmixChain) {
   for (std::uint64_t base : {0ull, 1ull, 0xdeadbeefull})
     for (const char* key : {"scenario1", "scenario4", "tiny"})
       for (std::uint32_t i : {0u, 1u, 29u, 1000u}) {
-        const std::uint64_t expect =
-            ref_splitmix64(ref_splitmix64(base ^ ref_fnv1a(key)) + 0x9E3779B97F4A7C15ull * (static_cast<std::uint64_t>(i) + 1));
+        const std::uint64_t expect = ref_splitmix64(ref_splitmix64(base ^ ref_fnv1a(key)) +
+                                                    0x9E3779B97F4A7C15ull * (static_cast<std::uint64_t>(i) + 1));
         CHECK(run_seed(base, key, i) == expect);
       }
 }
@@ -167,9 +169,10 @@ TEST(CampaignSeeds, ShardsPartitionTheRuns) {
   }
 }
 
-TEST_GROUP(CampaignShard) {
-  void teardown() override { g_env.clear(); }
-};
+TEST_GROUP(CampaignShard){void teardown() override{g_env.clear();
+}
+}
+;
 
 TEST(CampaignShard, ParsesAndRejects) {
   Shard s;
@@ -178,7 +181,8 @@ TEST(CampaignShard, ParsesAndRejects) {
   LONGS_EQUAL(2, s.index);
   LONGS_EQUAL(8, s.count);
   CHECK(parse_shard("1/1", s, e));
-  for (const char* bad : {"0/3", "4/3", "1/0", "3", "a/b", "-1/3", "1/3x", "", "/3"}) CHECK_FALSE(parse_shard(bad, s, e));
+  for (const char* bad : {"0/3", "4/3", "1/0", "3", "a/b", "-1/3", "1/3x", "", "/3"})
+    CHECK_FALSE(parse_shard(bad, s, e));
 }
 
 TEST(CampaignShard, SlurmArrayStartingAtOneOrZero) {
@@ -193,7 +197,9 @@ TEST(CampaignShard, SlurmArrayStartingAtOneOrZero) {
   g_env = {{"SLURM_ARRAY_TASK_ID", "0"}, {"SLURM_ARRAY_TASK_COUNT", "3"}, {"SLURM_ARRAY_TASK_MIN", "0"}};
   CHECK(shard_from_slurm(&fake_getenv, s, e));
   LONGS_EQUAL(1, s.index);
-  g_env = {{"SLURM_ARRAY_TASK_ID", "9"}, {"SLURM_ARRAY_TASK_COUNT", "4"}, {"SLURM_ARRAY_TASK_MIN", "3"},
+  g_env = {{"SLURM_ARRAY_TASK_ID", "9"},
+           {"SLURM_ARRAY_TASK_COUNT", "4"},
+           {"SLURM_ARRAY_TASK_MIN", "3"},
            {"SLURM_ARRAY_TASK_STEP", "2"}};  // --array=3-9:2 -> 3,5,7,9
   CHECK(shard_from_slurm(&fake_getenv, s, e));
   LONGS_EQUAL(4, s.index);
@@ -203,7 +209,8 @@ TEST(CampaignShard, SlurmArrayStartingAtOneOrZero) {
 TEST(CampaignShard, NonContiguousArraysAreRefused) {
   Shard s;
   std::string e;
-  g_env = {{"SLURM_ARRAY_TASK_ID", "7"}, {"SLURM_ARRAY_TASK_COUNT", "3"}, {"SLURM_ARRAY_TASK_MIN", "1"}};  // --array=1,3,7
+  g_env = {
+      {"SLURM_ARRAY_TASK_ID", "7"}, {"SLURM_ARRAY_TASK_COUNT", "3"}, {"SLURM_ARRAY_TASK_MIN", "1"}};  // --array=1,3,7
   CHECK_FALSE(shard_from_slurm(&fake_getenv, s, e));
   CHECK(e.find("contiguous") != std::string::npos);
   g_env = {{"SLURM_ARRAY_TASK_ID", "x"}, {"SLURM_ARRAY_TASK_COUNT", "3"}};
@@ -245,14 +252,14 @@ TEST(CampaignMerge, StatisticsMatchHandComputedValues) {
   LONGS_EQUAL(1, c.met_late);
   LONGS_EQUAL(1, c.cancelled);
   LONGS_EQUAL(2, c.tf_n);
-  DOUBLES_EQUAL(590.0, c.tf_mean_s, 1e-9);                 // (480 + 700) / 2
+  DOUBLES_EQUAL(590.0, c.tf_mean_s, 1e-9);                          // (480 + 700) / 2
   DOUBLES_EQUAL(std::sqrt(2.0 * 110.0 * 110.0), c.tf_std_s, 1e-9);  // n-1: sqrt((110^2 + 110^2) / 1)
-  DOUBLES_EQUAL(90.0, c.arrival_error_mean_s, 1e-9);       // (-20 + 200) / 2
+  DOUBLES_EQUAL(90.0, c.arrival_error_mean_s, 1e-9);                // (-20 + 200) / 2
   DOUBLES_EQUAL(80.0, c.coast_min_m, 1e-9);
-  DOUBLES_EQUAL(120.0, c.coast_median_m, 1e-9);            // of 80, 120, 200
+  DOUBLES_EQUAL(120.0, c.coast_median_m, 1e-9);  // of 80, 120, 200
   CHECK(c.has_obstacles);
   DOUBLES_EQUAL(12.5, c.obstacle_min_m, 1e-9);
-  DOUBLES_EQUAL(21.25, c.obstacle_median_m, 1e-9);         // of 12.5, 30 (1e9 = none)
+  DOUBLES_EQUAL(21.25, c.obstacle_median_m, 1e-9);  // of 12.5, 30 (1e9 = none)
   LONGS_EQUAL(2, c.planned_n);
   DOUBLES_EQUAL(200.0, c.first_feasible_eval_median, 1e-9);  // of 100, 300 (the run without plans is left out)
   DOUBLES_EQUAL(11.0 / 3.0, c.replans_mean, 1e-9);
@@ -260,15 +267,16 @@ TEST(CampaignMerge, StatisticsMatchHandComputedValues) {
   LONGS_EQUAL(1, c.cancels);
   LONGS_EQUAL(3, c.timed_n);
   DOUBLES_EQUAL(15.0, c.first_plan_wall_ms_median, 1e-9);  // of 10, 20 (runs with plans)
-  const Cell& p = cells[0];  // scenA x pso: no coast, no obstacle in any run
+  const Cell& p = cells[0];                                // scenA x pso: no coast, no obstacle in any run
   CHECK_FALSE(p.has_coast);
   CHECK_FALSE(p.has_obstacles);
   DOUBLES_EQUAL(0.0, p.tf_std_s, 1e-12);
   const std::string csv = aggregate_csv(spec, cells);
-  CHECK(csv.find("\nscenA,de,3,1,0.3333,1,1,1,0,0,0,500.000,150.000,2,590.000,155.563,480.000,700.000,90.000,80.000,120.000,"
-                 "12.500,21.250,200.0,3.667,1,1,0,,,\n") != std::string::npos);
-  CHECK(csv.find("\nscenA,pso,3,3,1.0000,3,0,0,0,0,0,500.000,150.000,3,500.000,0.000,500.000,500.000,0.000,,,,,10.0,2.000,0,0,0,,,\n") !=
-        std::string::npos);
+  CHECK(csv.find(
+            "\nscenA,de,3,1,0.3333,1,1,1,0,0,0,500.000,150.000,2,590.000,155.563,480.000,700.000,90.000,80.000,120.000,"
+            "12.500,21.250,200.0,3.667,1,1,0,,,\n") != std::string::npos);
+  CHECK(csv.find("\nscenA,pso,3,3,1.0000,3,0,0,0,0,0,500.000,150.000,3,500.000,0.000,500.000,500.000,0.000,,,,,10.0,2."
+                 "000,0,0,0,,,\n") != std::string::npos);
   const std::string html = aggregate_html(spec, cells);
   CHECK(html.find("<script") == std::string::npos);  // self-contained: nothing fetched
   CHECK(html.find("href=") == std::string::npos);
@@ -279,12 +287,12 @@ TEST(CampaignMerge, StatisticsMatchHandComputedValues) {
 TEST(CampaignMerge, MissingTwiceAndForeignRunsAreErrorsNamingTheRun) {
   const std::string dir = make_campaign("merge_errors");
   const CampaignSpec spec = small_spec();
-  fs::remove(dir + "/runs/scenB/pso/002/summary.json");  // g = (1*3+2)*2+0 = 10
+  fs::remove(dir + "/runs/scenB/pso/002/summary.json");                                // g = (1*3+2)*2+0 = 10
   write(dir + "/shards/shard-1-of-1.json", "{\"shard\":1,\"count\":1,\"runs\":[3]}");  // g 3 = scenA/de/001 twice
   write(dir + "/runs/scenA/pso/001/summary.json",
         summary(12345, {"met", 500.0, 1e9, 1e9, 0, 2, 1, 10, ""}, 500.0));  // g 2: foreign seed
-  fs::create_directories(dir + "/runs/scenA/pso/003");                     // beyond --runs 3
-  fs::create_directories(dir + "/runs/scenA/de/000.tmp.host.99");          // an interrupted run: ignored
+  fs::create_directories(dir + "/runs/scenA/pso/003");                      // beyond --runs 3
+  fs::create_directories(dir + "/runs/scenA/de/000.tmp.host.99");           // an interrupted run: ignored
   std::vector<RunRecord> recs;
   std::vector<std::string> errors;
   CHECK_FALSE(collect_runs(dir, spec, recs, errors));
@@ -302,7 +310,8 @@ TEST(CampaignMerge, AnUnrecordedRunIsNotTrusted) {
   std::vector<std::string> errors;
   CHECK_FALSE(collect_runs(dir, small_spec(), recs, errors));
   LONGS_EQUAL(6, errors.size());
-  CHECK(any_error_contains(errors, "scenA/de/000 (global index 1): summary.json is there but no shard recorded the run"));
+  CHECK(
+      any_error_contains(errors, "scenA/de/000 (global index 1): summary.json is there but no shard recorded the run"));
 }
 
 TEST(CampaignMerge, MedianAndStd) {

@@ -31,7 +31,6 @@ constexpr std::uint8_t kLeader = 2;
 constexpr std::uint8_t kFollower = 1;
 const char* const kKeyHex = "000102030405060708090a0b0c0d0e0f";  // the reference test key, test data
 
-
 hal::ModemFrame sealed_request(std::uint32_t counter, std::uint16_t request_id) {
   comms::RendezvousRequest r;
   r.request_id = request_id;
@@ -50,7 +49,8 @@ hal::ModemFrame sealed_request(std::uint32_t counter, std::uint16_t request_id) 
 
 // One simulated second at 20 Hz: the link polls every frame, then the injector settles.
 struct Bench {
-  explicit Bench(const sim::FaultParams& p, bool with_key) : ctx(p, 42), faulty(inner, ctx, kLeader, kFollower), link(faulty) {
+  explicit Bench(const sim::FaultParams& p, bool with_key)
+      : ctx(p, 42), faulty(inner, ctx, kLeader, kFollower), link(faulty) {
     comms::LinkConfig c;
     c.own_id = kFollower;
     if (with_key) {
@@ -285,10 +285,11 @@ TEST(FaultySensors, NavigationJumpAppliesInItsWindow) {
 
 // The scenario reader keeps function-local statics (nlohmann's empty object) that CppUTest's
 // leak detector would blame on the first test to reach them: host-side code, not checked here.
-TEST_GROUP(FaultScenario) {
-  void setup() override { MemoryLeakWarningPlugin::saveAndDisableNewDeleteOverloads(); }
-  void teardown() override { MemoryLeakWarningPlugin::restoreNewDeleteOverloads(); }
-};
+TEST_GROUP(FaultScenario){void setup() override{MemoryLeakWarningPlugin::saveAndDisableNewDeleteOverloads();
+}
+void teardown() override { MemoryLeakWarningPlugin::restoreNewDeleteOverloads(); }
+}
+;
 
 TEST(FaultScenario, BaseFileAndFaultsObjectAreRead) {
   const std::string base = write_temp("fault_base.json", R"({"name": "b", "seed": 5, "duration_s": 100,
@@ -299,9 +300,9 @@ TEST(FaultScenario, BaseFileAndFaultsObjectAreRead) {
   const run::LoadResult r = run::load_scenario(child);
   CHECK_TRUE_TEXT(r.scenario.has_value(), r.error.c_str());
   STRCMP_EQUAL("c", r.scenario->name.c_str());
-  LONGS_EQUAL(5, r.scenario->seed);                          // from the base
-  DOUBLES_EQUAL(600.0, r.scenario->rendezvous.tr_s, 0.0);     // from the base, merged object
-  DOUBLES_EQUAL(120.0, r.scenario->rendezvous.eps_s, 0.0);    // from the child
+  LONGS_EQUAL(5, r.scenario->seed);                         // from the base
+  DOUBLES_EQUAL(600.0, r.scenario->rendezvous.tr_s, 0.0);   // from the base, merged object
+  DOUBLES_EQUAL(120.0, r.scenario->rendezvous.eps_s, 0.0);  // from the child
   DOUBLES_EQUAL(0.6, r.scenario->faults.modem_loss, 0.0);
   DOUBLES_EQUAL(600.0, r.scenario->faults.sonar_dropout.start_s, 0.0);
   DOUBLES_EQUAL(120.0, r.scenario->faults.sonar_dropout.duration_s, 0.0);
@@ -310,12 +311,14 @@ TEST(FaultScenario, BaseFileAndFaultsObjectAreRead) {
 }
 
 TEST(FaultScenario, ErrorsNameTheFieldAndTheFile) {
-  const std::string typo = write_temp("fault_typo.json", R"({"map": {"open_water": true}, "faults": {"modem_los": 0.6}})");
+  const std::string typo =
+      write_temp("fault_typo.json", R"({"map": {"open_water": true}, "faults": {"modem_los": 0.6}})");
   run::LoadResult r = run::load_scenario(typo);
   CHECK_FALSE(r.scenario.has_value());
   CHECK_TEXT(r.error.find("faults.modem_los") != std::string::npos, r.error.c_str());
   CHECK(r.error.rfind(typo, 0) == 0);
-  const std::string range = write_temp("fault_range.json", R"({"map": {"open_water": true}, "faults": {"modem_loss": 0.99}})");
+  const std::string range =
+      write_temp("fault_range.json", R"({"map": {"open_water": true}, "faults": {"modem_loss": 0.99}})");
   r = run::load_scenario(range);
   CHECK_TEXT(r.error.find("faults.modem_loss") != std::string::npos, r.error.c_str());
   const std::string nobase = write_temp("fault_nobase.json", R"({"base": "does_not_exist.json"})");

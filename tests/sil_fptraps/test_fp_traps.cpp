@@ -58,8 +58,10 @@ Child in_child(const std::function<int()>& body) {
   int status = 0;
   CHECK(::waitpid(pid, &status, 0) == pid);
   c.exited = WIFEXITED(status);
-  if (c.exited) c.code = WEXITSTATUS(status);
-  else if (WIFSIGNALED(status)) c.signal = WTERMSIG(status);
+  if (c.exited)
+    c.code = WEXITSTATUS(status);
+  else if (WIFSIGNALED(status))
+    c.signal = WTERMSIG(status);
   return c;
 }
 
@@ -244,8 +246,8 @@ void mission_with_traps(const Scenario& s, const std::string& expect_outcome) {
     const RunSummary r = run_mission(s, o, err);
     const std::uint64_t frames = static_cast<std::uint64_t>(std::llround(r.sim_time_s * 20.0));  // 50 ms frames
     std::fprintf(stderr, "outcome=%s frames=%llu armed=%llu collisions=%d %s\n", r.outcome.c_str(),
-                 static_cast<unsigned long long>(frames), static_cast<unsigned long long>(fp_trap_scopes_armed() - armed0),
-                 r.collisions, err.c_str());
+                 static_cast<unsigned long long>(frames),
+                 static_cast<unsigned long long>(fp_trap_scopes_armed() - armed0), r.collisions, err.c_str());
     return 0;
   });
   std::printf("\n  %s/%s: %s", s.name.c_str(), s.algorithm.c_str(), c.err.c_str());
@@ -255,7 +257,8 @@ void mission_with_traps(const Scenario& s, const std::string& expect_outcome) {
   char outcome[32] = "";
   const char* line = std::strstr(c.err.c_str(), "outcome=");
   CHECK_TEXT(line != nullptr, c.err.c_str());
-  CHECK_TEXT(std::sscanf(line, "outcome=%31s frames=%llu armed=%llu collisions=%d", outcome, &frames, &armed, &collisions) == 4,
+  CHECK_TEXT(std::sscanf(line, "outcome=%31s frames=%llu armed=%llu collisions=%d", outcome, &frames, &armed,
+                         &collisions) == 4,
              c.err.c_str());
   CHECK_TEXT(expect_outcome == outcome, c.err.c_str());
   CHECK(frames > 1000);

@@ -19,10 +19,10 @@
 
 #include <CppUTest/TestHarness.h>
 
+using nlohmann::json;
 using rdv::sil::geo::LonLat;
 using rdv::sil::geo::MapGeoref;
 using rdv::sil::geo::Utm;
-using nlohmann::json;
 
 namespace {
 
@@ -37,7 +37,9 @@ constexpr double kPi = 3.14159265358979323846;
 // for the conversion itself. About 9.9e-7 deg.
 constexpr double kGridRoundM = 0.05 * (0.9976 + 0.0698) / 0.9996;
 double tol_lat_deg() { return 0.5e-6 + kGridRoundM / 110574.0 + 1e-8; }
-double tol_lon_deg(double lat_deg) { return 0.5e-6 + kGridRoundM / (111319.0 * std::cos(lat_deg * kPi / 180.0)) + 1e-8; }
+double tol_lon_deg(double lat_deg) {
+  return 0.5e-6 + kGridRoundM / (111319.0 * std::cos(lat_deg * kPi / 180.0)) + 1e-8;
+}
 
 MapGeoref open_or_fail(std::int16_t zone, double e0, double n0) {
   MapGeoref g;
@@ -79,7 +81,10 @@ double meridian_arc_m(double phi_rad) {
   const double a = 6378137.0, f = 1.0 / 298.257223563, e2 = f * (2.0 - f);
   const int n = 20000;
   const double h = phi_rad / n;
-  auto g = [&](double t) { const double s = std::sin(t); return a * (1.0 - e2) / std::pow(1.0 - e2 * s * s, 1.5); };
+  auto g = [&](double t) {
+    const double s = std::sin(t);
+    return a * (1.0 - e2) / std::pow(1.0 - e2 * s * s, 1.5);
+  };
   double sum = g(0.0) + g(phi_rad);
   for (int i = 1; i < n; ++i) sum += (i % 2 ? 4.0 : 2.0) * g(i * h);
   return sum * h / 3.0;
@@ -101,7 +106,7 @@ const bool kProjWarmedUp = [] {
 
 // ---- published values ------------------------------------------------------------------------
 
-TEST_GROUP(GeoPublishedPoints) {};
+TEST_GROUP(GeoPublishedPoints){};
 
 // sil/data/maps/no_oygarden_skerries.txt (zone 32N, EPSG:32632), values copied here so that the
 // test pins them even if the data file changes: extent E 274215.1 .. 277715.1, N 6703361.5 ..
@@ -121,7 +126,7 @@ TEST(GeoPublishedPoints, OygardenCentreAndCornersZone32North) {
   check_published(g, 3500.0, 0.0, 4.896325, 60.434699);     // NW
   check_published(g, 3500.0, 3500.0, 4.959752, 60.436640);  // NE
   check_published(g, 0.0, 3500.0, 4.963644, 60.405292);     // SE
-  check_published(g, 0.0, 0.0, 4.900279, 60.403354);       // SW
+  check_published(g, 0.0, 0.0, 4.900279, 60.403354);        // SW
 }
 
 // sil/data/maps/sa_portlincoln_35km.txt (zone 53S, EPSG:32753): extent E 567612.4 .. 602612.4,
@@ -196,7 +201,7 @@ TEST(GeoPublishedPoints, EveryShippedMapThroughItsMetadata) {
 
 // ---- analytic references ---------------------------------------------------------------------
 
-TEST_GROUP(GeoAnalytic) {};
+TEST_GROUP(GeoAnalytic){};
 
 // On the central meridian (easting 500000, false easting) the longitude is the zone's central
 // meridian 6 Z - 183 deg, and the northing is k0 = 0.9996 times the meridian arc (plus the false
@@ -235,7 +240,7 @@ TEST(GeoAnalytic, EpsgCodes) {
 
 // ---- round trips -----------------------------------------------------------------------------
 
-TEST_GROUP(GeoRoundTrip) {};
+TEST_GROUP(GeoRoundTrip){};
 
 // NED -> lon/lat -> NED within 1 mm (in practice ~1e-8 m) over and around each map.
 TEST(GeoRoundTrip, NedLonLatNedWithinOneMillimetre) {
@@ -260,7 +265,7 @@ TEST(GeoRoundTrip, NedLonLatNedWithinOneMillimetre) {
 
 // ---- errors ----------------------------------------------------------------------------------
 
-TEST_GROUP(GeoErrors) {};
+TEST_GROUP(GeoErrors){};
 
 TEST(GeoErrors, BadZonesAreRefusedWithAMessage) {
   MapGeoref g;
@@ -358,7 +363,7 @@ void check_position_is(const MapGeoref& g, const json& pos, double north_m, doub
 
 }  // namespace
 
-TEST_GROUP(GeoJsonDocument) {};
+TEST_GROUP(GeoJsonDocument){};
 
 // A full document, written and parsed back: structure, properties, coordinates, and obstacle
 // rings that are closed, counter-clockwise and at radius + 2 sigma, on a northern and a southern
@@ -387,7 +392,7 @@ TEST(GeoJsonDocument, WrittenCollectionParsesBackWithExpectedFeatures) {
     circles[1].t_s = 612;
     circles[1].properties = {{"speed_mps", 0.5}};
     const std::vector<rdv::sil::geo::GeoPoint> points = {rdv::sil::geo::start_point(400, 2600),
-                                                        rdv::sil::geo::rendezvous_point(3200, 2200, 1800)};
+                                                         rdv::sil::geo::rendezvous_point(3200, 2200, 1800)};
     rdv::sil::geo::GeoJsonOptions opt;
     opt.circle_vertices = 48;
     opt.name = "test";
@@ -490,8 +495,10 @@ TEST(GeoJsonDocument, WrittenCollectionParsesBackWithExpectedFeatures) {
       const json& geom = f["geometry"];
       std::vector<json> positions;
       if (geom["type"] == "Point") positions.push_back(geom["coordinates"]);
-      if (geom["type"] == "LineString") for (const auto& p : geom["coordinates"]) positions.push_back(p);
-      if (geom["type"] == "Polygon") for (const auto& p : geom["coordinates"][0]) positions.push_back(p);
+      if (geom["type"] == "LineString")
+        for (const auto& p : geom["coordinates"]) positions.push_back(p);
+      if (geom["type"] == "Polygon")
+        for (const auto& p : geom["coordinates"][0]) positions.push_back(p);
       for (const auto& p : positions) {
         CHECK(p[0].get<double>() >= bbox[0].get<double>() - 1e-9 && p[0].get<double>() <= bbox[2].get<double>() + 1e-9);
         CHECK(p[1].get<double>() >= bbox[1].get<double>() - 1e-9 && p[1].get<double>() <= bbox[3].get<double>() + 1e-9);
@@ -506,9 +513,9 @@ TEST(GeoJsonDocument, WrittenCollectionParsesBackWithExpectedFeatures) {
 TEST(GeoJsonDocument, DegenerateAndOptionalGeometry) {
   const MapGeoref g = open_map("no_oygarden_skerries");
   std::vector<rdv::sil::geo::GeoPath> paths(2);
-  paths[0].kind = "flown";                        // empty: skipped
+  paths[0].kind = "flown";  // empty: skipped
   paths[1].kind = "flown";
-  paths[1].ned = {{100.0, 200.0, 3.0}};           // one vertex: a Point
+  paths[1].ned = {{100.0, 200.0, 3.0}};  // one vertex: a Point
   std::string error;
   rdv::sil::geo::GeoJsonOptions opt;
   opt.depth_as_altitude = true;
@@ -561,7 +568,7 @@ TEST(GeoJsonDocument, BadInputIsRefusedWithAMessageNamingTheFeature) {
   CHECK(error.find("not open") != std::string::npos);
 }
 
-TEST_GROUP(GeoJsonWrite) {};
+TEST_GROUP(GeoJsonWrite){};
 
 TEST(GeoJsonWrite, UnwritableDirectoryFailsWithAMessageAndNoFile) {
   const MapGeoref g = open_map("no_oygarden_skerries");
@@ -578,8 +585,8 @@ TEST(GeoJsonWrite, RewriteReplacesTheOldFileWhole) {
   const MapGeoref g = open_map("no_oygarden_skerries");
   std::string error;
   const std::string path = std::string(RDV_TEST_TMP_DIR) + "/geo_rewrite.geojson";
-  const json big = rdv::sil::geo::make_feature_collection(
-      g, {rdv::sil::geo::flown_path(zigzag(0, 100, 200))}, {}, {}, error);
+  const json big =
+      rdv::sil::geo::make_feature_collection(g, {rdv::sil::geo::flown_path(zigzag(0, 100, 200))}, {}, {}, error);
   CHECK_TEXT(rdv::sil::geo::write_geojson(path, big, error), error.c_str());
   const json small = rdv::sil::geo::make_feature_collection(g, {}, {}, {rdv::sil::geo::start_point(1, 2)}, error);
   CHECK_TEXT(rdv::sil::geo::write_geojson(path, small, error), error.c_str());

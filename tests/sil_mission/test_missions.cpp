@@ -51,7 +51,8 @@ std::string slurp(const std::string& path) {
 }
 
 void check_met(const RunSummary& r, const std::string& what) {
-  const std::string msg = what + ": outcome " + r.outcome + ", arrival error " + std::to_string(r.arrival_error_s) + " s";
+  const std::string msg =
+      what + ": outcome " + r.outcome + ", arrival error " + std::to_string(r.arrival_error_s) + " s";
   CHECK_TEXT(r.outcome == "met", msg.c_str());
   CHECK_TEXT(r.collisions == 0, msg.c_str());
   CHECK_TEXT(std::fabs(r.arrival_error_s) <= r.eps_s, msg.c_str());
@@ -63,10 +64,11 @@ void scenario_with_every_algorithm(int k) {
   const Scenario s = must_load(src("scenarios/scenario" + std::to_string(k) + ".json"));
   for (const char* a : {"pso", "bbo", "de", "fa"}) {
     const RunSummary r = run_sil(s, "", a);
-    std::printf("\n  scenario%d/%s: %s, tf %.1f s (Tr %.0f), arrival %+.1f s, clearance coast %.1f m obstacles %.1f m, "
-                "%u re-plans",
-                k, a, r.outcome.c_str(), r.tf_s, s.rendezvous.tr_s, r.arrival_error_s, r.min_coast_clearance_m,
-                r.min_obstacle_clearance_m, r.replans);
+    std::printf(
+        "\n  scenario%d/%s: %s, tf %.1f s (Tr %.0f), arrival %+.1f s, clearance coast %.1f m obstacles %.1f m, "
+        "%u re-plans",
+        k, a, r.outcome.c_str(), r.tf_s, s.rendezvous.tr_s, r.arrival_error_s, r.min_coast_clearance_m,
+        r.min_obstacle_clearance_m, r.replans);
     check_met(r, "scenario" + std::to_string(k) + "/" + a);
   }
 }
@@ -128,8 +130,9 @@ TEST(MissionFaults, ThirtyPercentModemLossMeetsOrCancelsCleanly) {
     reseed(s, seed);
     const RunSummary r = run_sil(s, "");
     std::printf("\n  30 %% loss, seed %llu: %s, frames lost %llu of %llu, retries %llu, sim %.0f s",
-                static_cast<unsigned long long>(seed), r.outcome.c_str(), static_cast<unsigned long long>(r.frames_lost),
-                static_cast<unsigned long long>(r.frames_sent), static_cast<unsigned long long>(r.retries), r.sim_time_s);
+                static_cast<unsigned long long>(seed), r.outcome.c_str(),
+                static_cast<unsigned long long>(r.frames_lost), static_cast<unsigned long long>(r.frames_sent),
+                static_cast<unsigned long long>(r.retries), r.sim_time_s);
     CHECK_TEXT(r.outcome == "met" || r.outcome == "cancelled", r.outcome.c_str());  // never timeout (a hang)
     CHECK_EQUAL(0, r.collisions);
     CHECK(r.sim_time_s < s.duration_s);  // it ended by itself, before the scenario's limit
@@ -197,7 +200,8 @@ TEST(MissionEvadeHold, RefusedReplansNearAnObstacleHoldClearInsteadOfColliding) 
   reseed(s, 9742345789206738137ull);
   const RunSummary on = run_sil(s, tmp("evade_on"), "fa");
   const std::string events = slurp(tmp("evade_on") + "/events.jsonl");
-  CHECK_TEXT(events.find("\"type\":\"evade_hold\"") != std::string::npos, "no evade_hold event: the run no longer reaches the rule");
+  CHECK_TEXT(events.find("\"type\":\"evade_hold\"") != std::string::npos,
+             "no evade_hold event: the run no longer reaches the rule");
   CHECK_EQUAL(0, on.collisions);
   CHECK_TEXT(on.min_obstacle_clearance_m > 0.0, std::to_string(on.min_obstacle_clearance_m).c_str());
   CHECK_TEXT(on.outcome == "failsafe" || on.outcome == "met", on.outcome.c_str());

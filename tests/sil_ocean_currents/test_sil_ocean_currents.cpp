@@ -18,8 +18,8 @@
 
 using rdv::sil::CurrentVelocity;
 using rdv::sil::LambVortexField;
-using rdv::sil::VortexFieldParams;
 using rdv::sil::Vortex;
+using rdv::sil::VortexFieldParams;
 
 namespace {
 
@@ -107,7 +107,8 @@ TEST(LambVortexProfile, MatchesTheFormulaAndTurnsClockwiseForPositiveG) {
     DOUBLES_EQUAL(w, c.v_mps, 1e-12 + 1e-9 * std::fabs(w));
     // Eq. 21 (covariance l^2 I in the exponent, prefactor 1/(2 pi l)), scaled by gamma.
     const double r2 = (x - v.north_m) * (x - v.north_m) + (y - v.east_m) * (y - v.east_m);
-    const double wz = 0.02 * v.strength_m2ps / (2.0 * kPi * v.radius_m) * std::exp(-r2 / (2.0 * v.radius_m * v.radius_m));
+    const double wz =
+        0.02 * v.strength_m2ps / (2.0 * kPi * v.radius_m) * std::exp(-r2 / (2.0 * v.radius_m * v.radius_m));
     DOUBLES_EQUAL(wz, c.w_mps, 1e-15 + 1e-9 * std::fabs(wz));
   }
   // G > 0: a point north of the centre moves east, a point east of it moves south (clockwise
@@ -500,7 +501,8 @@ TEST(ForecastGrid, HadcpPullsTheStaleForecastTowardTheDriftedTruth) {
     for (int c = 0; c < 23; ++c) {
       const double r = 8.0 + 4.0 * c;
       const CurrentVelocity t = truth.velocity(vn + r * std::cos(1.0), ve + r * std::sin(1.0), depth);
-      p.cells[c] = rdv::hal::HadcpCell{static_cast<float>(r), static_cast<float>(t.u_mps), static_cast<float>(t.v_mps), 0.95f};
+      p.cells[c] =
+          rdv::hal::HadcpCell{static_cast<float>(r), static_cast<float>(t.u_mps), static_cast<float>(t.v_mps), 0.95f};
     }
     CHECK(g_field.assimilate(p, nav) == rdv::Status::Ok);
   }
@@ -549,8 +551,9 @@ TEST(ForecastFile, RoundTripIsExact) {
 }
 
 TEST(ForecastFile, MalformedFilesAreRefusedWithFileLineAndReason) {
-  const std::string head = "rdv-current-forecast,1\nnx,ny,nz,spacing_xy_m,spacing_z_m,origin_north_m,origin_east_m,"
-                           "origin_depth_m,valid_at_s\n";
+  const std::string head =
+      "rdv-current-forecast,1\nnx,ny,nz,spacing_xy_m,spacing_z_m,origin_north_m,origin_east_m,"
+      "origin_depth_m,valid_at_s\n";
   const std::string nodes = "i,j,k,u_mps,v_mps,w_mps\n0,0,0,0.1,0.2,0\n1,0,0,0.1,0.2,0\n0,1,0,0.1,0.2,0\n";
   struct Case {
     const char* name;

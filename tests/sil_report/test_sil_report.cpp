@@ -49,7 +49,8 @@ std::string shared_dir() { return std::string(RDV_TEST_TMP_DIR) + "/run_scenario
 // Runs scenario 4 into `dir` and writes its report.
 void run_into(const std::string& dir) {
   fs::remove_all(dir);
-  rdv::sil::run::LoadResult loaded = rdv::sil::run::load_scenario(std::string(RDV_SOURCE_DIR) + "/scenarios/scenario4.json");
+  rdv::sil::run::LoadResult loaded =
+      rdv::sil::run::load_scenario(std::string(RDV_SOURCE_DIR) + "/scenarios/scenario4.json");
   if (!loaded.scenario) FAIL(loaded.error.c_str());
   rdv::sil::run::RunOptions opt;
   opt.out_dir = dir;
@@ -158,7 +159,8 @@ TEST_GROUP_BASE(ReportLogs, SilGroup){};
 // evaluation count, the plan's cost and a zero violation (only feasible plans are accepted).
 TEST(ReportLogs, ConvergenceRecordsEndAtTheAcceptedPlan) {
   const std::string dir = run_dir();
-  const CsvTable conv = csv(dir + "/convergence.csv"), ps = csv(dir + "/plan_summary.csv"), plans = csv(dir + "/plans.csv");
+  const CsvTable conv = csv(dir + "/convergence.csv"), ps = csv(dir + "/plan_summary.csv"),
+                 plans = csv(dir + "/plans.csv");
   std::set<int> plan_ids;
   for (std::size_t r = 0; r < plans.size(); ++r) plan_ids.insert(static_cast<int>(plans.num(r, plans.col("plan"))));
   CHECK(plan_ids.size() >= 2);
@@ -205,8 +207,9 @@ TEST(ReportLogs, PlannedStatesAgreeWithThePathGeometry) {
     const double u = st.num(r, su), v = st.num(r, sv), w = st.num(r, sw), g = st.num(r, sg);
     DOUBLES_EQUAL(g, std::sqrt(u * u + v * v + w * w), 2e-3 + 1e-3 * g);
     if (r + 1 < st.size() && st.num(r + 1, sp) == st.num(r, sp)) {
-      const double len = std::sqrt(std::pow(st.num(r + 1, sn) - st.num(r, sn), 2) + std::pow(st.num(r + 1, se) - st.num(r, se), 2) +
-                                   std::pow(st.num(r + 1, sd) - st.num(r, sd), 2));
+      const double len =
+          std::sqrt(std::pow(st.num(r + 1, sn) - st.num(r, sn), 2) + std::pow(st.num(r + 1, se) - st.num(r, se), 2) +
+                    std::pow(st.num(r + 1, sd) - st.num(r, sd), 2));
       const double dt = st.num(r + 1, stt) - st.num(r, stt);
       CHECK(dt > 0.0);
       if (len > 5.0 && dt > 1.0) {  // printed to 0.01 s and 0.01 m
@@ -251,10 +254,12 @@ TEST(ReportLogs, FlownStatesMatchTheTruthSpeeds) {
 TEST(ReportLogs, CurrentSnapshotsAreTheTruthField) {
   const std::string dir = run_dir();
   const CsvTable cur = csv(dir + "/currents.csv");
-  rdv::sil::run::LoadResult loaded = rdv::sil::run::load_scenario(std::string(RDV_SOURCE_DIR) + "/scenarios/scenario4.json");
+  rdv::sil::run::LoadResult loaded =
+      rdv::sil::run::load_scenario(std::string(RDV_SOURCE_DIR) + "/scenarios/scenario4.json");
   if (!loaded.scenario) FAIL(loaded.error.c_str());
   const rdv::sil::run::Scenario& s = *loaded.scenario;
-  rdv::sil::maps::Loaded<rdv::sil::maps::LoadedMap> map = rdv::sil::maps::load_map(std::string(RDV_SOURCE_DIR) + "/" + s.map.file);
+  rdv::sil::maps::Loaded<rdv::sil::maps::LoadedMap> map =
+      rdv::sil::maps::load_map(std::string(RDV_SOURCE_DIR) + "/" + s.map.file);
   CHECK(map.ok());
   rdv::sil::VortexFieldParams p = s.currents;
   p.north_size_m = map.value().rows * map.value().meta.cell_m;
@@ -369,7 +374,8 @@ TEST_GROUP_BASE(ReportChromium, SilGroup){};
 // figure with data, and the console logged no error.
 TEST(ReportChromium, LoadsWithEveryFigureAndNoConsoleError) {
   const std::string dir = run_dir();
-  if (!fs::exists(chromium())) FAIL(("no " + chromium() + ": install Debian's chromium (scripts/packages.d/report.list)").c_str());
+  if (!fs::exists(chromium()))
+    FAIL(("no " + chromium() + ": install Debian's chromium (scripts/packages.d/report.list)").c_str());
   const std::string dom = dir + "/dom.html", err = dir + "/chromium.err";
   const int rc = run_chromium("--dump-dom file://" + fs::absolute(dir + "/report.html").string(), dom, err);
   LONGS_EQUAL(0, rc);

@@ -38,7 +38,7 @@ TEST(SilHal, PeriodicTriggerFiresOnPeriodAndSkipsMissedInstants) {
   CHECK(t.fire(0));
   CHECK_FALSE(t.fire(499999));
   CHECK(t.fire(500000));
-  CHECK(t.fire(2300000));  // late: fires once ...
+  CHECK(t.fire(2300000));                       // late: fires once ...
   UNSIGNED_LONGS_EQUAL(2500000u, t.next_us());  // ... and the next instant stays on the grid
   CHECK_FALSE(t.fire(2400000));
 }
@@ -70,8 +70,10 @@ TEST(SilHal, SonarPollPopsScansInOrderAtTheSonarRate) {
   int pings = 0;
   std::vector<hal::TimeUs> times;
   for (hal::TimeUs t = 0; t < 10000000u; t += 10000u) {  // 10 s of 100 Hz frames
-    if (sonar.due(t)) CHECK(sonar.update(t, pose_at(0, 0, 50), {}));
-    else CHECK_FALSE(sonar.update(t, pose_at(0, 0, 50), {}));
+    if (sonar.due(t))
+      CHECK(sonar.update(t, pose_at(0, 0, 50), {}));
+    else
+      CHECK_FALSE(sonar.update(t, pose_at(0, 0, 50), {}));
     while (drv.poll(scan)) {
       times.push_back(scan.time_us);
       ++pings;

@@ -39,7 +39,8 @@ void place(ModemChannel& ch, const Eigen::Vector3d& leader, const Eigen::Vector3
 double delivered_fraction(const ModemChannelParams& p, std::uint64_t seed, double range, std::uint8_t length, int n) {
   ModemChannel ch(p, seed);
   place(ch, Eigen::Vector3d(0, 0, 50), Eigen::Vector3d(range, 0, 50));
-  for (int i = 0; i < n; ++i) CHECK(ch.transmit(Endpoint::Leader, frame_of(length, 1), static_cast<hal::TimeUs>(i) * 10 * kSec));
+  for (int i = 0; i < n; ++i)
+    CHECK(ch.transmit(Endpoint::Leader, frame_of(length, 1), static_cast<hal::TimeUs>(i) * 10 * kSec));
   ch.advance(static_cast<hal::TimeUs>(n + 1) * 10 * kSec);
   return static_cast<double>(ch.stats().delivered) / n;
 }
@@ -94,7 +95,7 @@ TEST(ModemChannel, HalfDuplexBusyWhileTransmittingOrReceiving) {
   hal::ModemFrame got;
   CHECK(ch.receive(Endpoint::Follower, 4200000u, got));
   UNSIGNED_LONGS_EQUAL(4200000u, got.time_us);
-  CHECK(ch.transmit(Endpoint::Follower, f, 7400000u));        // free once the second has arrived
+  CHECK(ch.transmit(Endpoint::Follower, f, 7400000u));  // free once the second has arrived
   ch.advance(20 * kSec);
   LONGS_EQUAL(3, ch.stats().busy_refusals);
   LONGS_EQUAL(3, ch.stats().delivered);
@@ -149,7 +150,8 @@ TEST(ModemChannel, LossRisesWithRangeAsDuneModels) {
   const int n = 4000;
   double prev = 1.0;
   for (double range : {100.0, 600.0, 1200.0, 1800.0}) {
-    const double expected = std::exp(-range * range / (2 * 750.0 * 750.0)) * std::exp(-32.0 * 32.0 / (2 * 200.0 * 200.0));
+    const double expected =
+        std::exp(-range * range / (2 * 750.0 * 750.0)) * std::exp(-32.0 * 32.0 / (2 * 200.0 * 200.0));
     const double got = delivered_fraction(p, 5, range, 32, n);
     DOUBLES_EQUAL(expected, got, 4.0 * std::sqrt(expected * (1 - expected) / n) + 1e-9);
     CHECK(got < prev);

@@ -99,8 +99,10 @@ TEST(Sonar, DetectsInFieldOfViewNotBehindNorOutside) {
   LONGS_EQUAL(1, scan.count);
   DOUBLES_EQUAL(45.0 * kDeg, scan.contacts[0].bearing_rad, 1e-6);
   // Behind, beyond the side of the FOV (75 deg, small), beyond range, too high: nothing.
-  scan = s.ping(0, v, {obstacle(3, 940, 1000, 50, 5), obstacle(4, 1000 + 80 * std::cos(75 * kDeg), 1000 + 80 * std::sin(75 * kDeg), 50, 1),
-                       obstacle(5, 1200, 1000, 50, 5), obstacle(6, 1060, 1000, 10, 3)});
+  scan = s.ping(0, v,
+                {obstacle(3, 940, 1000, 50, 5),
+                 obstacle(4, 1000 + 80 * std::cos(75 * kDeg), 1000 + 80 * std::sin(75 * kDeg), 50, 1),
+                 obstacle(5, 1200, 1000, 50, 5), obstacle(6, 1060, 1000, 10, 3)});
   LONGS_EQUAL(0, scan.count);
   // A big sphere whose centre is outside the FOV but whose edge overlaps it is seen.
   scan = s.ping(0, v, {obstacle(7, 1000 + 80 * std::cos(75 * kDeg), 1000 + 80 * std::sin(75 * kDeg), 50, 30)});

@@ -67,9 +67,10 @@ float inf() { return std::numeric_limits<float>::infinity(); }
 }  // namespace
 
 // ------------------------------------------------------------------------------------------------
-TEST_GROUP(CurrentFieldSampling) {
-  void setup() override { CHECK(g_field.init(make(kGrid, linear)) == Status::Ok); }
-};
+TEST_GROUP(CurrentFieldSampling){void setup() override{CHECK(g_field.init(make(kGrid, linear)) == Status::Ok);
+}
+}
+;
 
 TEST(CurrentFieldSampling, ExactOnLinearFieldInside) {
   rdv::Pcg32 rng(11u, 3u);
@@ -238,13 +239,12 @@ float horiz_err(float n, float e, float d) {
 
 }  // namespace
 
-TEST_GROUP(CurrentFieldHadcp) {
-  void setup() override {
-    CHECK(g_field.init(make(kOcean, zero_field)) == Status::Ok);
-    g_field.reset_stats();
-    g_field.set_significance_mps(1e6f);  // tests that care set their own
-  }
-};
+TEST_GROUP(CurrentFieldHadcp){void setup() override{CHECK(g_field.init(make(kOcean, zero_field)) == Status::Ok);
+g_field.reset_stats();
+g_field.set_significance_mps(1e6f);  // tests that care set their own
+}
+}
+;
 
 TEST(CurrentFieldHadcp, PullsEstimateTowardTruthNearVehicleOnly) {
   const float depth = 150.0f;

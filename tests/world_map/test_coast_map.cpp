@@ -22,7 +22,8 @@ using rdv::world::CoastMap;
 CoastMap g_map;  // ~620 KB: static, never on the stack
 std::uint8_t g_raster[rdv::cap::kMapMaxCells];
 
-rdv::hal::MapView make_view(std::uint16_t rows, std::uint16_t cols, float cell_m, double south_m = 0.0, double west_m = 0.0) {
+rdv::hal::MapView make_view(std::uint16_t rows, std::uint16_t cols, float cell_m, double south_m = 0.0,
+                            double west_m = 0.0) {
   rdv::hal::MapView v;
   v.water = g_raster;
   v.rows = rows;
@@ -35,7 +36,8 @@ rdv::hal::MapView make_view(std::uint16_t rows, std::uint16_t cols, float cell_m
 
 void random_raster(std::uint16_t rows, std::uint16_t cols, double water_p, std::uint64_t seed) {
   rdv::Pcg32 rng(seed, 99u);
-  for (std::uint32_t i = 0; i < static_cast<std::uint32_t>(rows) * cols; ++i) g_raster[i] = rng.uniform01() < water_p ? 255 : 0;
+  for (std::uint32_t i = 0; i < static_cast<std::uint32_t>(rows) * cols; ++i)
+    g_raster[i] = rng.uniform01() < water_p ? 255 : 0;
 }
 
 // Brute force over the padded grid, in double: the definition, not the algorithm.
@@ -51,7 +53,8 @@ Reference brute_force(std::uint16_t rows, std::uint16_t cols, double h) {
   ref.nc = cols + 2;
   ref.wet.assign(static_cast<std::size_t>(ref.nr) * ref.nc, false);
   for (int r = 0; r < rows; ++r)
-    for (int c = 0; c < cols; ++c) ref.wet[static_cast<std::size_t>(r + 1) * ref.nc + c + 1] = g_raster[r * cols + c] != 0;
+    for (int c = 0; c < cols; ++c)
+      ref.wet[static_cast<std::size_t>(r + 1) * ref.nc + c + 1] = g_raster[r * cols + c] != 0;
   ref.value.assign(ref.wet.size(), 0.0);
   const double far = (ref.nr + ref.nc) * h;
   for (int R = 0; R < ref.nr; ++R) {
@@ -91,7 +94,8 @@ void check_against_brute_force(std::uint16_t rows, std::uint16_t cols, float h) 
       if (R >= 1 && C >= 1 && R <= rows && C <= cols) {
         const double got = g_map.cell_clearance_m(static_cast<std::uint16_t>(R - 1), static_cast<std::uint16_t>(C - 1));
         DOUBLES_EQUAL(want, got, tol);
-        CHECK_EQUAL(g_raster[(R - 1) * cols + (C - 1)] != 0, g_map.cell_is_water(static_cast<std::uint16_t>(R - 1), static_cast<std::uint16_t>(C - 1)));
+        CHECK_EQUAL(g_raster[(R - 1) * cols + (C - 1)] != 0,
+                    g_map.cell_is_water(static_cast<std::uint16_t>(R - 1), static_cast<std::uint16_t>(C - 1)));
       }
       // Every node (ring included) through the lookup: exact at node centres.
       DOUBLES_EQUAL(want, g_map.clearance_m(node_north(g_map, R), node_east(g_map, C)), tol + 1e-4);
@@ -108,7 +112,7 @@ TEST(CoastMapEdt, MatchesBruteForceOnRandomMaps) {
     std::uint16_t rows, cols;
     double water_p;
   };
-  const Case cases[] = {{1, 1, 1.0}, {1, 1, 0.0}, {1, 9, 0.5}, {9, 1, 0.5}, {13, 17, 0.05}, {13, 17, 0.5},
+  const Case cases[] = {{1, 1, 1.0},    {1, 1, 0.0},   {1, 9, 0.5},   {9, 1, 0.5},    {13, 17, 0.05}, {13, 17, 0.5},
                         {17, 13, 0.95}, {32, 32, 0.7}, {40, 25, 0.3}, {25, 40, 0.99}, {31, 29, 0.01}};
   std::uint64_t seed = 1;
   for (const Case& c : cases) {
@@ -160,7 +164,8 @@ TEST(CoastMapEdt, LargeMapMatchesBruteForceAtSampledCells) {
         best = std::fmin(best, std::hypot(static_cast<double>(r - R2), static_cast<double>(c - C2)));
       }
     const double want = (w ? 1.0 : -1.0) * (best * 10.0 - 5.0);
-    DOUBLES_EQUAL(want, g_map.cell_clearance_m(static_cast<std::uint16_t>(r), static_cast<std::uint16_t>(c)), 1e-4 * (1.0 + std::fabs(want)));
+    DOUBLES_EQUAL(want, g_map.cell_clearance_m(static_cast<std::uint16_t>(r), static_cast<std::uint16_t>(c)),
+                  1e-4 * (1.0 + std::fabs(want)));
   }
 }
 
@@ -211,7 +216,8 @@ TEST(CoastMapLookup, BilinearBetweenCentresAndContinuous) {
   rdv::Pcg32 rng(8u, 1u);
   for (int i = 0; i < 2000; ++i) {
     // A point inside the block of cells (r, c)..(r+1, c+1): the textbook bilinear formula.
-    const std::uint16_t r = static_cast<std::uint16_t>(rng.bounded(19)), c = static_cast<std::uint16_t>(rng.bounded(19));
+    const std::uint16_t r = static_cast<std::uint16_t>(rng.bounded(19)),
+                        c = static_cast<std::uint16_t>(rng.bounded(19));
     const double s = rng.uniform01(), t = rng.uniform01();  // s east, t south
     const double f00 = g_map.cell_clearance_m(r, c), f01 = g_map.cell_clearance_m(r, static_cast<std::uint16_t>(c + 1));
     const double f10 = g_map.cell_clearance_m(static_cast<std::uint16_t>(r + 1), c);
@@ -317,7 +323,7 @@ TEST(CoastMapValidation, RejectsBadViewsAndStaysNotReady) {
   for (const Bad& b : bad) {
     CHECK(g_map.init(make_view(10, 10, 10.0f)) == Status::Ok);  // a good map first...
     CHECK(g_map.ready());
-    CHECK(g_map.init(b.view) == b.want);                          // ...then a bad one replaces it
+    CHECK(g_map.init(b.view) == b.want);  // ...then a bad one replaces it
     CHECK(!g_map.ready());
     DOUBLES_EQUAL(CoastMap::kNoClearance_m, g_map.clearance_m(50.0f, 50.0f), 0.0);
   }
@@ -328,7 +334,8 @@ TEST(CoastMapValidation, InitAndLookupsDoNotAllocate) {
   rdv::test::alloc_counter_arm();
   const Status st = g_map.init(make_view(350, 350, 10.0f));
   float acc = 0.0f;
-  for (int i = 0; i < 10000; ++i) acc += g_map.clearance_m(static_cast<float>(i % 3600), static_cast<float>((i * 7) % 3600));
+  for (int i = 0; i < 10000; ++i)
+    acc += g_map.clearance_m(static_cast<float>(i % 3600), static_cast<float>((i * 7) % 3600));
   rdv::test::alloc_counter_disarm();
   CHECK(st == Status::Ok);
   CHECK(acc == acc);

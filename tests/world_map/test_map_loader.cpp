@@ -174,17 +174,18 @@ TEST(MapLoaderMalformed, EachDefectRejectedWithFileAndReason) {
   expect_rejected("maxval_65535", pgm("P5\n4 3\n65535\n", 24), kGoodMeta, "maxval 65535 not supported");
   expect_rejected("bad_width", pgm("P5\nx4 3\n255\n", 12), kGoodMeta, "bad width 'x4'");
   expect_rejected("zero_height", pgm("P5\n4 0\n255\n", 0), kGoodMeta, "bad height '0'");
-  expect_rejected("grey_value", pgm(hdr, 11) + std::string(1, '\x80'), kGoodMeta,
-                  "pixel value 128 at row 2, column 3");
+  expect_rejected("grey_value", pgm(hdr, 11) + std::string(1, '\x80'), kGoodMeta, "pixel value 128 at row 2, column 3");
   // Metadata defects name the .txt.
   const std::string good = pgm(hdr, 12);
   expect_rejected("size_mismatch", good,
                   "size: 5 x 3 pixels, 10 m/pixel\nprojection: WGS84 UTM, 32632\n"
                   "UTM extent (outer pixel edges): E 0 .. 50, N 0 .. 30\n",
                   "size mismatch: raster is 4 x 3 pixels but");
-  expect_rejected("no_size", good, "projection: WGS84 UTM, 32632\nUTM extent (outer pixel edges): E 0 .. 40, N 0 .. 30\n",
+  expect_rejected("no_size", good,
+                  "projection: WGS84 UTM, 32632\nUTM extent (outer pixel edges): E 0 .. 40, N 0 .. 30\n",
                   "missing field 'size'", true);
-  expect_rejected("no_projection", good, "size: 4 x 3 pixels, 10 m/pixel\nUTM extent (outer pixel edges): E 0 .. 40, N 0 .. 30\n",
+  expect_rejected("no_projection", good,
+                  "size: 4 x 3 pixels, 10 m/pixel\nUTM extent (outer pixel edges): E 0 .. 40, N 0 .. 30\n",
                   "missing field 'projection'", true);
   expect_rejected("no_extent", good, "size: 4 x 3 pixels, 10 m/pixel\nprojection: WGS84 UTM, 32632\n",
                   "missing field 'UTM extent", true);
@@ -207,7 +208,8 @@ TEST(MapLoaderMalformed, EachDefectRejectedWithFileAndReason) {
   expect_rejected("bad_size_form", good,
                   "size: 4 by 3\nprojection: WGS84 UTM, 32632\nUTM extent (outer pixel edges): E 0 .. 40, N 0 .. 30\n",
                   "expected '<cols> x <rows> pixels, <cell> m/pixel'", true);
-  expect_rejected("bad_water_fraction", good, std::string(kGoodMeta) + "water fraction: 1.5\n", "bad number '1.5'", true);
+  expect_rejected("bad_water_fraction", good, std::string(kGoodMeta) + "water fraction: 1.5\n", "bad number '1.5'",
+                  true);
   // A missing metadata file.
   const std::string p = kTmp + "/orphan.pgm";
   write_file(p, good);
@@ -253,7 +255,8 @@ TEST(MapKmeans, DeterministicAndLloydFixedPoint) {
   for (std::uint32_t i = 0; i < im.width * im.height; ++i) {
     const int cls = static_cast<int>(rng.bounded(3));
     const int base[3][3] = {{20, 60, 160}, {130, 110, 60}, {220, 220, 210}};
-    for (int c = 0; c < 3; ++c) im.rgb.push_back(static_cast<std::uint8_t>(base[cls][c] + static_cast<int>(rng.bounded(21)) - 10));
+    for (int c = 0; c < 3; ++c)
+      im.rgb.push_back(static_cast<std::uint8_t>(base[cls][c] + static_cast<int>(rng.bounded(21)) - 10));
   }
   maps::KmeansOptions opt;
   opt.k = 3;
@@ -277,7 +280,8 @@ TEST(MapKmeans, DeterministicAndLloydFixedPoint) {
   for (std::size_t i = 0; i < a.label.size(); ++i) {
     auto d2 = [&](int j) {
       double t = 0;
-      for (int c = 0; c < 3; ++c) t += (im.rgb[3 * i + c] - a.centre_rgb[3 * j + c]) * (im.rgb[3 * i + c] - a.centre_rgb[3 * j + c]);
+      for (int c = 0; c < 3; ++c)
+        t += (im.rgb[3 * i + c] - a.centre_rgb[3 * j + c]) * (im.rgb[3 * i + c] - a.centre_rgb[3 * j + c]);
       return t;
     };
     for (int j = 0; j < 3; ++j) CHECK(d2(a.label[i]) <= d2(j));

@@ -62,7 +62,10 @@ double largest_eig(const Eigen::Matrix3d& A) {
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
-TEST_GROUP(ObstacleGeometry){void setup() override { init_default(); }};
+TEST_GROUP(ObstacleGeometry){void setup() override{init_default();
+}
+}
+;
 
 TEST(ObstacleGeometry, ContactToNedMatchesHandWorkedCases) {
   // Heading east, dead ahead, 10 m: 10 m east of the vehicle.
@@ -93,8 +96,8 @@ TEST(ObstacleGeometry, ContactToNedMatchesHandWorkedCases) {
 TEST(ObstacleGeometry, ContactToNedInvertsTheTestSonarEverywhere) {
   Pcg32 rng(11u, 3u);
   for (int i = 0; i < 500; ++i) {
-    const auto nav = nav_at(rng.uniform(0, 3500), rng.uniform(0, 3500), rng.uniform(0, 1000),
-                            rng.uniformf(-3.1f, 3.1f), rng.uniformf(-0.3f, 0.3f), 0);
+    const auto nav = nav_at(rng.uniform(0, 3500), rng.uniform(0, 3500), rng.uniform(0, 1000), rng.uniformf(-3.1f, 3.1f),
+                            rng.uniformf(-0.3f, 0.3f), 0);
     const Vec3d target(nav.north_m + rng.uniform(-150, 150), nav.east_m + rng.uniform(-150, 150),
                        nav.depth_m + rng.uniform(-60, 60));
     const Vec3f p = ObstacleTracker::contact_to_ned(contact_for(target, nav, 3.0), nav, false);
@@ -119,7 +122,10 @@ TEST(ObstacleGeometry, MeasurementCovarianceIsThePolarNoiseRotated) {
 }
 
 // ---------------------------------------------------------------------------------------------
-TEST_GROUP(ObstacleStatic){void setup() override { init_default(); }};
+TEST_GROUP(ObstacleStatic){void setup() override{init_default();
+}
+}
+;
 
 TEST(ObstacleStatic, EstimateConvergesAndSigmaShrinks) {
   const Vec3d truth(1100.0, 1050.0, 120.0);
@@ -153,7 +159,10 @@ TEST(ObstacleStatic, EstimateConvergesAndSigmaShrinks) {
 }
 
 // ---------------------------------------------------------------------------------------------
-TEST_GROUP(ObstacleMoving){void setup() override { init_default(); }};
+TEST_GROUP(ObstacleMoving){void setup() override{init_default();
+}
+}
+;
 
 TEST(ObstacleMoving, VelocityConvergesAndPredictionIsNearTruth) {
   const Vec3d p0(1100.0, 1000.0, 100.0), v(0.6, -0.4, 0.05);
@@ -178,7 +187,10 @@ TEST(ObstacleMoving, VelocityConvergesAndPredictionIsNearTruth) {
 }
 
 // ---------------------------------------------------------------------------------------------
-TEST_GROUP(ObstacleUncertainty){void setup() override { init_default(); }};
+TEST_GROUP(ObstacleUncertainty){void setup() override{init_default();
+}
+}
+;
 
 TEST(ObstacleUncertainty, UnseenCovarianceFollowsTheClosedForm) {
   // One contact: P = [R 0; 0 sv^2 I]. Unseen for dt, the constant-velocity model with position
@@ -262,7 +274,7 @@ TEST(ObstacleUncertainty, ForecastIsHeldBeyondItsHorizon) {
   };
   DOUBLES_EQUAL(sigma(60.0), f.sigma_at(160.0f), 1e-3);  // inside the horizon: unchanged
   DOUBLES_EQUAL(160.0, f.centre_at(160.0f).x(), 1e-3);
-  for (float t : {220.0f, 500.0f, 1900.0f}) {            // beyond: held at t0 + 120 s
+  for (float t : {220.0f, 500.0f, 1900.0f}) {  // beyond: held at t0 + 120 s
     DOUBLES_EQUAL(sigma(120.0), f.sigma_at(t), 1e-3);
     DOUBLES_EQUAL(220.0, f.centre_at(t).x(), 1e-3);
     DOUBLES_EQUAL(140.0, f.centre_at(t).y(), 1e-3);
@@ -287,7 +299,10 @@ TEST(ObstacleUncertainty, ForecastIsHeldBeyondItsHorizon) {
 }
 
 // ---------------------------------------------------------------------------------------------
-TEST_GROUP(ObstacleLifecycle){void setup() override { init_default(); }};
+TEST_GROUP(ObstacleLifecycle){void setup() override{init_default();
+}
+}
+;
 
 TEST(ObstacleLifecycle, FalseSingleContactsNeverConfirm) {
   Pcg32 rng(21u, 4u);
@@ -333,7 +348,10 @@ TEST(ObstacleLifecycle, TwoEchoesOfOneObjectInOnePingMakeOneTrack) {
 }
 
 // ---------------------------------------------------------------------------------------------
-TEST_GROUP(ObstacleCapacity){void setup() override { init_default(); }};
+TEST_GROUP(ObstacleCapacity){void setup() override{init_default();
+}
+}
+;
 
 TEST(ObstacleCapacity, FullTrackerRejectsWithACounter) {
   const auto nav = nav_at(1000, 1000, 100, 0.0f, 0.0f, 0);
@@ -367,7 +385,10 @@ TEST(ObstacleCapacity, FullTrackerRejectsWithACounter) {
 }
 
 // ---------------------------------------------------------------------------------------------
-TEST_GROUP(ObstacleBadInput){void setup() override { init_default(); }};
+TEST_GROUP(ObstacleBadInput){void setup() override{init_default();
+}
+}
+;
 
 TEST(ObstacleBadInput, BadContactsAreRejectedCountedAndNeverStored) {
   for (int k = 0; k < 10; ++k) {
@@ -386,7 +407,7 @@ TEST(ObstacleBadInput, BadContactsAreRejectedCountedAndNeverStored) {
                            {50.0f, 0.0f, 0.0f, 1000.0f},
                            {100.0f, 0.0f, 0.5f, 1.0f},  // 48 m up from 20 m depth: above the sea
                            {}},
-                           us(k));
+                          us(k));
     s.contacts[12] = contact_for(Vec3d(1000, -50, 20), nav, 1.0);  // 110 m away, west of the volume
     update_ok(s, nav);
     const auto& st = g_tracker.stats();
@@ -408,7 +429,8 @@ TEST(ObstacleBadInput, BadScansAndNavigationAreRefused) {
   const auto c = contact_for(Vec3d(1100, 1000, 100), nav, 3.0);
   auto bad_nav = nav;
   bad_nav.valid = false;
-  LONGS_EQUAL(static_cast<int>(Status::InvalidArgument), static_cast<int>(g_tracker.update(scan_of({c}, us(10)), bad_nav)));
+  LONGS_EQUAL(static_cast<int>(Status::InvalidArgument),
+              static_cast<int>(g_tracker.update(scan_of({c}, us(10)), bad_nav)));
   bad_nav = nav;
   bad_nav.heading_rad = kNaN;
   LONGS_EQUAL(static_cast<int>(Status::NotFinite), static_cast<int>(g_tracker.update(scan_of({c}, us(10)), bad_nav)));
@@ -447,7 +469,10 @@ TEST(ObstacleBadInput, InitRefusesBadConfiguration) {
 }
 
 // ---------------------------------------------------------------------------------------------
-TEST_GROUP(ObstacleChange){void setup() override { init_default(); }};
+TEST_GROUP(ObstacleChange){void setup() override{init_default();
+}
+}
+;
 
 namespace {
 // Tracks a static object for `scans` pings from t = 0; returns the next ping time.

@@ -29,10 +29,10 @@ TEST(ObstacleNoHeap, TrackingAllocatesNothing) {
     rdv::hal::SonarScan s;
     s.time_us = rdv::test::us(t);
     for (int i = 0; i < 6; ++i)
-      s.contacts[s.count++] = rdv::test::contact_for(rdv::Vec3d(1100.0 + 20.0 * i + 0.3 * t, 1000.0 + 15.0 * i, 100.0),
-                                                     nav, 3.0, &rng);
+      s.contacts[s.count++] =
+          rdv::test::contact_for(rdv::Vec3d(1100.0 + 20.0 * i + 0.3 * t, 1000.0 + 15.0 * i, 100.0), nav, 3.0, &rng);
     s.contacts[s.count++] = {rng.uniformf(5.0f, 190.0f), rng.uniformf(-1.0f, 1.0f), 0.0f, 2.0f};  // false
-    s.contacts[s.count++] = {std::numeric_limits<float>::quiet_NaN(), 0.0f, 0.0f, 1.0f};           // bad
+    s.contacts[s.count++] = {std::numeric_limits<float>::quiet_NaN(), 0.0f, 0.0f, 1.0f};          // bad
     (void)g_tracker.update(s, nav);
     written += g_tracker.forecasts(g_out, rdv::cap::kMaxTracks);
     if (k % 50 == 0) g_tracker.acknowledge_forecasts();

@@ -13,7 +13,7 @@ class DwtClock final : public hal::Clock {
   explicit DwtClock(std::uint32_t cpu_hz) : cycles_per_us_(cpu_hz / 1000000u) {}
   void start() {
     *reinterpret_cast<volatile std::uint32_t*>(0xE000EDFCu) |= (1u << 24);  // DEMCR.TRCENA
-    *reinterpret_cast<volatile std::uint32_t*>(0xE0001000u) |= 1u;         // DWT_CTRL.CYCCNTENA
+    *reinterpret_cast<volatile std::uint32_t*>(0xE0001000u) |= 1u;          // DWT_CTRL.CYCCNTENA
   }
   hal::TimeUs now_us() const override {
     // Extends the 32-bit counter; valid when called at least once per wrap (~9 s at 480 MHz).

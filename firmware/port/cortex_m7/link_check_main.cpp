@@ -33,14 +33,12 @@ extern "C" int rdv_vehicle_main() {
   rdv::app::AppConfig config;
   config.mission.volume_max_m = rdv::Vec3f(3600.0f, 3600.0f, 1000.0f);
   if (g_app.init(config) != rdv::Status::Ok) {
-    for (;;) {
-    }  // no valid mission data: stay safe, do not run the frame loop
+    for (;;) {}  // no valid mission data: stay safe, do not run the frame loop
   }
   const std::uint32_t frame_us = 1000000u / rdv::app::VehicleApp::kLoopHz;
   rdv::hal::TimeUs next = g_clock.now_us();
   for (;;) {
-    while (g_clock.now_us() < next) {
-    }
+    while (g_clock.now_us() < next) {}
     g_app.run_frame();
     next += frame_us;
   }

@@ -15,8 +15,7 @@ int rdv_vehicle_main();  // the image's entry point (ISO C++ forbids calling mai
 }
 
 extern "C" [[noreturn]] void Default_Handler() {
-  for (;;) {
-  }
+  for (;;) {}
 }
 
 extern "C" [[noreturn]] void Reset_Handler() {
@@ -34,10 +33,23 @@ extern "C" [[noreturn]] void Reset_Handler() {
 
 // Vector table: initial stack pointer, then reset; every other exception parks the core.
 using Vector = void (*)();
-extern "C" __attribute__((section(".isr_vector"), used)) const Vector g_vectors[16] = {
-    reinterpret_cast<Vector>(&_estack), Reset_Handler, Default_Handler, Default_Handler,
-    Default_Handler, Default_Handler, Default_Handler, nullptr, nullptr, nullptr, nullptr,
-    Default_Handler, Default_Handler, nullptr, Default_Handler, Default_Handler};
+extern "C" __attribute__((section(".isr_vector"), used))
+const Vector g_vectors[16] = {reinterpret_cast<Vector>(&_estack),
+                              Reset_Handler,
+                              Default_Handler,
+                              Default_Handler,
+                              Default_Handler,
+                              Default_Handler,
+                              Default_Handler,
+                              nullptr,
+                              nullptr,
+                              nullptr,
+                              nullptr,
+                              Default_Handler,
+                              Default_Handler,
+                              nullptr,
+                              Default_Handler,
+                              Default_Handler};
 
 // Runtime hooks. newlib's versions print (stdio allocates) or register exit handlers
 // (atexit may allocate); a vehicle computer never exits, so these park the core or do nothing.
