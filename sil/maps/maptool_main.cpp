@@ -3,14 +3,21 @@
 //   rdv-maptool render --map X.pgm --out X.svg|X.png [--field] [--scale 2] [--band-m 25]
 //   rdv-maptool compare --a mask.pgm --b reference.pgm [--min-agreement 0.95]
 //   rdv-maptool info --map X.pgm
+//   rdv-maptool import --input coast.gpkg --centre LON,LAT --size-m 3500 --cell-m 10 --out X.pgm
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "firmware/world/coast_map.hpp"
 #include "sil/maps/kmeans.hpp"
+#include "sil/maps/map_import.hpp"
 #include "sil/maps/map_loader.hpp"
 #include "sil/maps/map_render.hpp"
 #include "sil/maps/png_io.hpp"
@@ -197,10 +204,124 @@ int run_info(const std::string& map_path) {
   return 0;
 }
 
+// "a,b[,...]" -> `n` finite numbers (n_alt: another accepted count, e.g. a square's one side;
+// n = 0: any count but none).
+bool parse_numbers(const std::string& text, const char* option, std::size_t n, std::vector<double>& out,
+                   std::size_t n_alt = 0) {
+  out.clear();
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (item.empty() || end != item.c_str() + item.size() || !std::isfinite(v)) {
+      std::fprintf(stderr, "rdv-maptool: %s '%s': '%s' is not a number\n", option, text.c_str(), item.c_str());
+      return false;
+    }
+    out.push_back(v);
+  }
+  if (n == 0 && !out.empty()) return true;
+  if (out.size() != n && (n_alt == 0 || out.size() != n_alt)) {
+    std::fprintf(stderr, "rdv-maptool: %s '%s': expected %zu comma-separated numbers%s\n", option, text.c_str(), n,
+                 n_alt != 0 ? (" (or " + std::to_string(n_alt) + ")").c_str() : "");
+    return false;
+  }
+  return true;
+}
+
+std::string stem_of(const std::string& path) { return std::filesystem::path(path).stem().string(); }
+
+struct ImportCli {
+  maps::ImportOptions opt;
+  std::string centre, size, bounds, water = "ocean", raster_water, raster_land, out;
+};
+
+void add_import_command(CLI::App& app, CLI::App*& cmd, ImportCli& c) {
+  cmd = app.add_subcommand("import", "make a coast mask (PGM + .txt) from a coastline GDAL/OGR reads (docs/maps.md)");
+  cmd->add_option("--input", c.opt.inputs,
+                  "vector coastline (Shapefile, GeoPackage, GeoJSON, GSHHG shapefiles; repeatable) or one raster "
+                  "land mask (GeoTIFF)")
+      ->required();
+  cmd->add_option("--layer", c.opt.layer, "vector: read only this layer of each input (default: every layer)");
+  cmd->add_option("--source-crs", c.opt.source_crs, "override the inputs' CRS (EPSG:4326, WKT or PROJ string)");
+  cmd->add_option("--centre", c.centre, "window centre LON,LAT in WGS84 (negative first: --centre=-70.6,41.5)");
+  cmd->add_option("--size-m", c.size, "window size in metres: SIDE or EAST,NORTH");
+  cmd->add_option("--utm-bounds", c.bounds, "window as UTM outer edges EMIN,NMIN,EMAX,NMAX (needs --epsg)");
+  cmd->add_option("--epsg", c.opt.window.epsg, "WGS84 UTM EPSG code (326zz/327zz); default: the centre's zone");
+  cmd->add_option("--cell-m", c.opt.window.cell_m, "cell size in metres")->capture_default_str();
+  cmd->add_option("--water", c.water,
+                  "ocean: only GSHHG level 0 is water (lakes are land); lakes: even levels (ocean, lake, pond) are "
+                  "water")
+      ->capture_default_str();
+  cmd->add_option("--level-field", c.opt.level_field, "the polygons' GSHHG level attribute")->capture_default_str();
+  cmd->add_option("--raster-water", c.raster_water, "raster: comma-separated values that are water (others land)");
+  cmd->add_option("--raster-land", c.raster_land,
+                  "raster: comma-separated values that are land (others water); default: nonzero is land");
+  cmd->add_option("--name", c.opt.name, "map name (default: the output's stem)");
+  cmd->add_option("--description", c.opt.description, "what the map shows (sidecar 'description')");
+  cmd->add_option("--source-note", c.opt.source_note, "provenance of the input data (appended to 'source')");
+  cmd->add_option("--license", c.opt.license, "the input data's license (sidecar 'license')");
+  cmd->add_option("--citation", c.opt.citation, "how to cite the input data");
+  cmd->add_option("--out", c.out, "output mask .pgm (the sidecar .txt is written beside it)")->required();
+}
+
+int run_import(ImportCli& c) {
+  maps::ImportOptions& o = c.opt;
+  std::vector<double> v;
+  if (!c.centre.empty()) {
+    if (!parse_numbers(c.centre, "--centre", 2, v)) return 2;
+    o.window.has_centre = true;
+    o.window.centre_lon_deg = v[0];
+    o.window.centre_lat_deg = v[1];
+    if (c.size.empty()) {
+      std::fprintf(stderr, "rdv-maptool: --centre needs --size-m (the window's size in metres)\n");
+      return 2;
+    }
+    if (!parse_numbers(c.size, "--size-m", 2, v, 1)) return 2;
+    o.window.width_m = v[0];
+    o.window.height_m = v.size() == 2 ? v[1] : v[0];
+  }
+  if (!c.bounds.empty()) {
+    if (!parse_numbers(c.bounds, "--utm-bounds", 4, v)) return 2;
+    o.window.has_bounds = true;
+    o.window.e_min_m = v[0];
+    o.window.n_min_m = v[1];
+    o.window.e_max_m = v[2];
+    o.window.n_max_m = v[3];
+  }
+  if (c.water != "ocean" && c.water != "lakes") {
+    std::fprintf(stderr, "rdv-maptool: --water '%s': expected ocean or lakes\n", c.water.c_str());
+    return 2;
+  }
+  o.water = c.water == "lakes" ? maps::GshhgWater::OceanAndLakes : maps::GshhgWater::Ocean;
+  if (!c.raster_water.empty() && !parse_numbers(c.raster_water, "--raster-water", 0, o.raster_water_values)) return 2;
+  if (!c.raster_land.empty() && !parse_numbers(c.raster_land, "--raster-land", 0, o.raster_land_values)) return 2;
+  if (o.name.empty()) o.name = stem_of(c.out);
+  auto m = maps::import_map(o);
+  if (!m.ok()) {
+    std::fprintf(stderr, "rdv-maptool import: %s\n", m.error().c_str());
+    return 1;
+  }
+  if (std::string e = maps::write_imported_map(c.out, m.value()); !e.empty()) {
+    std::fprintf(stderr, "rdv-maptool import: %s\n", e.c_str());
+    return 1;
+  }
+  // What we wrote must be what the map loader and the firmware's coast map take.
+  if (!load_into_map(c.out)) return 1;
+  const auto& mm = m.value();
+  std::printf("import: %u x %u cells of %g m, EPSG %d, E %.1f .. %.1f, N %.1f .. %.1f, water %.4f; wrote %s and %s\n",
+              mm.meta.cols, mm.meta.rows, mm.meta.cell_m, mm.meta.epsg, mm.meta.e_min_m, mm.meta.e_max_m,
+              mm.meta.n_min_m, mm.meta.n_max_m, mm.meta.water_fraction, c.out.c_str(),
+              maps::metadata_path_for(c.out).c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"rdv-maptool: coast masks for the rendezvous planner (k-means from an image, render, compare)"};
+  CLI::App app{
+      "rdv-maptool: coast masks for the rendezvous planner (import a coastline, k-means from an image, render, "
+      "compare)"};
   app.require_subcommand(1);
 
   auto* km = app.add_subcommand("kmeans", "cluster a colour image with k-means (paper Eq. 15) into a water mask");
@@ -241,7 +362,12 @@ int main(int argc, char** argv) {
   std::string info_map;
   info->add_option("--map", info_map, "mask .pgm with its .txt")->required();
 
+  ImportCli import_cli;
+  CLI::App* im = nullptr;
+  add_import_command(app, im, import_cli);
+
   CLI11_PARSE(app, argc, argv);
+  if (im->parsed()) return run_import(import_cli);
   if (km->parsed()) return run_kmeans(image, k, seed, max_iter, rule, out, cell_m, epsg, e0, n0);
   if (rd->parsed()) return run_render(map_path, render_out, ropt);
   if (cmp->parsed()) return run_compare(a, b, min_agreement);

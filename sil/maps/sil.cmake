@@ -13,9 +13,22 @@ target_link_libraries(rdv_sil_maps PUBLIC rdv_hal rdv_fw_core rdv_fw_world_map P
 target_compile_definitions(rdv_sil_maps PRIVATE RDV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(rdv_sil_maps PRIVATE -Wall -Wextra)
 
-# rdv-maptool kmeans|render|compare|info (see sil/maps/maptool_main.cpp and docs/ocean-map.md).
+# Importing a site's coastline (docs/maps.md): GDAL/OGR (Debian libgdal-dev, scripts/packages.d/
+# maps.list) reads vector coastlines and raster land masks; host-only, the firmware never sees it.
+find_package(GDAL CONFIG QUIET)
+if(NOT TARGET GDAL::GDAL)
+  find_package(GDAL REQUIRED)  # CMake's FindGDAL module
+endif()
+add_library(rdv_sil_mapimport STATIC
+  maps/map_import.cpp)
+target_include_directories(rdv_sil_mapimport PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(rdv_sil_mapimport PUBLIC rdv_sil_maps PRIVATE GDAL::GDAL)
+target_compile_options(rdv_sil_mapimport PRIVATE -Wall -Wextra)
+
+# rdv-maptool kmeans|render|compare|info|import (sil/maps/maptool_main.cpp,
+# docs/ocean-map.md, docs/maps.md).
 add_executable(rdv-maptool maps/maptool_main.cpp)
-target_link_libraries(rdv-maptool PRIVATE rdv_sil_maps CLI11::CLI11)
+target_link_libraries(rdv-maptool PRIVATE rdv_sil_mapimport rdv_sil_maps CLI11::CLI11)
 target_compile_options(rdv-maptool PRIVATE -Wall -Wextra)
 
 # Benchmark (not a test): distance-field init time and clearance_m cost on the default map.

@@ -6,7 +6,7 @@ if(RDV_BUILD_SIL)
                              RDV_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 endif()
 
-# Where GDAL's ogrinfo is installed (Debian gdal-bin; not required by scripts/setup.sh): the
+# Where GDAL's ogrinfo is installed (Debian gdal-bin, from scripts/packages.d/maps.list): the
 # example export opens with GDAL's GeoJSON driver, the reader QGIS uses, as one layer of 9
 # features whose geometries are all valid (SpatiaLite's ST_IsValid).
 find_program(RDV_OGRINFO ogrinfo)
