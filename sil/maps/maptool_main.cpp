@@ -4,6 +4,7 @@
 //   rdv-maptool compare --a mask.pgm --b reference.pgm [--min-agreement 0.95]
 //   rdv-maptool info --map X.pgm
 //   rdv-maptool import --input coast.gpkg --centre LON,LAT --size-m 3500 --cell-m 10 --out X.pgm
+//   rdv-maptool scenario --map X.pgm --start LON,LAT --point LON,LAT --out site.json
 #include <CLI/CLI.hpp>
 
 #include <cmath>
@@ -11,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -21,6 +23,7 @@
 #include "sil/maps/map_loader.hpp"
 #include "sil/maps/map_render.hpp"
 #include "sil/maps/png_io.hpp"
+#include "sil/maps/site_scenario.hpp"
 
 namespace maps = rdv::sil::maps;
 
@@ -316,12 +319,106 @@ int run_import(ImportCli& c) {
   return 0;
 }
 
+struct ScenarioCli {
+  maps::SiteScenarioOptions opt;
+  std::string map, start, point, out;
+  bool no_currents = false, no_obstacles = false;
+};
+
+void add_scenario_command(CLI::App& app, CLI::App*& cmd, ScenarioCli& c) {
+  cmd = app.add_subcommand("scenario", "write a scenario file for a site from its map and two lon/lat positions");
+  maps::SiteScenarioOptions& o = c.opt;
+  cmd->add_option("--map", c.map, "mask .pgm with its .txt (georeferenced: UTM)")->required();
+  cmd->add_option("--start", c.start, "the follower's start LON,LAT (WGS84)")->required();
+  cmd->add_option("--point", c.point, "the rendezvous point LON,LAT (WGS84)")->required();
+  cmd->add_option("--out", c.out, "output scenario .json")->required();
+  cmd->add_option("--map-file", o.map_file, "what to write as map.file (default: relative to --out's folder)");
+  cmd->add_option("--name", o.name, "scenario name (default: the output's stem)");
+  cmd->add_option("--description", o.description, "scenario description");
+  cmd->add_option("--seed", o.seed, "base seed")->capture_default_str();
+  cmd->add_option("--depth-m", o.depth_m, "depth of the start, the rendezvous and the leader")->capture_default_str();
+  cmd->add_option("--request-time-s", o.request_time_s, "the leader's first broadcast")->capture_default_str();
+  cmd->add_option("--tr-s", o.tr_s, "rendezvous time Tr after the first broadcast")->capture_default_str();
+  cmd->add_option("--eps-s", o.eps_s, "arrival window eps (Eq. 12)")->capture_default_str();
+  cmd->add_option("--duration-s", o.duration_s, "simulated duration (0: request + Tr + eps + 480 s)");
+  cmd->add_option("--speed-mps", o.speed_mps, "the follower's speed V")->capture_default_str();
+  cmd->add_option("--min-clearance-m", o.min_clearance_m, "refuse positions (and leader patterns) closer to land")
+      ->capture_default_str();
+  cmd->add_option("--leader-length-m", o.leader_length_m, "the leader's rectangle, first leg")->capture_default_str();
+  cmd->add_option("--leader-width-m", o.leader_width_m, "the leader's rectangle, second leg")->capture_default_str();
+  cmd->add_option("--leader-speed-mps", o.leader_speed_mps, "the leader's speed")->capture_default_str();
+  cmd->add_option("--loiter-radius-m", o.loiter_radius_m, "the follower's loiter circle")->capture_default_str();
+  cmd->add_flag("--no-currents", c.no_currents, "no current field (default: scenario 4's Lamb vortices)");
+  cmd->add_flag("--no-obstacles", c.no_obstacles, "no obstacles (default: scenario 4's groups)");
+  cmd->add_option("--link-key", o.link_key_hex,
+                  "32 hex digits, the link's pre-shared key (default: a fresh random one)");
+}
+
+std::string random_key_hex() {
+  std::random_device rd;  // the OS's entropy: a key is configuration, never a constant in source
+  std::string hex;
+  for (int i = 0; i < 4; ++i) {
+    char b[9];
+    std::snprintf(b, sizeof b, "%08x", static_cast<unsigned>(rd()));
+    hex += b;
+  }
+  return hex;
+}
+
+int run_scenario(ScenarioCli& c) {
+  maps::SiteScenarioOptions& o = c.opt;
+  std::vector<double> v;
+  if (!parse_numbers(c.start, "--start", 2, v)) return 2;
+  o.start = {v[0], v[1]};
+  if (!parse_numbers(c.point, "--point", 2, v)) return 2;
+  o.point = {v[0], v[1]};
+  o.currents = !c.no_currents;
+  o.obstacles = !c.no_obstacles;
+  if (o.name.empty()) o.name = stem_of(c.out);
+  if (o.link_key_hex.empty()) o.link_key_hex = random_key_hex();
+  if (o.map_file.empty()) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::path dir = fs::absolute(fs::path(c.out), ec).parent_path();
+    const fs::path rel = fs::absolute(fs::path(c.map), ec).lexically_relative(dir);
+    o.map_file = !rel.empty() && *rel.begin() != ".." ? rel.string() : fs::absolute(fs::path(c.map), ec).string();
+  }
+  auto m = maps::load_map(c.map);
+  if (!m.ok()) {
+    std::fprintf(stderr, "rdv-maptool scenario: %s\n", m.error().c_str());
+    return 1;
+  }
+  if (g_map.init(m.value().view()) != rdv::Status::Ok) {
+    std::fprintf(stderr, "rdv-maptool scenario: %s: CoastMap::init refused the map\n", c.map.c_str());
+    return 1;
+  }
+  auto s = maps::make_site_scenario(m.value(), g_map, o);
+  if (!s.ok()) {
+    std::fprintf(stderr, "rdv-maptool scenario: %s\n", s.error().c_str());
+    return 1;
+  }
+  std::ofstream f(c.out);
+  f << s.value().json.dump(2) << '\n';
+  f.close();
+  if (!f) {
+    std::fprintf(stderr, "rdv-maptool scenario: %s: write error\n", c.out.c_str());
+    return 1;
+  }
+  const auto& sc = s.value();
+  std::printf(
+      "scenario: start local N %.1f E %.1f, rendezvous N %.1f E %.1f (%.0f m apart), leader %g x %g m course %g; "
+      "wrote %s\n",
+      sc.start_north_m, sc.start_east_m, sc.point_north_m, sc.point_east_m, sc.distance_m, sc.leader_length_m,
+      sc.leader_width_m, sc.leader_course_deg, c.out.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
       "rdv-maptool: coast masks for the rendezvous planner (import a coastline, k-means from an image, render, "
-      "compare)"};
+      "compare, site scenarios)"};
   app.require_subcommand(1);
 
   auto* km = app.add_subcommand("kmeans", "cluster a colour image with k-means (paper Eq. 15) into a water mask");
@@ -365,9 +462,13 @@ int main(int argc, char** argv) {
   ImportCli import_cli;
   CLI::App* im = nullptr;
   add_import_command(app, im, import_cli);
+  ScenarioCli scenario_cli;
+  CLI::App* sc = nullptr;
+  add_scenario_command(app, sc, scenario_cli);
 
   CLI11_PARSE(app, argc, argv);
   if (im->parsed()) return run_import(import_cli);
+  if (sc->parsed()) return run_scenario(scenario_cli);
   if (km->parsed()) return run_kmeans(image, k, seed, max_iter, rule, out, cell_m, epsg, e0, n0);
   if (rd->parsed()) return run_render(map_path, render_out, ropt);
   if (cmp->parsed()) return run_compare(a, b, min_agreement);

@@ -15,17 +15,19 @@ target_compile_options(rdv_sil_maps PRIVATE -Wall -Wextra)
 
 # Importing a site's coastline (docs/maps.md): GDAL/OGR (Debian libgdal-dev, scripts/packages.d/
 # maps.list) reads vector coastlines and raster land masks; host-only, the firmware never sees it.
+# The site scenario writer converts lon/lat through sil/geo (PROJ).
 find_package(GDAL CONFIG QUIET)
 if(NOT TARGET GDAL::GDAL)
   find_package(GDAL REQUIRED)  # CMake's FindGDAL module
 endif()
 add_library(rdv_sil_mapimport STATIC
-  maps/map_import.cpp)
+  maps/map_import.cpp
+  maps/site_scenario.cpp)
 target_include_directories(rdv_sil_mapimport PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(rdv_sil_mapimport PUBLIC rdv_sil_maps PRIVATE GDAL::GDAL)
+target_link_libraries(rdv_sil_mapimport PUBLIC rdv_sil_maps rdv_sil_geo PRIVATE GDAL::GDAL)
 target_compile_options(rdv_sil_mapimport PRIVATE -Wall -Wextra)
 
-# rdv-maptool kmeans|render|compare|info|import (sil/maps/maptool_main.cpp,
+# rdv-maptool kmeans|render|compare|info|import|scenario (sil/maps/maptool_main.cpp,
 # docs/ocean-map.md, docs/maps.md).
 add_executable(rdv-maptool maps/maptool_main.cpp)
 target_link_libraries(rdv-maptool PRIVATE rdv_sil_mapimport rdv_sil_maps CLI11::CLI11)

@@ -1,5 +1,5 @@
 # tests/sil_mapimport: site maps (issue 17, docs/maps.md). rdv-maptool import through GDAL on the
-# shipped GSHHG extract and on made-up polygons and rasters. Host only.
+# shipped GSHHG extract and on made-up polygons and rasters, and rdv-maptool scenario. Host only.
 if(RDV_BUILD_SIL)
   find_package(GDAL CONFIG QUIET)  # the test writes its own GeoTIFFs and Shapefile with GDAL
   if(NOT TARGET GDAL::GDAL)
@@ -9,6 +9,9 @@ if(RDV_BUILD_SIL)
   rdv_add_cpputest(test_map_import SOURCES test_map_import.cpp LIBS rdv_sil_mapimport GDAL::GDAL
                    LABELS sil map mapimport)
   target_compile_definitions(test_map_import PRIVATE RDV_SOURCE_DIR="${PROJECT_SOURCE_DIR}" RDV_TEST_TMP_DIR="${_tmp}")
+  rdv_add_cpputest(test_site_scenario SOURCES test_site_scenario.cpp LIBS rdv_sil_mapimport rdv_sil_run
+                   LABELS sil map mapimport)
+  target_compile_definitions(test_site_scenario PRIVATE RDV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
   set(_data ${PROJECT_SOURCE_DIR}/sil/data)
   set(_maptool $<TARGET_FILE:rdv-maptool>)
@@ -23,6 +26,15 @@ if(RDV_BUILD_SIL)
   add_test(NAME sil_mapimport.cli_refuses_window_above_capacity
     COMMAND sh -c "mkdir -p ${_tmp}; if ${_maptool} import --input ${_data}/coast/sa_sjb_reevesby_gshhg_f.gpkg --centre 136.272,-34.535 --size-m 4000 --cell-m 10 --out ${_tmp}/too_big.pgm 2> ${_tmp}/too_big.err; then exit 1; fi; cat ${_tmp}/too_big.err; grep -q 'rdv-maptool import: window: 400 x 400 = 160000 cells of 10 m is larger than the map capacity' ${_tmp}/too_big.err")
   set_tests_properties(sil_mapimport.cli_refuses_window_above_capacity PROPERTIES LABELS "sil;map;mapimport")
+
+  # A site scenario, written from lon/lat positions on the imported map, loads with the strict
+  # reader and flies: `rdv-sim run` exits 0. Tr = 900 s and no obstacles keep the mission short
+  # (about 1 s of CPU); the file is flown as written. The map is imported again here so that the
+  # test stands alone.
+  set(_site ${_tmp}/cli_site.json)
+  add_test(NAME sil_mapimport.cli_site_scenario_flies
+    COMMAND sh -c "mkdir -p ${_tmp} && ${_maptool} import --input ${_data}/coast/sa_sjb_reevesby_gshhg_f.gpkg --centre 136.272,-34.535 --size-m 3500 --out ${_tmp}/site_map.pgm && ${_maptool} scenario --map ${_tmp}/site_map.pgm --start 136.2600,-34.5400 --point 136.2660,-34.5260 --tr-s 900 --no-obstacles --link-key 00112233445566778899aabbccddeeff --out ${_site} && $<TARGET_FILE:rdv-sim> run --scenario ${_site} --quiet --out ${_tmp}/cli_site_run")
+  set_tests_properties(sil_mapimport.cli_site_scenario_flies PROPERTIES LABELS "sil;map;mapimport")
 
   # The shipped extract is what scripts/gshhg_extract.sh makes, byte for byte (only where GMT,
   # the full-resolution GSHHG and ogr2ogr are installed: the other tests never need GMT).
