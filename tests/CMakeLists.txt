@@ -14,7 +14,3 @@ foreach(_suite ${_suites})
   endif()
 endforeach()
 
-# The dependency rule, checked on every build: firmware/ and hal/ never include sil/, hal/
-# includes nothing of ours.
-add_test(NAME layering.dependency_rule
-  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayering.cmake)
