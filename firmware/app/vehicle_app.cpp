@@ -7,21 +7,7 @@
 namespace rdv::app {
 namespace {
 
-using Task = sched::Task<VehicleApp>;
-
-// The vehicle's timing contract (docs/app.md). Budgets are worst cases measured on the host
-// (`bench_app`), with margin; a vehicle port re-measures them on its computer.
-constexpr std::array<Task, 8> kTaskTable = {{
-    {"navigation", &VehicleApp::task_navigation, 20, 500, 0},
-    {"sonar", &VehicleApp::task_sonar, 5, 2000, 1},
-    {"hadcp", &VehicleApp::task_hadcp, 5, 2000, 2},
-    {"modem", &VehicleApp::task_modem, 5, 1000, 3},
-    {"mission", &VehicleApp::task_mission, 5, 3000, 4},
-    {"guidance", &VehicleApp::task_guidance, 10, 500, 5},
-    {"planner", &VehicleApp::task_planner, 20, 25000, 6},
-    {"telemetry", &VehicleApp::task_telemetry, 1, 1000, 7},
-}};
-RDV_CHECK_TASK_TABLE(kTaskTable, VehicleApp::kLoopHz, cap::kMaxTasks);
+RDV_CHECK_TASK_TABLE(VehicleApp::kTaskTable, VehicleApp::kLoopHz, cap::kMaxTasks);
 
 float seconds(hal::TimeUs t) { return static_cast<float>(static_cast<double>(t) * 1e-6); }
 
@@ -33,8 +19,6 @@ VehicleApp::VehicleApp(const VehicleHal& hal)
       link_(hal.modem),
       scheduler_(kTaskTable, kLoopHz, hal.clock, hal.log, *this) {}
 
-std::size_t VehicleApp::task_count() const { return kTaskTable.size(); }
-const sched::Task<VehicleApp>& VehicleApp::task(std::size_t i) const { return kTaskTable[i]; }
 const sched::TaskStats& VehicleApp::task_stats(std::size_t i) const { return scheduler_.stats(i); }
 
 Status VehicleApp::init(const AppConfig& config) {

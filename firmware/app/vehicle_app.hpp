@@ -69,8 +69,8 @@ class VehicleApp {
   const comms::Link& link() const { return link_; }
   const hal::NavEstimate& nav() const { return nav_; }
   const hal::AutopilotSetpoint& setpoint() const { return setpoint_; }
-  std::size_t task_count() const;
-  const sched::Task<VehicleApp>& task(std::size_t i) const;
+  static constexpr std::size_t task_count() { return kTaskTable.size(); }
+  static const sched::Task<VehicleApp>& task(std::size_t i) { return kTaskTable[i]; }
   const sched::TaskStats& task_stats(std::size_t i) const;
   std::uint32_t frame_overruns() const { return scheduler_.frame_overruns(); }
   std::uint32_t sensor_rejections() const { return sensor_rejections_; }
@@ -84,6 +84,22 @@ class VehicleApp {
   static void task_planner(VehicleApp& a);
   static void task_guidance(VehicleApp& a);
   static void task_telemetry(VehicleApp& a);
+
+  // The vehicle's timing contract, in priority order (docs/app.md, checked against this table
+  // by the app.doc_matches_code test). The budgets are not measured yet: they are first guesses
+  // that fit the loop (utilisation 556 ms/s); the speed issue's `bench_app` will set them from
+  // measurements, and a vehicle port re-measures them on its computer.
+  // The row count sizes the scheduler (and task_count()).
+  static constexpr auto kTaskTable = std::to_array<sched::Task<VehicleApp>>({
+      {"navigation", &VehicleApp::task_navigation, 20, 500, 0},
+      {"sonar", &VehicleApp::task_sonar, 5, 2000, 1},
+      {"hadcp", &VehicleApp::task_hadcp, 5, 2000, 2},
+      {"modem", &VehicleApp::task_modem, 5, 1000, 3},
+      {"mission", &VehicleApp::task_mission, 5, 3000, 4},
+      {"guidance", &VehicleApp::task_guidance, 10, 500, 5},
+      {"planner", &VehicleApp::task_planner, 20, 25000, 6},
+      {"telemetry", &VehicleApp::task_telemetry, 1, 1000, 7},
+  });
 
  private:
   float now_s() const { return static_cast<float>(static_cast<double>(hal_.clock.now_us()) * 1e-6); }
@@ -103,7 +119,7 @@ class VehicleApp {
   hal::AutopilotSetpoint setpoint_{};
   std::uint32_t sensor_rejections_ = 0;
   bool ready_ = false;
-  sched::Scheduler<VehicleApp, 8> scheduler_;
+  sched::Scheduler<VehicleApp, kTaskTable.size()> scheduler_;
 };
 
 }  // namespace rdv::app
