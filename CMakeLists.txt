@@ -23,6 +23,7 @@ else()
 endif()
 option(RDV_BUILD_SIL "Build the SIL host, its tools and benchmarks (host only)" ${_rdv_sil_default})
 option(RDV_BUILD_FUZZ "Build the libFuzzer targets of tests/fuzz and their smoke tests (clang; preset fuzz)" OFF)
+option(RDV_LINT "Add the format and lint tests of firmware/ and hal/ (clang-format, clang-tidy; preset host)" OFF)
 
 include(Determinism)   # -ffp-contract=off everywhere, refuses fast-math
 include(Warnings)      # rdv_strict_warnings(): warnings as errors for firmware/ and hal/

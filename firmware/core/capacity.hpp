@@ -14,7 +14,7 @@ inline constexpr std::size_t kMaxTasks = 16;
 
 // --- world: map ------------------------------------------------------------------------------
 // The paper's raster: 350 x 350 cells (3.5 km at 10 m, or 35 km at 100 m per cell).
-inline constexpr std::size_t kMapMaxCells = 350 * 350;
+inline constexpr std::size_t kMapMaxCells = std::size_t{350} * 350;
 // Longest raster side accepted (a narrow corridor map may be long and thin).
 inline constexpr std::size_t kMapMaxSide = 1024;
 // Distance-field nodes: the raster plus a one-cell land ring around it (outside is land), so

@@ -152,7 +152,7 @@ void CoastMap::compute_edt() {
   // A land node with no water anywhere (an all-land raster): deeper than any real distance.
   const float far_m = static_cast<float>(nr + nc) * h;
   for (std::int32_t R = 0; R < nr; ++R) {
-    float* row = &field_[static_cast<std::uint32_t>(R) * stride_];
+    float* row = &field_[static_cast<std::size_t>(R) * stride_];
     for (std::int32_t C = 0; C < nc; ++C) {
       const bool w = is_water_node(R, C);
       const std::int32_t g = row[C] < 0.0f ? kNone : static_cast<std::int32_t>(row[C]);
