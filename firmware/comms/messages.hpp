@@ -1,5 +1,5 @@
 // comms/messages.hpp — the mission messages between leader and follower (paper Sec. 2, with the
-// imperfect link of MODEL.md "Rendezvous"), as plain structs with units in their names, and the
+// imperfect link of docs/model.md "Rendezvous"), as plain structs with units in their names, and the
 // quantisation of every field on the wire. Owns: the catalogue and the ranges/resolutions.
 // Never: allocates, reads a clock, or knows about frames, CRCs or retries (frame_codec, link).
 #pragma once

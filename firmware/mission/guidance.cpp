@@ -47,7 +47,7 @@ void Guidance::hold(const Vec3f& point_m) {
 }
 
 float Guidance::crab_heading(const Vec3f& dir, const Vec3f& c) const {
-  // The same crab triangle as the cost (MODEL.md): ground speed s along dir solves
+  // The same crab triangle as the cost (docs/model.md): ground speed s along dir solves
   // |s dir - c| = V; the heading is the direction of the water velocity s dir - c.
   const float v = config_.speed_mps;
   const float cpar = c.x() * dir.x() + c.y() * dir.y();

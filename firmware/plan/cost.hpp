@@ -1,4 +1,4 @@
-// plan/cost.hpp — the rendezvous cost of one candidate path (paper Eq. 3-14 as MODEL.md fixes
+// plan/cost.hpp — the rendezvous cost of one candidate path (paper Eq. 3-14 as docs/model.md fixes
 // them): B-spline samples -> crab-angle kinematics in the current -> segment times, tf and the
 // states u, v, w, theta, psi, r -> every term of Eq. 14 with its weight, clearance to the coast
 // along whole segments and to each obstacle where it will be when the vehicle gets there.
@@ -67,7 +67,7 @@ struct CostBreakdown {
   float surge = 0.0f;  // mean over segments of max(0, |u| - u_max)^2 / u_max^2
   float sway = 0.0f;
   float pitch = 0.0f;
-  float yaw_rate = 0.0f;     // normalised by r_max (MODEL.md: the paper's theta_max is a typo)
+  float yaw_rate = 0.0f;     // normalised by r_max (docs/model.md: the paper's theta_max is a typo)
   float time_window = 0.0f;  // max(0, |tf - Tr| - eps)^2 / eps^2
   float collision = 0.0f;    // sum of min(0, d)^2 / margin^2 (coast, obstacles, depth limits)
   float terminal = 0.0f;     // |X(end) - Xf|^2 / scale^2

@@ -1,7 +1,7 @@
 // plan/planner.hpp — the online planner of the paper's Sec. 3.2 / Fig. 3: plans in bounded
 // slices of cost evaluations (anytime), warm-starts re-plans from the path being flown shifted
 // to the current state, and accepts a new path only if it is feasible; otherwise the previous
-// path stays. Also the re-planning triggers of MODEL.md.
+// path stays. Also the re-planning triggers of docs/model.md.
 // Owns: the B-spline basis, the cost, the optimizer and the accepted path. Never: allocates,
 // reads the clock or sensors, or runs more than `evaluations_per_slice` evaluations per slice.
 #pragma once
@@ -103,7 +103,7 @@ class Planner {
   bool configured_ = false;
 };
 
-// Re-planning triggers (MODEL.md "Online replanning").
+// Re-planning triggers (docs/model.md "Online replanning").
 enum class ReplanReason : std::uint8_t {
   None,
   CurrentUpdate,       // the current estimate moved significantly

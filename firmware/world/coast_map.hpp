@@ -1,5 +1,5 @@
 // world/coast_map.hpp — the static no-go zone: the land/water raster and its signed distance
-// field (paper Sec. 4.1; MODEL.md "Ocean"; docs/ocean-map.md).
+// field (paper Sec. 4.1; docs/model.md "Ocean"; docs/ocean-map.md).
 // Owns: a copy of the occupancy raster and the exact Euclidean signed distance field, computed
 // once at init into member storage sized by cap::kMapMaxFieldNodes. Never: allocates, reads files
 // (the raster arrives through hal::MissionData), or changes after init.

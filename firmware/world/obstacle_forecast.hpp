@@ -1,6 +1,6 @@
 // world/obstacle_forecast.hpp — what the planner needs of one tracked obstacle: a sphere moving
 // with constant velocity whose position uncertainty grows while it is unobserved
-// (paper Eq. 16-18; MODEL.md: collision boundary = radius + 2 sigma).
+// (paper Eq. 16-18; docs/model.md: collision boundary = radius + 2 sigma).
 // Owns: the prediction formula, shared by the tracker (producer) and the cost (consumer).
 // Never: allocates or reads the clock (time is an argument).
 #pragma once
@@ -50,7 +50,7 @@ struct ObstacleForecast {
     const float s = sigma0_m + sigma_v_mps * dt;
     return fm::sqrtf(s * s + sigma_growth_m2_per_s * dt + accel_psd_m2_per_s3 * dt * dt * dt / 3.0f);
   }
-  // 2-sigma collision boundary at t_s (MODEL.md): radius + 2 sigma(t); with sigma_v and the
+  // 2-sigma collision boundary at t_s (docs/model.md): radius + 2 sigma(t); with sigma_v and the
   // acceleration term zero this is radius + 2 sqrt(sigma0^2 + q (t - t0)).
   float boundary_at(float t_s) const { return radius_m + 2.0f * sigma_at(t_s); }
 };

@@ -19,7 +19,7 @@ namespace rdv::world {
 // The box contacts must fall in (local NED, metres): the operating volume of the mission.
 // A contact outside it is a false echo (surface, sea floor, beyond the map) and is rejected.
 struct OperatingVolume {
-  float north_min_m = 0.0f, north_max_m = 3500.0f;  // MODEL.md: 3500 m x 3500 m x 1000 m
+  float north_min_m = 0.0f, north_max_m = 3500.0f;  // docs/model.md: 3500 m x 3500 m x 1000 m
   float east_min_m = 0.0f, east_max_m = 3500.0f;
   float depth_min_m = 0.0f, depth_max_m = 1000.0f;
 };
@@ -115,7 +115,7 @@ class ObstacleTracker {
   std::size_t forecasts(ObstacleForecast* out, std::size_t capacity) const;
 
   // Moves when a new track is confirmed or an update lands outside the boundary announced for
-  // its track; the re-planner compares it with the version it planned on (MODEL.md triggers).
+  // its track; the re-planner compares it with the version it planned on (docs/model.md triggers).
   std::uint32_t version() const { return version_; }
   // The re-planner calls this right after reading forecasts() for a plan: later breaches are
   // measured against what it planned on. (Each version increment also re-announces all tracks.)

@@ -127,7 +127,7 @@ class Builder {
 
   bool add_circle(const GeoCircle& c, std::size_t index) {
     const std::string what = "obstacle " + std::to_string(index) + " (id " + std::to_string(c.id) + ")";
-    const double boundary_m = c.radius_m + 2.0 * c.sigma_m;  // MODEL.md: radius + 2 sigma
+    const double boundary_m = c.radius_m + 2.0 * c.sigma_m;  // docs/model.md: radius + 2 sigma
     if (!std::isfinite(c.radius_m) || !std::isfinite(c.sigma_m) || !std::isfinite(c.t_s) || c.radius_m < 0.0 ||
         c.sigma_m < 0.0 || !(boundary_m > 0.0)) {
       error = what + ": radius/sigma/time must be finite, non-negative, with a positive boundary";

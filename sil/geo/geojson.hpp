@@ -27,7 +27,7 @@ GeoPath planned_path(int plan_index, double accepted_t_s, double tf_s, double co
 GeoPath flown_path(std::vector<std::array<double, 3>> ned);
 
 // An obstacle at time t_s: centre, radius and 1-sigma position uncertainty. Its collision
-// boundary (MODEL.md) is the circle of radius radius_m + 2 sigma_m, written as a Polygon of
+// boundary (docs/model.md) is the circle of radius radius_m + 2 sigma_m, written as a Polygon of
 // GeoJsonOptions::circle_vertices vertices placed in UTM metres around the centre, counter-
 // clockwise, then converted; and (GeoJsonOptions::obstacle_centres) a Point at the centre with
 // kind "<kind>_centre".

@@ -1,4 +1,4 @@
-// sil/ocean/currents_truth.hpp — the truth of the ocean current (paper Eq. 19-22, MODEL.md
+// sil/ocean/currents_truth.hpp — the truth of the ocean current (paper Eq. 19-22, docs/model.md
 // "Ocean"): a sum of Lamb-Oseen vortices per depth plane, planes linked by recursive Gaussian
 // noise, a vertical component from Eq. 21 and a Gaussian random walk of the vortex parameters
 // every update period (Eq. 22). Host-only; the firmware never sees this, only a gridded forecast
@@ -20,7 +20,7 @@ namespace rdv::sil {
 
 struct VortexFieldParams {
   int vortex_count = 50;        // paper Sec. 6: 50 Lamb vortices
-  double peak_speed_mps = 1.0;  // the field's largest horizontal speed at t = 0 (MODEL.md)
+  double peak_speed_mps = 1.0;  // the field's largest horizontal speed at t = 0 (docs/model.md)
   double radius_min_m = 200.0;  // vortex radius l, drawn uniformly in [min, max]
   double radius_max_m = 500.0;
   double layer_noise = 0.1;      // relative sigma of the plane-to-plane step (recursive noise)

@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
   app.add_option("--zoom-at", zoom_at, "window centre as a fraction of the leg")->check(CLI::Range(0.0, 1.0));
   CLI11_PARSE(app, argc, argv);
 
-  // Scenario: vehicle leg from the south-west to the north-east of the 3.5 km volume (MODEL.md).
+  // Scenario: vehicle leg from the south-west to the north-east of the 3.5 km volume (docs/model.md).
   const Vec3d start(300.0, 300.0, 100.0), dest(3200.0, 3200.0, 100.0);
   std::vector<rdv::sil::ObstacleTruthParams> groups;
   for (ObstacleKind k : {ObstacleKind::QuasiStatic, ObstacleKind::Moving, ObstacleKind::Dynamic}) {

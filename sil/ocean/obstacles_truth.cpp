@@ -1,4 +1,4 @@
-// sil/ocean/obstacles_truth.cpp — obstacle truth generators (paper Eq. 16-18 as fixed by MODEL.md
+// sil/ocean/obstacles_truth.cpp — obstacle truth generators (paper Eq. 16-18 as fixed by docs/model.md
 // and docs/ocean-obstacles.md).
 #include "sil/ocean/obstacles_truth.hpp"
 
@@ -172,7 +172,7 @@ void ObstacleTruth::advance(double dt_s, const CurrentFn& current) {
     Entry& e = entries_[i];
     const ObstacleTruthParams& p = e.params;
     if (o.kind == ObstacleKind::Dynamic) {
-      // Eq. 18 as MODEL.md fixes it: dp/dt = v_self + drift_gain * c(p), midpoint rule, plus the
+      // Eq. 18 as docs/model.md fixes it: dp/dt = v_self + drift_gain * c(p), midpoint rule, plus the
       // white position noise X ~ N(0, sigma3) as N(0, q h) per horizontal axis per sub-step.
       const int n = std::max(1, static_cast<int>(std::ceil(dt_s / p.max_substep_s - 1e-9)));
       const double h = dt_s / n;

@@ -1,12 +1,12 @@
 // sil/ocean/obstacles_truth.hpp — the truth of the uncertain obstacles (paper Sec. 4.2,
-// Eq. 16-18; MODEL.md "Ocean"): quasi-static (fixed centre, uncertainty growing linearly with
+// Eq. 16-18; docs/model.md "Ocean"): quasi-static (fixed centre, uncertainty growing linearly with
 // time), moving (random walk, Eq. 17) and dynamic (self-propelled plus current drift, Eq. 18).
 // Host-only; the firmware never sees this, only sonar contacts made from it. Every draw comes
 // from rdv::Pcg32 streams derived from the group's seed, so a seed gives the same obstacles.
 //
 // Frame: local NED, metres (x north, y east, z depth down), seconds. Each obstacle is a sphere
 // of nominal radius r0 with a 1-sigma position uncertainty sigma(t); the collision boundary the
-// scenario intends is r0 + 2 sigma(t) (MODEL.md, the paper's 98 % sphere).
+// scenario intends is r0 + 2 sigma(t) (docs/model.md, the paper's 98 % sphere).
 #pragma once
 #include <cstdint>
 #include <functional>

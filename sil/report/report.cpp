@@ -1126,7 +1126,7 @@ bool render_report(const std::string& dir, std::string& html, std::string& error
     << num(jnum(lim, "r_max_radps") * kDeg, 0) << "°/s, depth " << num(jnum(lim, "depth_min_m"), 0) << "–"
     << num(jnum(lim, "depth_max_m"), 0)
     << " m (Eq. 11). u, v, w are the body-frame components of the ground velocity "
-       "(MODEL.md).</p>\n"
+       "(docs/model.md).</p>\n"
     << figure_states(d);
 
   o << "<h2>Messages</h2>\n<p>Acoustic frames on the channel and the mission's message events; the planner lane marks "

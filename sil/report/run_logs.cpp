@@ -198,7 +198,7 @@ void ReportLogs::frame(double t_s, std::uint64_t frame, const sim::VehiclePose& 
   prev_heading_ = pose.heading_rad;
   prev_t_ = t_s;
   if (frame % 10 != 0) return;
-  // Body-frame components of the ground velocity, as the cost defines u, v, w (MODEL.md).
+  // Body-frame components of the ground velocity, as the cost defines u, v, w (docs/model.md).
   const Eigen::Vector3d& g = pose.ground_velocity_mps;
   const double cp = std::cos(pose.heading_rad), sp = std::sin(pose.heading_rad);
   const double ct = std::cos(pose.pitch_rad), st = std::sin(pose.pitch_rad);

@@ -58,7 +58,7 @@ struct Scenario {
   std::string instance_key;
   std::uint64_t seed = 1;  // base seed: every component seed is derived from it unless given
   double duration_s = 2400.0;
-  double depth_max_m = 200.0;  // operating volume depth (MODEL.md allows 1000 m)
+  double depth_max_m = 200.0;  // operating volume depth (docs/model.md allows 1000 m)
   MapSpec map;
   VortexFieldParams currents;
   bool currents_enabled = true;

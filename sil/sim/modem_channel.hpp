@@ -21,7 +21,7 @@ enum class Endpoint : std::uint8_t { Leader = 0, Follower = 1 };
 const char* to_string(Endpoint e);
 
 struct ModemChannelParams {
-  double sound_speed_mps = 1500.0;  // nominal sea-water sound speed (MODEL.md)
+  double sound_speed_mps = 1500.0;  // nominal sea-water sound speed (docs/model.md)
   double bitrate_bps = 80.0;        // WHOI Micro-Modem rate 0 (FH-FSK): 32 bytes in 3.2 s
   int overhead_bits = 0;            // added to 8 * length for the airtime (preamble, header)
   // DUNE (src/Simulators/AcousticModem/SimulatedDriver.hpp, deliverySucceeds):

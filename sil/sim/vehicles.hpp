@@ -1,4 +1,4 @@
-// sil/sim/vehicles.hpp — the true motion of the two vehicles in the SIL (paper Sec. 2, MODEL.md
+// sil/sim/vehicles.hpp — the true motion of the two vehicles in the SIL (paper Sec. 2, docs/model.md
 // "Vehicle and path kinematics", "Rendezvous"): the follower flown by a simple autopilot through
 // the true current (Eq. 3), and the leader on its rectangular pattern (closed form in time).
 // Host-only truth. Never: read the firmware's estimates, a clock, or any random generator.
@@ -13,12 +13,12 @@
 
 namespace rdv::sil::sim {
 
-// The follower's low-level autopilot and its limits. Rate limits are MODEL.md's state bounds
+// The follower's low-level autopilot and its limits. Rate limits are docs/model.md's state bounds
 // (Eq. 11 defaults); the time constants are those of a small AUV (a few seconds).
 struct FollowerParams {
-  double u_max_mps = 3.5;                // MODEL.md u_max: commanded water speed is clamped to it
-  double yaw_rate_max_dps = 15.0;        // MODEL.md r_max
-  double pitch_max_deg = 20.0;           // MODEL.md theta_max
+  double u_max_mps = 3.5;                // docs/model.md u_max: commanded water speed is clamped to it
+  double yaw_rate_max_dps = 15.0;        // docs/model.md r_max
+  double pitch_max_deg = 20.0;           // docs/model.md theta_max
   double pitch_rate_max_dps = 10.0;      // elevator authority
   double heading_time_constant_s = 2.0;  // first-order heading response (before the rate limit)
   double speed_time_constant_s = 3.0;    // first-order surge response

@@ -1,6 +1,6 @@
 // SIL truth vehicles: the follower flies Eq. 3 (straight at the commanded speed, drifting with a
 // uniform current exactly as the kinematics say), its autopilot respects the yaw-rate, pitch and
-// speed limits of MODEL.md; the leader's pattern is periodic, rectangular and closed-form.
+// speed limits of docs/model.md; the leader's pattern is periodic, rectangular and closed-form.
 // References are analytic (straight lines, first-order step responses, plain geometry).
 #include <cmath>
 #include <stdexcept>
