@@ -56,4 +56,19 @@ inline constexpr std::size_t kModemAckQueue = 4;
 // Peers whose counters the link tracks (leader, follower, a spare vehicle, a topside gateway).
 inline constexpr std::size_t kMaxLinkPeers = 4;
 
+// --- planner: route front-end (plan/route.hpp) -----------------------------------------------
+// Route grid nodes, one per block of b x b map cells. 32768 gives b = 2 on every raster within
+// kMapMaxCells (350 x 350 -> 175 x 175 = 30625 nodes; the longest corridor, 1024 x 119, ->
+// 512 x 60 = 30720), so the route resolves passages to two cells; a node index fits 16 bits
+// (heap and heap positions). At 12 bytes per node the search holds 384 KB of RAM; b = 1 on the
+// paper's raster (122500 nodes, 32-bit indices, 16 bytes each) would need 1.9 MB of the 2 MiB.
+inline constexpr std::size_t kRouteMaxNodes = 32768;
+// Largest block side: a representative cell's offset in its block is packed in 4 + 4 bits with
+// 0xff meaning "no node". A node budget below ceil(rows/15) * ceil(cols/15) (576 on a 350 x 350
+// raster) is refused for that map.
+inline constexpr std::size_t kRouteMaxBlock = 15;
+// Vertices of a traced route after line-of-sight shortcutting (about one per turn, plus the ends,
+// and one per 128 grid edges of a straight run); 256 leaves a wide margin for winding water.
+inline constexpr std::size_t kRouteMaxVertices = 256;
+
 }  // namespace rdv::cap

@@ -7,3 +7,6 @@ rdv_firmware_component(plan_opt SOURCES plan/bspline.cpp plan/optimizer.cpp plan
 #   with its re-planning triggers (Sec. 3.2, Fig. 3).
 rdv_firmware_component(plan_cost SOURCES plan/cost.cpp plan/planner.cpp
   DEPENDS rdv_fw_plan_opt rdv_fw_world_map rdv_fw_world_current rdv_fw_core)
+#   plan_route: the route front-end (issue 15): a block grid of the coast map and a sliced
+#   backward Dijkstra from the rendezvous point, in the current estimate (plan/route.hpp).
+rdv_firmware_component(plan_route SOURCES plan/route.cpp DEPENDS rdv_fw_world_map rdv_fw_world_current rdv_fw_core)

@@ -1,0 +1,721 @@
+// plan/route.cpp — block grid of the coast map, backward Dijkstra from the rendezvous point,
+// connectors, line-of-sight shortcuts (see route.hpp and docs/planner.md "Route front-end").
+#include "firmware/plan/route.hpp"
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+#include "firmware/core/fmath.hpp"
+
+namespace rdv::plan {
+namespace {
+
+static_assert(cap::kRouteMaxNodes < 0xffffu, "node indices and heap places are 16-bit with 0xffff = none");
+// ceil(r/2) ceil(c/2) <= (rc + r + c + 1) / 4 with rc <= kMapMaxCells and r, c <= kMapMaxSide, so
+// r + c <= kMapMaxSide + kMapMaxCells / kMapMaxSide: every raster the map accepts gets b <= 2.
+static_assert((cap::kMapMaxCells + cap::kMapMaxSide + cap::kMapMaxCells / cap::kMapMaxSide + 2) / 4 <=
+                  cap::kRouteMaxNodes,
+              "the full node budget must give block factor 2 on every raster");
+static_assert(cap::kRouteMaxBlock <= 15, "block offsets are packed in 4 + 4 bits, 0xff = no node");
+static_assert(cap::kRouteMaxVertices >= 2 && cap::kRouteMaxVertices < 0xffffu, "vertex count is 16-bit");
+
+constexpr float kInf = __builtin_huge_valf();
+constexpr float kGroundSpeedFloorMps = 0.05f;  // the cost's (cost.cpp): slower is unflyable
+constexpr float kTinyLegM = 1e-3f;
+// Bisection levels of the segment test: a grid edge (at most ~3 blocks) is certified in pieces of
+// 1/64 of its L1 length, so an edge along a channel whose centre line clears the margin by a
+// few percent of a block still passes.
+constexpr int kBisectDepth = 6;
+// Leg time: one current sample per piece of at most this many blocks (every grid edge is one
+// piece, as the cost samples each segment at its midpoint); at most kMaxPieces per leg.
+constexpr float kPieceBlocks = 3.0f;
+constexpr int kMaxPieces = 1024;
+// Line-of-sight shortcuts look at most this many grid edges ahead of their anchor (it bounds the
+// length, hence the cost, of one segment test and leg time).
+constexpr std::uint32_t kShortcutWindow = 128;
+// A shortcut may not be slower than the grid route it replaces, up to the rounding of the times
+// to go it is compared with (a sum of up to thousands of edge times): this fraction of the
+// anchor's time to go. Without it a straight run of colinear edges fails the test at random.
+constexpr float kShortcutSlack = 1e-5f;
+
+constexpr std::uint8_t kNoRep = 0xffu;
+constexpr std::uint8_t kClosed = 0x80u;
+constexpr std::uint8_t kParentMask = 0x1fu;
+constexpr std::uint8_t kParentGoal = 16u;  // the node's connector leads to the goal itself
+constexpr std::uint8_t kParentNone = 0x1fu;
+
+// The 16 edge directions in blocks: 8 neighbours and the 8 knight moves. 0..7 point forward in
+// row-major order (a later node), k + 8 is the opposite of k (so k ^ 8 reverses a direction).
+struct Dir {
+  std::int8_t dr, dc;
+};
+constexpr Dir kDir[16] = {{0, 1},  {1, -2}, {1, -1}, {1, 0},  {1, 1},   {1, 2},   {2, -1}, {2, 1},
+                          {0, -1}, {-1, 2}, {-1, 1}, {-1, 0}, {-1, -1}, {-1, -2}, {-2, 1}, {-2, -1}};
+constexpr bool directions_pair_up() {
+  for (int k = 0; k < 8; ++k)
+    if (kDir[k + 8].dr != -kDir[k].dr || kDir[k + 8].dc != -kDir[k].dc) return false;
+  return true;
+}
+static_assert(directions_pair_up(), "direction k + 8 must be the opposite of k");
+
+inline bool finite(float x) { return x == x && x - x == 0.0f; }
+
+bool clear_rec(const world::CoastMap& coast, float an, float ae, float da, float bn, float be, float db, float margin,
+               int depth) {
+  if (!(da >= 0.0f) || !(db >= 0.0f)) return false;  // also NaN
+  if (da + db >= world::CoastMap::lipschitz_length_m(bn - an, be - ae)) return true;
+  if (depth <= 0) return false;
+  const float mn = 0.5f * (an + bn), me = 0.5f * (ae + be);
+  const float dm = coast.clearance_m(mn, me) - margin;
+  return clear_rec(coast, an, ae, da, mn, me, dm, margin, depth - 1) &&
+         clear_rec(coast, mn, me, dm, bn, be, db, margin, depth - 1);
+}
+
+}  // namespace
+
+const char* to_string(RouteError e) {
+  switch (e) {
+    case RouteError::None: return "none";
+    case RouteError::NotConfigured: return "route search not configured";
+    case RouteError::MapNotReady: return "coast map not ready";
+    case RouteError::NotFinite: return "coordinate or depth not finite";
+    case RouteError::OutsideMap: return "point outside the map";
+    case RouteError::OnLand: return "point on land";
+    case RouteError::TooCloseToCoast: return "point closer to the coast than the end margin";
+    case RouteError::MapTooLarge: return "map needs blocks above the largest for this node budget";
+    case RouteError::NoNodeInReach: return "no route node within reach by a clear segment";
+    case RouteError::NotConnected: return "not connected by water to the rendezvous point";
+    case RouteError::Unflyable: return "no flyable route (current too strong, or not connected)";
+    case RouteError::NotSearched: return "route search not finished";
+    case RouteError::TooManyVertices: return "route longer than the vertex capacity";
+  }
+  return "unknown";
+}
+
+Status to_status(RouteError e) {
+  switch (e) {
+    case RouteError::None: return Status::Ok;
+    case RouteError::NotConfigured:
+    case RouteError::MapNotReady:
+    case RouteError::NotSearched: return Status::NotReady;
+    case RouteError::NotFinite: return Status::NotFinite;
+    case RouteError::OutsideMap:
+    case RouteError::MapTooLarge: return Status::OutOfRange;
+    case RouteError::OnLand:
+    case RouteError::TooCloseToCoast: return Status::InvalidArgument;
+    case RouteError::NoNodeInReach:
+    case RouteError::NotConnected:
+    case RouteError::Unflyable: return Status::Infeasible;
+    case RouteError::TooManyVertices: return Status::Full;
+  }
+  return Status::InvalidArgument;
+}
+
+const char* to_string(RouteOutcome o) {
+  switch (o) {
+    case RouteOutcome::None: return "none";
+    case RouteOutcome::Searching: return "searching";
+    case RouteOutcome::Ready: return "ready";
+    case RouteOutcome::Failed: return "failed";
+  }
+  return "unknown";
+}
+
+// --- Route: positions along the polyline ---------------------------------------------------
+
+namespace {
+// Index k of the segment [k, k+1] holding x in the increasing array a[0..n-1] (a[0] <= x < a[n-1]).
+std::uint16_t segment_of(const float* a, std::uint16_t n, float x) {
+  std::uint16_t lo = 0, hi = static_cast<std::uint16_t>(n - 1);
+  while (hi - lo > 1) {
+    const std::uint16_t mid = static_cast<std::uint16_t>((lo + hi) / 2);
+    if (a[mid] <= x)
+      lo = mid;
+    else
+      hi = mid;
+  }
+  return lo;
+}
+}  // namespace
+
+Result<Vec3f> Route::at_time(float t) const {
+  if (count == 0) return Status::Empty;
+  if (!(t == t)) return Status::NotFinite;
+  if (count == 1 || t <= t_s[0]) return vertex_m[0];
+  if (t >= t_s[count - 1]) return vertex_m[count - 1];
+  const std::uint16_t k = segment_of(t_s, count, t);
+  const float span = t_s[k + 1] - t_s[k];
+  const float f = span > 0.0f ? (t - t_s[k]) / span : 0.0f;
+  return Vec3f(vertex_m[k] + f * (vertex_m[k + 1] - vertex_m[k]));
+}
+
+Result<Vec3f> Route::at_distance(float s) const {
+  if (count == 0) return Status::Empty;
+  if (!(s == s)) return Status::NotFinite;
+  if (count == 1 || s <= s_m[0]) return vertex_m[0];
+  if (s >= s_m[count - 1]) return vertex_m[count - 1];
+  const std::uint16_t k = segment_of(s_m, count, s);
+  const float span = s_m[k + 1] - s_m[k];
+  const float f = span > 0.0f ? (s - s_m[k]) / span : 0.0f;
+  return Vec3f(vertex_m[k] + f * (vertex_m[k + 1] - vertex_m[k]));
+}
+
+Result<float> Route::time_at_distance(float s) const {
+  if (count == 0) return Status::Empty;
+  if (!(s == s)) return Status::NotFinite;
+  if (count == 1 || s <= s_m[0]) return t_s[0];
+  if (s >= s_m[count - 1]) return t_s[count - 1];
+  const std::uint16_t k = segment_of(s_m, count, s);
+  const float span = s_m[k + 1] - s_m[k];
+  const float f = span > 0.0f ? (s - s_m[k]) / span : 0.0f;
+  return t_s[k] + f * (t_s[k + 1] - t_s[k]);
+}
+
+// --- configuration and the start of a search -----------------------------------------------
+
+Status RouteSearch::configure(const RouteConfig& c) {
+  configured_ = false;
+  outcome_ = RouteOutcome::None;
+  phase_ = Phase::Idle;
+  if (!finite(c.speed_mps) || !finite(c.margin_m) || !finite(c.end_margin_m)) return Status::NotFinite;
+  if (!(c.speed_mps > 0.0f) || !(c.margin_m > 0.0f) || !(c.end_margin_m > 0.0f) || c.end_margin_m > c.margin_m)
+    return Status::InvalidArgument;
+  if (c.max_nodes < kRouteMinNodes || c.max_nodes > cap::kRouteMaxNodes) return Status::OutOfRange;
+  speed_mps_ = c.speed_mps;
+  margin_m_ = c.margin_m;
+  end_margin_m_ = c.end_margin_m;
+  max_nodes_ = c.max_nodes;
+  error_ = RouteError::None;
+  configured_ = true;
+  return Status::Ok;
+}
+
+RouteConfig RouteSearch::config() const {
+  RouteConfig c;
+  if (!configured_) return c;
+  c.speed_mps = speed_mps_;
+  c.margin_m = margin_m_;
+  c.end_margin_m = end_margin_m_;
+  c.max_nodes = max_nodes_;
+  return c;
+}
+
+void RouteSearch::fail(RouteError e) {
+  error_ = e;
+  outcome_ = RouteOutcome::Failed;
+  phase_ = Phase::Done;
+}
+
+bool RouteSearch::same_grid(const world::CoastMap& coast) const {
+  return grid_ready_ && grid_map_ == &coast && map_rows_ == coast.rows() && map_cols_ == coast.cols() &&
+         map_cell_m_ == coast.cell_m() && map_south_m_ == coast.south_m() && map_west_m_ == coast.west_m() &&
+         map_water_cells_ == coast.water_cells() && grid_margin_m_ == margin_m_ && grid_max_nodes_ == max_nodes_;
+}
+
+Status RouteSearch::begin(const Vec3f& goal_m, float depth_m, const world::CoastMap& coast,
+                          const world::CurrentField* current) {
+  heap_size_ = 0;
+  labelled_ = 0;
+  expansions_ = 0;
+  if (!configured_) {
+    outcome_ = RouteOutcome::Failed;
+    phase_ = Phase::Done;
+    return Status::NotReady;  // error() says NotConfigured
+  }
+  if (!coast.ready()) {
+    fail(RouteError::MapNotReady);
+    return Status::NotReady;
+  }
+  if (!same_grid(coast)) {
+    // The smallest block factor within the node budget.
+    std::uint32_t b = 1;
+    const std::uint32_t rows = coast.rows(), cols = coast.cols();
+    while (b <= cap::kRouteMaxBlock && ((rows + b - 1) / b) * ((cols + b - 1) / b) > max_nodes_) ++b;
+    if (b > cap::kRouteMaxBlock) {
+      grid_ready_ = false;
+      fail(RouteError::MapTooLarge);
+      return Status::OutOfRange;
+    }
+    grid_ready_ = false;
+    grid_map_ = &coast;
+    map_rows_ = coast.rows();
+    map_cols_ = coast.cols();
+    map_cell_m_ = coast.cell_m();
+    map_south_m_ = coast.south_m();
+    map_west_m_ = coast.west_m();
+    map_water_cells_ = coast.water_cells();
+    grid_margin_m_ = margin_m_;
+    grid_max_nodes_ = max_nodes_;
+    block_ = static_cast<std::uint8_t>(b);
+    grid_rows_ = static_cast<std::uint16_t>((rows + b - 1) / b);
+    grid_cols_ = static_cast<std::uint16_t>((cols + b - 1) / b);
+    valid_nodes_ = 0;
+    edges_ = 0;
+  }
+  coast_ = &coast;
+  std::uint32_t br = 0, bc = 0;
+  const RouteError e = finite(depth_m) ? locate(goal_m, br, bc) : RouteError::NotFinite;
+  if (e != RouteError::None) {
+    fail(e);
+    return to_status(e);
+  }
+  current_ = current;
+  goal_ = Point2{goal_m.x(), goal_m.y()};
+  goal_depth_m_ = goal_m.z();
+  depth_m_ = depth_m;
+  const std::uint32_t n = nodes();
+  for (std::uint32_t i = 0; i < n; ++i) {
+    time_[i] = kInf;
+    parent_[i] = kParentNone;
+    heap_pos_[i] = kNoNode;
+  }
+  cursor_ = 0;
+  phase_ = grid_ready_ ? Phase::Seed : Phase::Represent;
+  outcome_ = RouteOutcome::Searching;
+  error_ = RouteError::None;
+  return Status::Ok;
+}
+
+RouteError RouteSearch::locate(const Vec3f& p, std::uint32_t& block_row, std::uint32_t& block_col) const {
+  if (!finite(p.x()) || !finite(p.y()) || !finite(p.z())) return RouteError::NotFinite;
+  const world::CoastMap& m = *coast_;
+  if (!(p.x() >= m.south_m() && p.x() < m.north_m() && p.y() >= m.west_m() && p.y() < m.east_m()))
+    return RouteError::OutsideMap;
+  std::uint32_t r = static_cast<std::uint32_t>((m.north_m() - p.x()) / m.cell_m());
+  std::uint32_t c = static_cast<std::uint32_t>((p.y() - m.west_m()) / m.cell_m());
+  if (r >= m.rows()) r = m.rows() - 1u;  // float rounding at the southern / eastern edge
+  if (c >= m.cols()) c = m.cols() - 1u;
+  block_row = r / block_;
+  block_col = c / block_;
+  const float d = m.clearance_m(p.x(), p.y());
+  if (!(d > 0.0f)) return RouteError::OnLand;
+  if (d < end_margin_m_) return RouteError::TooCloseToCoast;
+  return RouteError::None;
+}
+
+// --- the sliced work ------------------------------------------------------------------------
+
+std::uint32_t RouteSearch::step(std::uint32_t max_work) {
+  std::uint32_t done = 0;
+  while (done < max_work && !finished()) {
+    switch (phase_) {
+      case Phase::Represent:
+        prepare_node(cursor_++);
+        if (cursor_ == nodes()) {
+          cursor_ = 0;
+          phase_ = Phase::Link;
+        }
+        break;
+      case Phase::Link:
+        link_node(cursor_++);
+        if (cursor_ == nodes()) {
+          cursor_ = 0;
+          grid_ready_ = true;
+          phase_ = Phase::Seed;
+        }
+        break;
+      case Phase::Seed: seed_goal(); break;
+      case Phase::Expand: expand(); break;
+      case Phase::Idle:
+      case Phase::Done: return done;  // not reached: finished() or never begun
+    }
+    ++done;
+  }
+  return done;
+}
+
+RouteSearch::Point2 RouteSearch::rep_point(std::uint32_t i) const {
+  const std::uint32_t r = (i / grid_cols_) * block_ + (rep_[i] >> 4);
+  const std::uint32_t c = (i % grid_cols_) * block_ + (rep_[i] & 0x0fu);
+  return Point2{coast_->cell_north_m(static_cast<std::uint16_t>(r)),
+                coast_->cell_east_m(static_cast<std::uint16_t>(c))};
+}
+
+// The block's node: its water cell of largest clearance (so a channel crossing the block keeps a
+// node on its centre line), with clearance counted only up to margin + one block, so that in open
+// water the node sits at the block's centre (a regular lattice, whose edges have the exact
+// directions); ties go to the cell nearest the centre, then the first in row-major order.
+void RouteSearch::prepare_node(std::uint32_t i) {
+  if (i == 0) {
+    valid_nodes_ = 0;
+    edges_ = 0;
+  }
+  const std::uint32_t b = block_;
+  const std::uint32_t r0 = (i / grid_cols_) * b, c0 = (i % grid_cols_) * b;
+  const std::uint32_t r1 = r0 + b < map_rows_ ? r0 + b : map_rows_;
+  const std::uint32_t c1 = c0 + b < map_cols_ ? c0 + b : map_cols_;
+  const std::int32_t bh = static_cast<std::int32_t>(r1 - r0), bw = static_cast<std::int32_t>(c1 - c0);
+  const float saturate = margin_m_ + static_cast<float>(b) * map_cell_m_;
+  float best_score = -kInf;
+  std::int32_t best_d2 = 0;
+  std::uint8_t best = kNoRep;
+  for (std::uint32_t r = r0; r < r1; ++r) {
+    for (std::uint32_t c = c0; c < c1; ++c) {
+      const float d = coast_->cell_clearance_m(static_cast<std::uint16_t>(r), static_cast<std::uint16_t>(c));
+      if (!(d >= margin_m_)) continue;
+      const float score = d < saturate ? d : saturate;
+      const std::int32_t ur = 2 * static_cast<std::int32_t>(r - r0) - (bh - 1);
+      const std::int32_t uc = 2 * static_cast<std::int32_t>(c - c0) - (bw - 1);
+      const std::int32_t d2 = ur * ur + uc * uc;
+      if (score > best_score || (score == best_score && d2 < best_d2)) {
+        best_score = score;
+        best_d2 = d2;
+        best = static_cast<std::uint8_t>(((r - r0) << 4) | (c - c0));
+      }
+    }
+  }
+  rep_[i] = best;
+  mask_[i] = 0;
+  if (best != kNoRep) ++valid_nodes_;
+}
+
+// Tests the node's 8 forward edges (to later nodes) once each and marks both ends.
+void RouteSearch::link_node(std::uint32_t i) {
+  if (rep_[i] == kNoRep) return;
+  const std::int32_t br = static_cast<std::int32_t>(i / grid_cols_), bc = static_cast<std::int32_t>(i % grid_cols_);
+  const Point2 a = rep_point(i);
+  for (int k = 0; k < 8; ++k) {
+    const std::int32_t rr = br + kDir[k].dr, cc = bc + kDir[k].dc;
+    if (rr < 0 || cc < 0 || rr >= grid_rows_ || cc >= grid_cols_) continue;
+    const std::uint32_t j = static_cast<std::uint32_t>(rr) * grid_cols_ + static_cast<std::uint32_t>(cc);
+    if (rep_[j] == kNoRep) continue;
+    if (!clear(a, rep_point(j), margin_m_)) continue;
+    mask_[i] = static_cast<std::uint16_t>(mask_[i] | (1u << k));
+    mask_[j] = static_cast<std::uint16_t>(mask_[j] | (1u << (k + 8)));
+    ++edges_;
+  }
+}
+
+// Connects the goal to every node within reach whose connector is clear and flyable: the
+// sources of the backward search, with the connector's time.
+void RouteSearch::seed_goal() {
+  std::uint32_t gbr = 0, gbc = 0;
+  (void)locate(Vec3f(goal_.n, goal_.e, goal_depth_m_), gbr, gbc);  // checked by begin()
+  bool clear_seen = false;
+  for (std::int32_t dr = -kRouteReachBlocks; dr <= kRouteReachBlocks; ++dr) {
+    for (std::int32_t dc = -kRouteReachBlocks; dc <= kRouteReachBlocks; ++dc) {
+      const std::int32_t rr = static_cast<std::int32_t>(gbr) + dr, cc = static_cast<std::int32_t>(gbc) + dc;
+      if (rr < 0 || cc < 0 || rr >= grid_rows_ || cc >= grid_cols_) continue;
+      const std::uint32_t j = static_cast<std::uint32_t>(rr) * grid_cols_ + static_cast<std::uint32_t>(cc);
+      if (rep_[j] == kNoRep) continue;
+      const Point2 p = rep_point(j);
+      if (!clear(p, goal_, end_margin_m_)) continue;
+      clear_seen = true;
+      const float t = leg_time_s(p, goal_);
+      if (!(t < time_[j])) continue;  // unflyable (+inf) never enters
+      if (!(time_[j] < kInf)) ++labelled_;
+      time_[j] = t;
+      parent_[j] = kParentGoal;
+      heap_push_or_decrease(static_cast<std::uint16_t>(j));
+    }
+  }
+  if (heap_size_ == 0) {
+    fail(clear_seen ? RouteError::Unflyable : RouteError::NoNodeInReach);
+    return;
+  }
+  phase_ = Phase::Expand;
+}
+
+// One Dijkstra expansion, backwards: the settled node v offers each open neighbour u the time
+// of the edge u -> v (flown towards the goal, so the current is taken in that direction) plus
+// its own time to go.
+void RouteSearch::expand() {
+  const std::uint16_t v = heap_pop();
+  parent_[v] = static_cast<std::uint8_t>(parent_[v] | kClosed);
+  ++expansions_;
+  const Point2 pv = rep_point(v);
+  const float tv = time_[v];
+  const std::uint16_t m = mask_[v];
+  for (int k = 0; k < 16; ++k) {
+    if ((m & (1u << k)) == 0) continue;
+    const std::int32_t off = static_cast<std::int32_t>(kDir[k].dr) * grid_cols_ + kDir[k].dc;
+    const std::uint32_t u = static_cast<std::uint32_t>(static_cast<std::int32_t>(v) + off);
+    if ((parent_[u] & kClosed) != 0) continue;
+    const float t = leg_time_s(rep_point(u), pv);
+    if (!(t < kInf)) continue;
+    const float cand = tv + t;
+    if (!(cand < time_[u])) continue;
+    if (!(time_[u] < kInf)) ++labelled_;
+    time_[u] = cand;
+    parent_[u] = static_cast<std::uint8_t>(k ^ 8);  // from u, direction k ^ 8 leads to v
+    heap_push_or_decrease(static_cast<std::uint16_t>(u));
+  }
+  if (heap_size_ == 0) {
+    phase_ = Phase::Done;
+    outcome_ = RouteOutcome::Ready;
+  }
+}
+
+// --- geometry and time of one leg ------------------------------------------------------------
+
+bool RouteSearch::segment_clear(const world::CoastMap& coast, float a_north_m, float a_east_m, float b_north_m,
+                                float b_east_m, float margin_m, int depth) {
+  if (!coast.ready()) return false;
+  const float da = coast.clearance_m(a_north_m, a_east_m) - margin_m;
+  const float db = coast.clearance_m(b_north_m, b_east_m) - margin_m;
+  return clear_rec(coast, a_north_m, a_east_m, da, b_north_m, b_east_m, db, margin_m, depth);
+}
+
+bool RouteSearch::clear(Point2 a, Point2 b, float margin_m) const {
+  return segment_clear(*coast_, a.n, a.e, b.n, b.e, margin_m, kBisectDepth);
+}
+
+// Time to fly a -> b at the search depth: on each piece the vehicle crabs so that V h + c points
+// along the leg, ground speed s = c.t + sqrt(V^2 - |c - (c.t) t|^2) (MODEL.md, as the cost); a
+// piece with no real root or s <= the floor makes the leg unflyable (+inf).
+float RouteSearch::leg_time_s(Point2 a, Point2 b) const {
+  const float dn = b.n - a.n, de = b.e - a.e;
+  const float len = fm::sqrtf(dn * dn + de * de);
+  if (!(len > kTinyLegM)) return 0.0f;
+  const float v2 = speed_mps_ * speed_mps_;
+  if (current_ == nullptr) return len / speed_mps_;
+  const float tn = dn / len, te = de / len;
+  const float piece_m = kPieceBlocks * static_cast<float>(block_) * map_cell_m_;
+  int pieces = len <= piece_m ? 1 : static_cast<int>(len / piece_m) + 1;
+  if (pieces > kMaxPieces) pieces = kMaxPieces;
+  const float inv = 1.0f / static_cast<float>(pieces);
+  const float piece_len = len * inv;
+  float t = 0.0f;
+  for (int i = 0; i < pieces; ++i) {
+    const float f = (static_cast<float>(i) + 0.5f) * inv;
+    const Vec3f c = current_->sample(a.n + f * dn, a.e + f * de, depth_m_);
+    const float cpar = c.x() * tn + c.y() * te;
+    const float pn = c.x() - cpar * tn, pe = c.y() - cpar * te;
+    const float disc = v2 - (pn * pn + pe * pe + c.z() * c.z());
+    const float s = disc >= 0.0f ? cpar + fm::sqrtf(disc) : -1.0f;
+    if (!(s > kGroundSpeedFloorMps)) return kInf;
+    t += piece_len / s;
+  }
+  return t;
+}
+
+// --- the binary heap, ordered by (time to go, node index): a total order, so the expansion
+// sequence (and every bit of the result) does not depend on how the work is sliced -------------
+
+bool RouteSearch::less(std::uint16_t a, std::uint16_t b) const {
+  return time_[a] < time_[b] || (time_[a] == time_[b] && a < b);
+}
+
+void RouteSearch::sift_up(std::uint32_t i) {
+  const std::uint16_t id = heap_[i];
+  while (i > 0) {
+    const std::uint32_t p = (i - 1) / 2;
+    if (!less(id, heap_[p])) break;
+    heap_[i] = heap_[p];
+    heap_pos_[heap_[i]] = static_cast<std::uint16_t>(i);
+    i = p;
+  }
+  heap_[i] = id;
+  heap_pos_[id] = static_cast<std::uint16_t>(i);
+}
+
+void RouteSearch::sift_down(std::uint32_t i) {
+  const std::uint16_t id = heap_[i];
+  for (;;) {
+    const std::uint32_t l = 2 * i + 1;
+    if (l >= heap_size_) break;
+    std::uint32_t c = l;
+    if (l + 1 < heap_size_ && less(heap_[l + 1], heap_[l])) c = l + 1;
+    if (!less(heap_[c], id)) break;
+    heap_[i] = heap_[c];
+    heap_pos_[heap_[i]] = static_cast<std::uint16_t>(i);
+    i = c;
+  }
+  heap_[i] = id;
+  heap_pos_[id] = static_cast<std::uint16_t>(i);
+}
+
+void RouteSearch::heap_push_or_decrease(std::uint16_t id) {
+  if (heap_pos_[id] == kNoNode) {
+    heap_[heap_size_] = id;
+    sift_up(heap_size_++);
+  } else {
+    sift_up(heap_pos_[id]);
+  }
+}
+
+std::uint16_t RouteSearch::heap_pop() {
+  const std::uint16_t top = heap_[0];
+  --heap_size_;
+  if (heap_size_ > 0) {
+    heap_[0] = heap_[heap_size_];
+    sift_down(0);
+  }
+  heap_pos_[top] = kNoNode;
+  return top;
+}
+
+// --- queries ----------------------------------------------------------------------------------
+
+struct RouteSearch::Best {
+  RouteError error = RouteError::None;
+  float time_s = kInf;
+  float grid_time_s = kInf;
+  std::uint16_t node = kNoNode;
+  bool direct = false;
+};
+
+// The best way from a position to the goal: a connector to a labelled node within reach plus its
+// time to go (ties: the lower node index), or the straight line when it is clear and not slower.
+RouteSearch::Best RouteSearch::connect(const Vec3f& from_m) const {
+  Best best;
+  if (!configured_ || outcome_ != RouteOutcome::Ready) {
+    best.error = !configured_ ? RouteError::NotConfigured
+                              : (outcome_ == RouteOutcome::Failed ? error_ : RouteError::NotSearched);
+    return best;
+  }
+  std::uint32_t br = 0, bc = 0;
+  best.error = locate(from_m, br, bc);
+  if (best.error != RouteError::None) return best;
+  const Point2 p{from_m.x(), from_m.y()};
+  bool node_seen = false, labelled_seen = false;
+  for (std::int32_t dr = -kRouteReachBlocks; dr <= kRouteReachBlocks; ++dr) {
+    for (std::int32_t dc = -kRouteReachBlocks; dc <= kRouteReachBlocks; ++dc) {
+      const std::int32_t rr = static_cast<std::int32_t>(br) + dr, cc = static_cast<std::int32_t>(bc) + dc;
+      if (rr < 0 || cc < 0 || rr >= grid_rows_ || cc >= grid_cols_) continue;
+      const std::uint32_t j = static_cast<std::uint32_t>(rr) * grid_cols_ + static_cast<std::uint32_t>(cc);
+      if (rep_[j] == kNoRep) continue;
+      const Point2 q = rep_point(j);
+      if (!clear(p, q, end_margin_m_)) continue;
+      node_seen = true;
+      if (!(time_[j] < kInf)) continue;
+      labelled_seen = true;
+      const float total = leg_time_s(p, q) + time_[j];
+      if (total < best.grid_time_s) {  // j runs in increasing order: a tie keeps the lower index
+        best.grid_time_s = total;
+        best.node = static_cast<std::uint16_t>(j);
+      }
+    }
+  }
+  const bool line_clear = clear(p, goal_, end_margin_m_);
+  const float line_s = line_clear ? leg_time_s(p, goal_) : kInf;
+  best.direct = line_s <= best.grid_time_s && line_s < kInf;
+  best.time_s = best.direct ? line_s : best.grid_time_s;
+  if (!(best.time_s < kInf)) {
+    if (line_clear || labelled_seen)
+      best.error = RouteError::Unflyable;
+    else
+      best.error = node_seen ? RouteError::NotConnected : RouteError::NoNodeInReach;
+  }
+  return best;
+}
+
+RouteArrival RouteSearch::arrival(const Vec3f& from_m) const {
+  const Best b = connect(from_m);
+  RouteArrival a;
+  a.error = b.error;
+  if (b.error != RouteError::None) return a;
+  a.time_s = b.time_s;
+  a.grid_time_s = b.grid_time_s;
+  a.direct = b.direct;
+  a.node = b.node;
+  return a;
+}
+
+namespace {
+// Appends a vertex with its distance and time from the previous one; false when full. A vertex
+// within kTinyLegM of the previous one (a start or goal on a node's point) is merged into it,
+// keeping the start's and the goal's exact positions.
+bool append(Route& out, float n, float e, float leg_s) {
+  const std::uint16_t i = out.count;
+  if (i > 0 && std::fabs(n - out.vertex_m[i - 1].x()) + std::fabs(e - out.vertex_m[i - 1].y()) <= kTinyLegM) {
+    if (i > 1) out.vertex_m[i - 1] = Vec3f(n, e, 0.0f);
+    return true;
+  }
+  if (i >= cap::kRouteMaxVertices) return false;
+  out.vertex_m[i] = Vec3f(n, e, 0.0f);
+  if (i == 0) {
+    out.s_m[0] = 0.0f;
+    out.t_s[0] = 0.0f;
+  } else {
+    const float dn = n - out.vertex_m[i - 1].x(), de = e - out.vertex_m[i - 1].y();
+    out.s_m[i] = out.s_m[i - 1] + fm::sqrtf(dn * dn + de * de);
+    out.t_s[i] = out.t_s[i - 1] + leg_s;
+  }
+  ++out.count;
+  return true;
+}
+}  // namespace
+
+// Line-of-sight shortcutting of the grid route start -> nodes -> goal (string pulling): from each
+// anchor, the route goes straight to the farthest of the next grid points (at most
+// kShortcutWindow edges on) that it sees by a clear segment without losing time against the grid
+// route between them; the first point that fails becomes the next anchor's successor. Each grid
+// point is tested at most twice. Shortcuts that touch the start or the goal need end_margin_m,
+// the others margin_m.
+RouteError RouteSearch::shortcut(const Vec3f& from_m, const Best& best, Route& out) const {
+  Point2 anchor{from_m.x(), from_m.y()};
+  float anchor_togo = best.grid_time_s;
+  bool anchor_is_start = true;
+  if (!append(out, anchor.n, anchor.e, 0.0f)) return RouteError::TooManyVertices;
+  std::uint32_t prev = best.node;  // kNoNode stands for the goal
+  std::uint32_t steps = 1;
+  std::uint32_t guard = nodes() + 1;  // a parent chain never revisits a node
+  while (prev != kNoNode && guard-- > 0) {
+    const std::uint8_t code = parent_[prev] & kParentMask;
+    const std::uint32_t cand =
+        code == kParentGoal
+            ? kNoNode
+            : static_cast<std::uint32_t>(static_cast<std::int32_t>(prev) +
+                                         static_cast<std::int32_t>(kDir[code].dr) * grid_cols_ + kDir[code].dc);
+    const Point2 q = cand == kNoNode ? goal_ : rep_point(cand);
+    const float q_togo = cand == kNoNode ? 0.0f : time_[cand];
+    const float m = (anchor_is_start || cand == kNoNode) ? end_margin_m_ : margin_m_;
+    if (steps < kShortcutWindow && clear(anchor, q, m) &&
+        leg_time_s(anchor, q) <= anchor_togo - q_togo + kShortcutSlack * anchor_togo) {
+      prev = cand;
+      ++steps;
+      continue;
+    }
+    const Point2 pp = rep_point(prev);
+    if (!append(out, pp.n, pp.e, leg_time_s(anchor, pp))) return RouteError::TooManyVertices;
+    anchor = pp;
+    anchor_togo = time_[prev];
+    anchor_is_start = false;
+    prev = cand;
+    steps = 1;
+  }
+  if (!append(out, goal_.n, goal_.e, leg_time_s(anchor, goal_))) return RouteError::TooManyVertices;
+  return RouteError::None;
+}
+
+Status RouteSearch::trace(const Vec3f& from_m, Route& out) const {
+  out.count = 0;
+  out.grid_time_s = 0.0f;
+  const Best best = connect(from_m);
+  out.error = best.error;
+  if (best.error != RouteError::None) return to_status(best.error);
+  out.grid_time_s = best.grid_time_s;
+  if (best.direct) {
+    (void)append(out, from_m.x(), from_m.y(), 0.0f);
+    (void)append(out, goal_.n, goal_.e, best.time_s);
+  } else {
+    out.error = shortcut(from_m, best, out);
+    if (out.error != RouteError::None) {
+      out.count = 0;
+      return to_status(out.error);
+    }
+  }
+  // Depth: linear in distance from the start's to the rendezvous point's.
+  const float total = out.s_m[out.count - 1];
+  for (std::uint16_t i = 0; i < out.count; ++i) {
+    const float f = total > 0.0f ? out.s_m[i] / total : 1.0f;
+    out.vertex_m[i].z() = from_m.z() + f * (goal_depth_m_ - from_m.z());
+  }
+  return Status::Ok;
+}
+
+float RouteSearch::node_time_s(std::uint32_t i) const {
+  if (outcome_ == RouteOutcome::None || i >= nodes()) return kInf;
+  return time_[i];
+}
+
+Result<Vec3f> RouteSearch::node_point(std::uint32_t i) const {
+  if (!grid_ready_ || coast_ == nullptr || i >= nodes()) return Status::OutOfRange;
+  if (rep_[i] == kNoRep) return Status::Empty;
+  const Point2 p = rep_point(i);
+  return Vec3f(p.n, p.e, depth_m_);
+}
+
+}  // namespace rdv::plan

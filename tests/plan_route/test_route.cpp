@@ -1,0 +1,669 @@
+// The route front-end (plan/route.hpp) on crafted rasters: open-water times and the grid bias
+// against kRouteTimeTolerance, uniform currents (following, head, cross, too strong), a wall with
+// one gap (the route goes through it and clears the coast by the margin), a closed lagoon
+// (not connected by water), a long detour against a deadline (unreachable in time), a narrow
+// winding channel at block factors 2 and 3, slicing invariance, bad input, and no heap.
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+
+#include "firmware/core/capacity.hpp"
+#include "firmware/core/rng.hpp"
+#include "firmware/plan/route.hpp"
+#include "firmware/world/coast_map.hpp"
+#include "firmware/world/current_field.hpp"
+#include "tests/heap/alloc_counter.hpp"
+
+#include <CppUTest/TestHarness.h>
+
+using namespace rdv;
+using namespace rdv::plan;
+
+namespace {
+
+// ~400 KB each: static, never on the stack.
+world::CoastMap g_map;
+world::CoastMap g_unready_map;
+RouteSearch g_route;
+RouteSearch g_route2;
+Route g_path;
+Route g_path2;
+world::CurrentField g_current;
+std::uint8_t g_raster[cap::kMapMaxCells];
+std::uint16_t g_rows = 0, g_cols = 0;
+float g_cell = 0.0f;
+
+constexpr float kV = 2.5f;
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+void water_everywhere(std::uint16_t rows, std::uint16_t cols, float cell_m) {
+  g_rows = rows;
+  g_cols = cols;
+  g_cell = cell_m;
+  std::memset(g_raster, 255, static_cast<std::size_t>(rows) * cols);
+}
+// Land on rows [r0, r1) x cols [c0, c1).
+void land(int r0, int c0, int r1, int c1) {
+  for (int r = r0; r < r1; ++r)
+    for (int c = c0; c < c1; ++c) g_raster[r * g_cols + c] = 0;
+}
+void water(int r0, int c0, int r1, int c1) {
+  for (int r = r0; r < r1; ++r)
+    for (int c = c0; c < c1; ++c) g_raster[r * g_cols + c] = 255;
+}
+void init_map() {
+  hal::MapView v;
+  v.water = g_raster;
+  v.rows = g_rows;
+  v.cols = g_cols;
+  v.cell_m = g_cell;
+  v.origin_north_m = static_cast<double>(g_rows) * g_cell;  // south-west corner at (0, 0)
+  v.origin_east_m = 0.0;
+  CHECK(g_map.init(v) == Status::Ok);
+}
+// Centre of cell (r, c), at a depth.
+Vec3f cell(int r, int c, float depth_m = 50.0f) {
+  return Vec3f((static_cast<float>(g_rows - r) - 0.5f) * g_cell, (static_cast<float>(c) + 0.5f) * g_cell, depth_m);
+}
+
+// A current that is the same everywhere (a 2 x 2 x 2 grid far larger than the maps).
+float g_u[8], g_v[8], g_w[8];
+void uniform_current(float north_mps, float east_mps) {
+  for (int q = 0; q < 8; ++q) {
+    g_u[q] = north_mps;
+    g_v[q] = east_mps;
+    g_w[q] = 0.0f;
+  }
+  hal::CurrentForecastView f;
+  f.u_mps = g_u;
+  f.v_mps = g_v;
+  f.w_mps = g_w;
+  f.nx = f.ny = f.nz = 2;
+  f.spacing_xy_m = 50000.0f;
+  f.spacing_z_m = 1000.0f;
+  f.origin_north_m = -20000.0f;
+  f.origin_east_m = -20000.0f;
+  CHECK(g_current.init(f) == Status::Ok);
+}
+
+void configure(RouteSearch& rs, std::uint32_t max_nodes = cap::kRouteMaxNodes, float margin_m = 30.0f) {
+  RouteConfig c;
+  c.speed_mps = kV;
+  c.margin_m = margin_m;
+  c.end_margin_m = 20.0f;
+  c.max_nodes = max_nodes;
+  CHECK(rs.configure(c) == Status::Ok);
+}
+
+// Runs the search to its end in slices of `slice` node operations; each slice stays in budget.
+std::uint64_t run_to_end(RouteSearch& rs, std::uint32_t slice = 1000000u) {
+  std::uint64_t work = 0;
+  while (!rs.finished()) {
+    const std::uint32_t done = rs.step(slice);
+    CHECK(done <= slice);
+    CHECK(done > 0);
+    work += done;
+  }
+  return work;
+}
+
+void search(RouteSearch& rs, const Vec3f& goal, const world::CurrentField* current = nullptr) {
+  CHECK(rs.begin(goal, goal.z(), g_map, current) == Status::Ok);
+  run_to_end(rs);
+  CHECK(rs.outcome() == RouteOutcome::Ready);
+}
+
+float dist2d(const Vec3f& a, const Vec3f& b) { return std::hypot(a.x() - b.x(), a.y() - b.y()); }
+
+// Independent check of a traced route: dense samples (every 0.5 m) along every segment clear the
+// coast by the end margin, and those of interior segments (not touching the start or the goal)
+// by the route margin; the route's own segment test agrees.
+void check_clears_the_coast(const Route& r, float margin_m, float end_margin_m) {
+  CHECK(r.count >= 2);
+  for (std::uint16_t i = 0; i + 1 < r.count; ++i) {
+    const Vec3f& a = r.vertex_m[i];
+    const Vec3f& b = r.vertex_m[i + 1];
+    const bool interior = i > 0 && i + 2 < r.count;
+    const float m = interior ? margin_m : end_margin_m;
+    CHECK_TRUE(RouteSearch::segment_clear(g_map, a.x(), a.y(), b.x(), b.y(), m, 6));
+    const int n = static_cast<int>(dist2d(a, b) / 0.5f) + 1;
+    for (int k = 0; k <= n; ++k) {
+      const float f = static_cast<float>(k) / static_cast<float>(n);
+      const float d = g_map.clearance_m(a.x() + f * (b.x() - a.x()), a.y() + f * (b.y() - a.y()));
+      if (d < m - 1e-3f) {
+        char msg[160];
+        std::snprintf(msg, sizeof msg, "segment %u at %.3f: clearance %.2f m below %.1f m", i, f, d, m);
+        FAIL(msg);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+// --- open water: exact straight line, and the grid's bias within the stated tolerance --------
+
+TEST_GROUP(RouteOpenWater){};
+
+TEST(RouteOpenWater, StraightLineIsDOverVAndTheGridRouteIsWithinTheTolerance) {
+  water_everywhere(200, 200, 10.0f);  // 2 km: 40000 cells > the node budget, so b = 2
+  init_map();
+  configure(g_route);
+  const Vec3f goal(1000.0f, 1000.0f, 50.0f);
+  search(g_route, goal);
+  LONGS_EQUAL(2, g_route.block());
+  LONGS_EQUAL(100 * 100, g_route.nodes());
+  float worst = 0.0f;
+  for (int deg = 0; deg < 360; deg += 3) {
+    const float a = static_cast<float>(deg) * 3.14159265f / 180.0f;
+    const Vec3f start(1000.0f + 800.0f * std::cos(a), 1000.0f + 800.0f * std::sin(a), 50.0f);
+    const float exact = dist2d(start, goal) / kV;
+    const RouteArrival arr = g_route.arrival(start);
+    CHECK(arr.error == RouteError::None);
+    CHECK_TRUE(arr.direct);  // the straight line is clear and beats the grid
+    DOUBLES_EQUAL(exact, arr.time_s, 1e-4 * exact);
+    // The grid route alone: never shorter than the straight line, at most the tolerance longer.
+    CHECK(arr.grid_time_s >= exact * (1.0f - 1e-5f));
+    CHECK(arr.grid_time_s <= exact * (1.0f + kRouteTimeTolerance));
+    worst = std::fmax(worst, arr.grid_time_s / exact - 1.0f);
+  }
+  CHECK(worst > 0.0f);  // the bias is real (the grid has 16 directions), and bounded above
+}
+
+TEST(RouteOpenWater, EveryNodeOfTheWaterIsLabelled) {
+  water_everywhere(100, 100, 10.0f);  // 10000 cells: b = 1
+  init_map();
+  configure(g_route);
+  search(g_route, Vec3f(500.0f, 500.0f, 10.0f));
+  LONGS_EQUAL(1, g_route.block());
+  // Nodes need 30 m clearance: the 3 outer rings of cells are too close to the map's edge.
+  LONGS_EQUAL(94 * 94, g_route.valid_nodes());
+  LONGS_EQUAL(g_route.valid_nodes(), g_route.labelled_nodes());
+  LONGS_EQUAL(g_route.valid_nodes(), g_route.expansions());
+}
+
+TEST(RouteOpenWater, NodesSitAtTheBlockCentresInOpenWater) {
+  water_everywhere(200, 200, 10.0f);
+  init_map();
+  configure(g_route, 1600);  // b = 5: 40 x 40 blocks
+  search(g_route, Vec3f(1000.0f, 1000.0f, 10.0f));
+  LONGS_EQUAL(5, g_route.block());
+  // Blocks whose every cell clears the map's edge by the margin plus a block (80 m) are open water:
+  // their node is the centre cell, so the nodes form a regular lattice with exact edge directions.
+  int interior = 0;
+  for (int br = 2; br < 38; ++br) {
+    for (int bc = 2; bc < 38; ++bc) {
+      const Vec3f p = g_route.node_point(static_cast<std::uint32_t>(br * 40 + bc)).value();
+      const Vec3f centre = cell(br * 5 + 2, bc * 5 + 2, 10.0f);
+      CHECK(p.x() == centre.x() && p.y() == centre.y());
+      ++interior;
+    }
+  }
+  LONGS_EQUAL(36 * 36, interior);
+}
+
+// --- currents ----------------------------------------------------------------------------------
+
+TEST_GROUP(RouteCurrent){};
+
+TEST(RouteCurrent, UniformFollowingHeadAndCrossCurrents) {
+  water_everywhere(200, 200, 10.0f);
+  init_map();
+  configure(g_route);
+  const float c = 0.5f;
+  uniform_current(c, 0.0f);  // north-going
+  const Vec3f goal(1000.0f, 1000.0f, 50.0f);
+  search(g_route, goal, &g_current);
+  const Vec3f from_south(200.0f, 1000.0f, 50.0f), from_north(1800.0f, 1000.0f, 50.0f),
+      from_west(1000.0f, 200.0f, 50.0f);
+  const RouteArrival follow = g_route.arrival(from_south);
+  const RouteArrival head = g_route.arrival(from_north);
+  const RouteArrival cross = g_route.arrival(from_west);
+  CHECK(follow.error == RouteError::None && head.error == RouteError::None && cross.error == RouteError::None);
+  DOUBLES_EQUAL(800.0 / (kV + c), follow.time_s, 1e-3);
+  DOUBLES_EQUAL(800.0 / (kV - c), head.time_s, 1e-3);
+  DOUBLES_EQUAL(800.0 / std::sqrt(kV * kV - c * c), cross.time_s, 1e-3);
+  // In a uniform current the straight line is the fastest: the grid route is within the tolerance.
+  CHECK(follow.grid_time_s >= follow.time_s && follow.grid_time_s <= follow.time_s * (1.0f + kRouteTimeTolerance));
+  CHECK(head.grid_time_s >= head.time_s && head.grid_time_s <= head.time_s * (1.0f + kRouteTimeTolerance));
+  CHECK(cross.grid_time_s >= cross.time_s && cross.grid_time_s <= cross.time_s * (1.0f + kRouteTimeTolerance));
+  // The traced route carries the same time.
+  CHECK(g_route.trace(from_north, g_path) == Status::Ok);
+  DOUBLES_EQUAL(800.0 / (kV - c), g_path.time_s(), 1e-3);
+}
+
+namespace {
+// A north-going jet of 2.4 m/s over east 800..1100 m (nodes every 100 m, 31 x 31 x 2), still
+// water elsewhere.
+float g_ju[31 * 31 * 2], g_jv[31 * 31 * 2], g_jw[31 * 31 * 2];
+void jet_current() {
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < 31; ++j)
+      for (int i = 0; i < 31; ++i) {
+        const int q = (k * 31 + j) * 31 + i;
+        g_ju[q] = (j >= 8 && j <= 11) ? 2.4f : 0.0f;
+        g_jv[q] = 0.0f;
+        g_jw[q] = 0.0f;
+      }
+  hal::CurrentForecastView f;
+  f.u_mps = g_ju;
+  f.v_mps = g_jv;
+  f.w_mps = g_jw;
+  f.nx = f.ny = 31;
+  f.nz = 2;
+  f.spacing_xy_m = 100.0f;
+  f.spacing_z_m = 1000.0f;
+  CHECK(g_current.init(f) == Status::Ok);
+}
+}  // namespace
+
+TEST(RouteCurrent, TheRouteRidesAFavourableJetAndShortcutsNeverLoseTime) {
+  water_everywhere(300, 300, 10.0f);
+  init_map();
+  configure(g_route);
+  jet_current();
+  const Vec3f start(300.0f, 500.0f, 50.0f), goal(2700.0f, 500.0f, 50.0f);
+  search(g_route, goal, &g_current);
+  const RouteArrival arr = g_route.arrival(start);
+  CHECK(arr.error == RouteError::None);
+  CHECK_FALSE(arr.direct);                       // the straight line (960 s) is slower ...
+  CHECK(arr.grid_time_s < 0.9f * 2400.0f / kV);  // ... than riding the jet
+  CHECK(g_route.trace(start, g_path) == Status::Ok);
+  CHECK(g_path.time_s() <= arr.grid_time_s * (1.0f + 1e-4f));
+  float east_max = 0.0f;
+  for (std::uint16_t i = 0; i < g_path.count; ++i) east_max = std::fmax(east_max, g_path.vertex_m[i].y());
+  CHECK(east_max > 800.0f);  // into the jet
+}
+
+TEST(RouteCurrent, ACurrentFasterThanTheVehicleLeavesTheUpstreamSideUnflyable) {
+  water_everywhere(100, 100, 10.0f);
+  init_map();
+  configure(g_route);
+  uniform_current(3.0f, 0.0f);  // north at 3 m/s > V: nothing south-going can be flown
+  const Vec3f goal(500.0f, 500.0f, 50.0f);
+  search(g_route, goal, &g_current);
+  const RouteArrival downstream = g_route.arrival(Vec3f(200.0f, 500.0f, 50.0f));
+  CHECK(downstream.error == RouteError::None);
+  DOUBLES_EQUAL(300.0 / (kV + 3.0), downstream.time_s, 1e-3);
+  const RouteArrival upstream = g_route.arrival(Vec3f(800.0f, 500.0f, 50.0f));
+  CHECK(upstream.error == RouteError::Unflyable);
+  CHECK(to_status(upstream.error) == Status::Infeasible);
+  CHECK(g_route.trace(Vec3f(800.0f, 500.0f, 50.0f), g_path) == Status::Infeasible);
+  CHECK(g_path.error == RouteError::Unflyable);
+}
+
+// --- the coast -----------------------------------------------------------------------------------
+
+TEST_GROUP(RouteCoast){};
+
+TEST(RouteCoast, AWallWithOneGapRoutesThroughTheGapClearOfTheCoast) {
+  water_everywhere(150, 150, 10.0f);
+  land(0, 74, 150, 77);     // a 30 m wall from north to south ...
+  water(100, 74, 110, 77);  // ... with one 100 m gap
+  init_map();
+  configure(g_route);
+  const Vec3f start = cell(30, 30), goal = cell(30, 120);
+  search(g_route, goal);
+  const RouteArrival arr = g_route.arrival(start);
+  CHECK(arr.error == RouteError::None);
+  CHECK_FALSE(arr.direct);
+  CHECK(g_route.trace(start, g_path) == Status::Ok);
+  check_clears_the_coast(g_path, 30.0f, 20.0f);
+  // It crosses the wall's centre line (east 755 m) once, inside the gap (north 400..500 m).
+  int crossings = 0;
+  for (std::uint16_t i = 0; i + 1 < g_path.count; ++i) {
+    const Vec3f& a = g_path.vertex_m[i];
+    const Vec3f& b = g_path.vertex_m[i + 1];
+    if (!(a.y() < 755.0f && b.y() >= 755.0f)) continue;
+    const float f = (755.0f - a.y()) / (b.y() - a.y());
+    const float n = a.x() + f * (b.x() - a.x());
+    CHECK(n > 400.0f && n < 500.0f);
+    ++crossings;
+  }
+  LONGS_EQUAL(1, crossings);
+  // Still water: time = length / V; shortcutting never makes it slower than the grid route.
+  DOUBLES_EQUAL(g_path.length_m() / kV, g_path.time_s(), 1e-3 * g_path.time_s());
+  CHECK(g_path.time_s() <= g_path.grid_time_s);
+  CHECK(g_path.time_s() > dist2d(start, goal) / kV);
+  // Ends, depth and the position at a time.
+  CHECK(g_path.at_time(0.0f).value() == start);
+  CHECK(g_path.at_time(g_path.time_s()).value() == goal);
+  CHECK(g_path.at_time(1e9f).value() == goal);
+  float prev = -1.0f;
+  for (int k = 0; k <= 20; ++k) {
+    const float s = g_path.length_m() * static_cast<float>(k) / 20.0f;
+    const float t = g_path.time_at_distance(s).value();
+    CHECK(t >= prev);
+    prev = t;
+    const Vec3f p = g_path.at_distance(s).value();
+    CHECK(g_map.clearance_m(p.x(), p.y()) >= 20.0f - 1e-3f);
+  }
+}
+
+TEST(RouteCoast, AGoalInsideAClosedLagoonCannotBeReachedByWater) {
+  water_everywhere(150, 150, 10.0f);
+  land(40, 40, 110, 110);
+  water(45, 45, 105, 105);  // a lagoon ringed by 50 m of land
+  init_map();
+  configure(g_route);
+  search(g_route, cell(75, 75));
+  const RouteArrival outside = g_route.arrival(cell(20, 20));
+  CHECK(outside.error == RouteError::NotConnected);
+  CHECK(to_status(outside.error) == Status::Infeasible);
+  CHECK(g_route.trace(cell(20, 20), g_path) == Status::Infeasible);
+  CHECK(g_path.error == RouteError::NotConnected);
+  CHECK(g_route.arrival(cell(55, 90)).error == RouteError::None);  // inside the lagoon: fine
+  // The other way round: a start inside, the point outside.
+  search(g_route, cell(20, 20));
+  CHECK(g_route.arrival(cell(75, 75)).error == RouteError::NotConnected);
+  CHECK(g_route.arrival(cell(130, 130)).error == RouteError::None);
+}
+
+TEST(RouteCoast, ALongDetourIsUnreachableInTimeButATighterWindowIsNot) {
+  water_everywhere(200, 100, 10.0f);  // 2 km north-south, 1 km east-west
+  land(0, 48, 190, 53);               // a wall from the north edge, open only near the south edge
+  init_map();
+  configure(g_route);
+  const Vec3f start = cell(20, 20), goal = cell(20, 80);
+  search(g_route, goal);
+  const RouteArrival arr = g_route.arrival(start);
+  CHECK(arr.error == RouteError::None);
+  const float straight_s = dist2d(start, goal) / kV;          // 240 s
+  CHECK(arr.time_s > 2.0f * (1700.0f - 20.0f * 10.0f) / kV);  // down ~1.7 km and back up
+  CHECK_TRUE(unreachable_in_time(arr.time_s, 1000.0f));       // Tr + eps = 1000 s: impossible
+  CHECK_FALSE(unreachable_in_time(arr.time_s, arr.time_s));   // a window that holds it
+  // The tolerance: just beyond the window still counts as reachable, beyond the bias does not.
+  CHECK_FALSE(unreachable_in_time(arr.time_s, arr.time_s / (1.0f + 0.5f * kRouteTimeTolerance)));
+  CHECK_TRUE(unreachable_in_time(arr.time_s, arr.time_s / (1.0f + 2.0f * kRouteTimeTolerance)));
+  CHECK_FALSE(unreachable_in_time(straight_s, 1000.0f));
+  CHECK(g_route.trace(start, g_path) == Status::Ok);
+  CHECK(g_path.time_s() <= arr.grid_time_s);
+  CHECK(g_path.time_s() >= arr.time_s * (1.0f - kRouteTimeTolerance));
+  check_clears_the_coast(g_path, 30.0f, 20.0f);
+  // Shortcutting merges the runs of colinear grid edges: down, round the wall's end, up (the
+  // end is rounded by a few vertices at the margin); 37 vertices if rounding broke the runs.
+  CHECK(g_path.count <= 16);
+}
+
+TEST(RouteCoast, ANarrowWindingChannelIsFoundAtBlockFactorsTwoAndThree) {
+  // 100 m cells, as on the 35 km chart: two basins joined by a Z-shaped channel 3 cells (300 m)
+  // wide, whose centre line clears the coast by 150 m.
+  water_everywhere(60, 60, 100.0f);
+  land(0, 0, 60, 60);
+  water(5, 2, 26, 16);    // west basin
+  water(35, 45, 56, 58);  // east basin
+  water(14, 15, 17, 31);  // channel: east ...
+  water(14, 29, 47, 32);  // ... south ...
+  water(44, 29, 47, 46);  // ... east
+  init_map();
+  DOUBLES_EQUAL(150.0, g_map.cell_clearance_m(30, 30), 1e-3);
+  const Vec3f start = cell(10, 6), goal = cell(50, 52);
+  const std::uint32_t budgets[] = {900, 400};  // 60 x 60 cells: b = 2, b = 3
+  for (std::uint32_t k = 0; k < 2; ++k) {
+    configure(g_route, budgets[k]);
+    search(g_route, goal);
+    LONGS_EQUAL(k + 2, g_route.block());
+    const RouteArrival arr = g_route.arrival(start);
+    CHECK(arr.error == RouteError::None);
+    CHECK_FALSE(arr.direct);
+    CHECK(g_route.trace(start, g_path) == Status::Ok);
+    check_clears_the_coast(g_path, 30.0f, 20.0f);
+    // Through the channel: at least east, south, east (the route's length is at least the
+    // centre line's, from basin to basin).
+    CHECK(g_path.length_m() > 4000.0f);
+    CHECK(g_path.count >= 4);
+    // Each node is its block's clearest cell: in the channel, on its centre line.
+    const int b = g_route.block();
+    int on_centre_line = 0;
+    for (std::uint32_t i = 0; i < g_route.nodes(); ++i) {
+      const Result<Vec3f> p = g_route.node_point(i);
+      if (!p.ok()) continue;
+      const float d = g_map.clearance_m(p.value().x(), p.value().y());
+      const int r0 = static_cast<int>(i / g_route.grid_cols()) * b, c0 = static_cast<int>(i % g_route.grid_cols()) * b;
+      for (int r = r0; r < r0 + b && r < 60; ++r)
+        for (int c = c0; c < c0 + b && c < 60; ++c)
+          CHECK(g_map.cell_clearance_m(static_cast<std::uint16_t>(r), static_cast<std::uint16_t>(c)) <= d ||
+                d >= 30.0f + static_cast<float>(b) * 100.0f);  // above margin + a block all count the same
+      if (std::fabs(d - 150.0f) < 1e-3f) ++on_centre_line;
+    }
+    CHECK(on_centre_line > 0);
+  }
+}
+
+TEST(RouteCoast, APocketNarrowerThanTheRouteMarginHasNoNodeInReach) {
+  water_everywhere(100, 100, 10.0f);
+  land(40, 40, 60, 60);
+  water(47, 47, 52, 52);  // 50 m across: the centre clears the coast by 25 m, below the 30 m margin
+  init_map();
+  configure(g_route);
+  CHECK(g_route.begin(cell(49, 49), 50.0f, g_map, nullptr) == Status::Ok);  // 25 m >= the end margin
+  run_to_end(g_route);
+  CHECK(g_route.outcome() == RouteOutcome::Failed);
+  CHECK(g_route.error() == RouteError::NoNodeInReach);
+  CHECK(g_route.arrival(cell(10, 10)).error == RouteError::NoNodeInReach);  // the search's reason
+}
+
+// --- slicing -------------------------------------------------------------------------------------
+
+namespace {
+// Islands at random and a current that varies in space (a 6 x 6 x 2 grid over the map).
+float g_cu[72], g_cv[72], g_cw[72];
+void islands_and_eddies() {
+  water_everywhere(120, 120, 10.0f);
+  Pcg32 rng(7u, 3u);
+  for (int i = 0; i < 25; ++i) {
+    const int r = static_cast<int>(rng.uniformf(5.0f, 110.0f)), c = static_cast<int>(rng.uniformf(5.0f, 110.0f));
+    const int h = static_cast<int>(rng.uniformf(2.0f, 12.0f)), w = static_cast<int>(rng.uniformf(2.0f, 12.0f));
+    land(r, c, r + h, c + w);
+  }
+  water(5, 5, 12, 12);
+  water(105, 105, 112, 112);
+  init_map();
+  for (int q = 0; q < 72; ++q) {
+    g_cu[q] = rng.uniformf(-0.8f, 0.8f);
+    g_cv[q] = rng.uniformf(-0.8f, 0.8f);
+    g_cw[q] = 0.0f;
+  }
+  hal::CurrentForecastView f;
+  f.u_mps = g_cu;
+  f.v_mps = g_cv;
+  f.w_mps = g_cw;
+  f.nx = f.ny = 6;
+  f.nz = 2;
+  f.spacing_xy_m = 250.0f;
+  f.spacing_z_m = 500.0f;
+  CHECK(g_current.init(f) == Status::Ok);
+}
+bool same_bits(const RouteSearch& a, const RouteSearch& b) {
+  if (a.nodes() != b.nodes() || a.expansions() != b.expansions() || a.labelled_nodes() != b.labelled_nodes())
+    return false;
+  for (std::uint32_t i = 0; i < a.nodes(); ++i) {
+    const float ta = a.node_time_s(i), tb = b.node_time_s(i);
+    if (std::memcmp(&ta, &tb, sizeof ta) != 0) return false;
+  }
+  return true;
+}
+bool same_route(const Route& a, const Route& b) {
+  if (a.count != b.count) return false;
+  for (std::uint16_t i = 0; i < a.count; ++i) {
+    if (std::memcmp(a.vertex_m[i].data(), b.vertex_m[i].data(), 3 * sizeof(float)) != 0) return false;
+    if (std::memcmp(&a.t_s[i], &b.t_s[i], sizeof(float)) != 0) return false;
+  }
+  return true;
+}
+}  // namespace
+
+TEST_GROUP(RouteSlicing){};
+
+TEST(RouteSlicing, AnySequenceOfSliceSizesGivesTheSameBits) {
+  islands_and_eddies();
+  const Vec3f goal = cell(108, 108);
+  configure(g_route);
+  CHECK(g_route.begin(goal, 50.0f, g_map, &g_current) == Status::Ok);
+  const std::uint64_t work = run_to_end(g_route, 0xffffffffu);
+  CHECK(g_route.outcome() == RouteOutcome::Ready);
+  // Work: every node prepared twice (representative, edges), the goal's connectors, expansions.
+  LONGS_EQUAL(2 * g_route.nodes() + 1 + g_route.expansions(), work);
+  CHECK(g_route.trace(cell(8, 8), g_path) == Status::Ok);
+  CHECK(g_path.count >= 3);
+  // In a varying current a shortcut is taken only where it does not lose time (float rounding).
+  CHECK(g_path.time_s() <= g_path.grid_time_s * (1.0f + 1e-4f));
+  check_clears_the_coast(g_path, 30.0f, 20.0f);
+
+  const std::uint32_t fixed[] = {1, 7, 64};
+  for (std::uint32_t s : fixed) {
+    configure(g_route2);
+    g_route2.invalidate_grid();
+    CHECK(g_route2.begin(goal, 50.0f, g_map, &g_current) == Status::Ok);
+    run_to_end(g_route2, s);
+    CHECK_TRUE(same_bits(g_route, g_route2));
+    CHECK(g_route2.trace(cell(8, 8), g_path2) == Status::Ok);
+    CHECK_TRUE(same_route(g_path, g_path2));
+  }
+  // Random slice sizes, on the already prepared grid (a re-search after a current update).
+  Pcg32 rng(11u, 5u);
+  CHECK(g_route2.begin(goal, 50.0f, g_map, &g_current) == Status::Ok);
+  CHECK_TRUE(g_route2.grid_ready());
+  while (!g_route2.finished()) {
+    const std::uint32_t s = 1u + static_cast<std::uint32_t>(rng.uniformf(0.0f, 40.0f));
+    CHECK(g_route2.step(s) <= s);
+  }
+  CHECK_TRUE(same_bits(g_route, g_route2));
+  CHECK(g_route2.trace(cell(8, 8), g_path2) == Status::Ok);
+  CHECK_TRUE(same_route(g_path, g_path2));
+}
+
+TEST(RouteSlicing, ACurrentUpdateRedoesOnlyTheTimes) {
+  islands_and_eddies();
+  configure(g_route);
+  const Vec3f goal = cell(108, 108);
+  CHECK(g_route.begin(goal, 50.0f, g_map, &g_current) == Status::Ok);
+  const std::uint64_t first = run_to_end(g_route);
+  g_cu[10] += 0.5f;  // a new estimate
+  hal::CurrentForecastView f;
+  f.u_mps = g_cu;
+  f.v_mps = g_cv;
+  f.w_mps = g_cw;
+  f.nx = f.ny = 6;
+  f.nz = 2;
+  f.spacing_xy_m = 250.0f;
+  f.spacing_z_m = 500.0f;
+  CHECK(g_current.init(f) == Status::Ok);
+  CHECK(g_route.begin(goal, 50.0f, g_map, &g_current) == Status::Ok);
+  const std::uint64_t again = run_to_end(g_route);
+  LONGS_EQUAL(first - 2 * g_route.nodes(), again);  // no preparation the second time
+  // A configuration change with another margin drops the grid.
+  configure(g_route, cap::kRouteMaxNodes, 40.0f);
+  CHECK(g_route.begin(goal, 50.0f, g_map, &g_current) == Status::Ok);
+  CHECK_FALSE(g_route.grid_ready());
+}
+
+// --- bad input -------------------------------------------------------------------------------------
+
+TEST_GROUP(RouteBadInput){};
+
+TEST(RouteBadInput, ConfigurationIsChecked) {
+  RouteConfig c;
+  c.speed_mps = 0.0f;
+  CHECK(g_route.configure(c) == Status::InvalidArgument);
+  CHECK(g_route.error() == RouteError::NotConfigured);
+  c = RouteConfig{};
+  c.margin_m = std::nanf("");
+  CHECK(g_route.configure(c) == Status::NotFinite);
+  c = RouteConfig{};
+  c.end_margin_m = 40.0f;  // above the route margin
+  CHECK(g_route.configure(c) == Status::InvalidArgument);
+  c = RouteConfig{};
+  c.max_nodes = 0;
+  CHECK(g_route.configure(c) == Status::OutOfRange);
+  c.max_nodes = cap::kRouteMaxNodes + 1;
+  CHECK(g_route.configure(c) == Status::OutOfRange);
+  // Not configured: begin refuses, queries say so.
+  water_everywhere(50, 50, 10.0f);
+  init_map();
+  CHECK(g_route.begin(cell(25, 25), 10.0f, g_map, nullptr) == Status::NotReady);
+  CHECK(g_route.error() == RouteError::NotConfigured);
+  CHECK(g_route.step(100) == 0);
+  CHECK(g_route.arrival(cell(10, 10)).error == RouteError::NotConfigured);
+}
+
+TEST(RouteBadInput, BadGoalsAndMapsGiveAStatusNeverACrash) {
+  water_everywhere(100, 100, 10.0f);
+  land(0, 0, 100, 30);  // land on the west
+  init_map();
+  configure(g_route);
+  const float nan = std::nanf("");
+  CHECK(g_route.begin(cell(50, 60), 10.0f, g_unready_map, nullptr) == Status::NotReady);
+  CHECK(g_route.error() == RouteError::MapNotReady);
+  CHECK(g_route.begin(Vec3f(nan, 500.0f, 10.0f), 10.0f, g_map, nullptr) == Status::NotFinite);
+  CHECK(g_route.error() == RouteError::NotFinite);
+  CHECK(g_route.begin(cell(50, 60), nan, g_map, nullptr) == Status::NotFinite);
+  CHECK(g_route.begin(cell(50, 10), 10.0f, g_map, nullptr) == Status::InvalidArgument);
+  CHECK(g_route.error() == RouteError::OnLand);
+  CHECK(g_route.begin(cell(50, 31), 10.0f, g_map, nullptr) == Status::InvalidArgument);  // 15 m off the coast
+  CHECK(g_route.error() == RouteError::TooCloseToCoast);
+  CHECK(g_route.begin(Vec3f(-5.0f, 500.0f, 10.0f), 10.0f, g_map, nullptr) == Status::OutOfRange);
+  CHECK(g_route.error() == RouteError::OutsideMap);
+  CHECK(g_route.begin(Vec3f(500.0f, 1000.0f, 10.0f), 10.0f, g_map, nullptr) == Status::OutOfRange);
+  CHECK_TRUE(g_route.finished());
+  CHECK(g_route.step(10) == 0);
+  CHECK(g_route.arrival(cell(50, 60)).error == RouteError::OutsideMap);  // the failed search's reason
+  // A node budget too small for the map: blocks above the largest.
+  configure(g_route, kRouteMinNodes);
+  CHECK(g_route.begin(cell(50, 60), 10.0f, g_map, nullptr) == Status::OutOfRange);
+  CHECK(g_route.error() == RouteError::MapTooLarge);
+}
+
+TEST(RouteBadInput, QueriesBeforeTheSearchAndFromBadPoints) {
+  water_everywhere(100, 100, 10.0f);
+  land(0, 0, 100, 30);
+  init_map();
+  configure(g_route);
+  CHECK(g_route.begin(cell(50, 60), 10.0f, g_map, nullptr) == Status::Ok);
+  g_route.step(5);
+  CHECK(g_route.arrival(cell(50, 80)).error == RouteError::NotSearched);
+  CHECK(g_route.trace(cell(50, 80), g_path) == Status::NotReady);
+  CHECK(g_path.count == 0);
+  run_to_end(g_route);
+  CHECK(g_route.arrival(Vec3f(std::nanf(""), 500.0f, 10.0f)).error == RouteError::NotFinite);
+  CHECK(g_route.arrival(cell(50, 10)).error == RouteError::OnLand);
+  CHECK(g_route.arrival(Vec3f(500.0f, -1.0f, 10.0f)).error == RouteError::OutsideMap);
+  CHECK(g_route.trace(cell(50, 10), g_path) == Status::InvalidArgument);
+  CHECK(g_path.error == RouteError::OnLand);
+  CHECK(g_route.node_point(g_route.nodes()).status() == Status::OutOfRange);
+  CHECK(g_route.node_point(0).status() == Status::Empty);  // the north-west block is land
+  CHECK(std::isinf(g_route.node_time_s(g_route.nodes())));
+  // An empty route and NaN arguments.
+  Route& empty = g_path2;
+  empty.count = 0;
+  CHECK(empty.at_time(1.0f).status() == Status::Empty);
+  CHECK(g_route.trace(cell(50, 80), g_path) == Status::Ok);
+  CHECK(g_path.at_time(std::nanf("")).status() == Status::NotFinite);
+  CHECK(g_path.at_distance(std::nanf("")).status() == Status::NotFinite);
+  CHECK(g_path.time_at_distance(std::nanf("")).status() == Status::NotFinite);
+}
+
+// --- memory ---------------------------------------------------------------------------------------
+
+TEST_GROUP(RouteNoHeap){};
+
+TEST(RouteNoHeap, SearchAndQueriesNeverAllocate) {
+  water_everywhere(150, 150, 10.0f);
+  land(0, 74, 150, 77);
+  water(100, 74, 110, 77);
+  init_map();
+  uniform_current(0.3f, -0.2f);
+  test::alloc_counter_arm();
+  configure(g_route);
+  const Status st = g_route.begin(cell(30, 120), 50.0f, g_map, &g_current);
+  while (!g_route.finished()) g_route.step(97);
+  const RouteArrival arr = g_route.arrival(cell(30, 30));
+  const Status tr = g_route.trace(cell(30, 30), g_path);
+  const Result<Vec3f> mid = g_path.at_time(0.5f * g_path.time_s());
+  test::alloc_counter_disarm();
+  LONGS_EQUAL(0, test::alloc_count());
+  CHECK(st == Status::Ok && arr.error == RouteError::None && tr == Status::Ok && mid.ok());
+  CHECK(sizeof(RouteSearch) < 400u * 1024u);  // 12 bytes per node plus a few hundred (docs/planner.md)
+}
