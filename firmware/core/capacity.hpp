@@ -68,7 +68,8 @@ inline constexpr std::size_t kRouteMaxNodes = 32768;
 // raster) is refused for that map.
 inline constexpr std::size_t kRouteMaxBlock = 15;
 // Vertices of a traced route after line-of-sight shortcutting (about one per turn, plus the ends,
-// and one per 128 grid edges of a straight run); 256 leaves a wide margin for winding water.
+// and one per 128 grid edges of a straight run): 7 to 13 for the shipped maps' far-apart pairs
+// (docs/planner.md); 256 leaves a wide margin for winding water.
 inline constexpr std::size_t kRouteMaxVertices = 256;
 
 }  // namespace rdv::cap

@@ -1,7 +1,8 @@
 # ==== bench (owner: benchmark engineer) =========================================================
 # Planner benchmarks (programs, not tests; figures in docs/performance-planner.md): the seeded
 # planning instances on the default map, cost evaluations per second, full plans per algorithm
-# with cold/warm re-plans, and the side-by-side against pagmo2 (optional, never in firmware).
+# with cold/warm re-plans, the route front-end on the shipped maps (docs/planner.md), and the
+# side-by-side against pagmo2 (optional, never in firmware).
 # Paths are relative to sil/.
 add_library(rdv_sil_bench STATIC bench/instances.cpp)
 target_include_directories(rdv_sil_bench PUBLIC ${PROJECT_SOURCE_DIR})
@@ -16,6 +17,11 @@ target_compile_options(bench_cost PRIVATE -Wall -Wextra)
 add_executable(bench_plan bench/bench_plan.cpp)
 target_link_libraries(bench_plan PRIVATE rdv_sil_bench)
 target_compile_options(bench_plan PRIVATE -Wall -Wextra)
+
+# The route front-end (firmware/plan/route) on the shipped maps; figures in docs/planner.md.
+add_executable(bench_route bench/bench_route.cpp)
+target_link_libraries(bench_route PRIVATE rdv_sil_bench rdv_fw_plan_route)
+target_compile_options(bench_route PRIVATE -Wall -Wextra)
 
 # pagmo2 (Debian libpagmo-dev, scripts/packages.d/bench.list): benchmark-only, optional.
 find_package(pagmo CONFIG QUIET)
