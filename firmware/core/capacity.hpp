@@ -45,6 +45,17 @@ inline constexpr std::size_t kMaxPopulation = 100;
 // Per-iteration convergence records kept per plan (paper: 100 iterations; Fig. 10/12/14/17).
 inline constexpr std::size_t kMaxIterationRecords = 256;
 
+// --- mission ---------------------------------------------------------------------------------
+// Messages the mission queues for the leader, drained by the modem task: a tick queues at most
+// two (a proceed for an accepted new rendezvous, then a failsafe cancel), and with both tasks at
+// 5 Hz at most two ticks fall between modem task runs. Full: the oldest is dropped.
+inline constexpr std::size_t kMissionOutbox = 4;
+// Mission events waiting for the log, drained by the app right after each tick: a tick emits at
+// most 8 (request received, rejected and its cancel; modem silence; a re-plan's outcome, proceed,
+// failsafe and its cancel), so 32 is four ticks' worth. Full: the oldest is dropped and counted
+// (Mission::events_dropped).
+inline constexpr std::size_t kMissionEvents = 32;
+
 // --- comms -----------------------------------------------------------------------------------
 inline constexpr std::size_t kModemFrameBytes = hal::kModemFrameBytes;
 // Frames waiting in the link layer: one request in flight plus replies and acknowledgements.

@@ -160,8 +160,8 @@ class Mission {
   world::ObstacleForecast obstacles_[cap::kMaxTracks];
   std::size_t obstacle_count_ = 0;
   plan::TrajectoryHistory path_samples_{};
-  RingBuffer<comms::Message, 4> outbox_{};
-  RingBuffer<MissionEvent, 32> events_{};
+  RingBuffer<comms::Message, cap::kMissionOutbox> outbox_{};
+  RingBuffer<MissionEvent, cap::kMissionEvents> events_{};
   bool configured_ = false;
 };
 
