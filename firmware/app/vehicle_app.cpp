@@ -192,44 +192,61 @@ void VehicleApp::task_telemetry(VehicleApp& a) {
   a.log(hal::LogLevel::Info, "telemetry", line.c_str());
 }
 
+namespace {
+
+// One mission event as a log line: the common fields, then the payload's, each under the key and
+// with the decimals mission/event_names.hpp declares (the SIL reads them back by the same keys).
+using EventLine = LineBuilder<hal::kLogLineBytes>;
+
+EventLine& key(EventLine& line, const mission::LogKey& k) { return line.put(' ').put(k.name).put('='); }
+EventLine& number(EventLine& line, const mission::LogKey& k, float v) { return key(line, k).put_fixed(v, k.decimals); }
+
+void put_payload(EventLine& line, mission::MissionEventType type, const mission::AcceptedPath& p) {
+  using K = mission::AcceptedPath::Keys;
+  number(line, K::kTf, p.tf_s);
+  number(line, K::kCost, p.cost);
+  key(line, K::kFirstFeasibleEval).put_u64(p.first_feasible_eval);
+  if (type != mission::MissionEventType::PlanAccepted) key(line, K::kReason).put(plan::to_string(p.reason));
+}
+void put_payload(EventLine& line, mission::MissionEventType, const mission::RefusedCandidate& p) {
+  number(line, mission::RefusedCandidate::Keys::kBestTf, p.best_tf_s);
+  number(line, mission::RefusedCandidate::Keys::kBestCost, p.best_cost);
+}
+void put_payload(EventLine& line, mission::MissionEventType, const mission::ReplanTrigger& p) {
+  using K = mission::ReplanTrigger::Keys;
+  key(line, K::kReason).put(plan::to_string(p.reason));
+  number(line, K::kPathCollision, p.path_collision);
+  number(line, K::kPathObstacleClearance, p.path_obstacle_clearance_m);
+}
+void put_payload(EventLine& line, mission::MissionEventType, const mission::CancelCause& p) {
+  key(line, mission::CancelCause::Keys::kReason).put(comms::to_string(p.reason));
+}
+void put_payload(EventLine& line, mission::MissionEventType, const mission::ProceedEta& p) {
+  number(line, mission::ProceedEta::Keys::kEta, p.eta_s);
+}
+void put_payload(EventLine& line, mission::MissionEventType, const mission::RequestTime& p) {
+  number(line, mission::RequestTime::Keys::kTr, p.tr_s);
+}
+void put_payload(EventLine& line, mission::MissionEventType, const mission::WindowTime& p) {
+  number(line, mission::WindowTime::Keys::kTMinusTr, p.t_minus_tr_s);
+}
+void put_payload(EventLine& line, mission::MissionEventType, const mission::SilenceLength& p) {
+  number(line, mission::SilenceLength::Keys::kSilent, p.silent_s);
+}
+void put_payload(EventLine& line, mission::MissionEventType, const mission::HoldPlace& p) {
+  number(line, mission::HoldPlace::Keys::kNorth, p.north_m);
+  number(line, mission::HoldPlace::Keys::kEast, p.east_m);
+}
+
+}  // namespace
+
 void VehicleApp::log_event(const mission::MissionEvent& e) {
-  LineBuilder<hal::kLogLineBytes> line;
-  line.put("type=").put(mission::to_string(e.type)).put(" t=").put_fixed(e.time_s, 3);
-  line.put(" request=").put_u64(e.request_id);
-  switch (e.type) {
-    case mission::MissionEventType::PlanAccepted:
-    case mission::MissionEventType::ReplanAccepted:
-    case mission::MissionEventType::AvoidanceAccepted:
-      line.put(" tf=").put_fixed(e.value_a, 1).put(" cost=").put_fixed(e.value_b, 6);
-      line.put(" first_feasible_eval=").put_u64(e.evaluations);
-      if (e.type != mission::MissionEventType::PlanAccepted)
-        line.put(" reason=").put(plan::to_string(static_cast<plan::ReplanReason>(e.code)));
-      break;
-    case mission::MissionEventType::PlanFailed:
-    case mission::MissionEventType::ReplanRejected:
-      line.put(" best_tf=").put_fixed(e.value_a, 1).put(" best_cost=").put_fixed(e.value_b, 6);
-      break;
-    case mission::MissionEventType::ReplanStarted:
-      line.put(" reason=").put(plan::to_string(static_cast<plan::ReplanReason>(e.code)));
-      line.put(" path_collision=").put_fixed(e.value_a, 4).put(" path_obstacle_clearance_m=").put_fixed(e.value_b, 1);
-      break;
-    case mission::MissionEventType::CancelSent:
-    case mission::MissionEventType::RequestRejected:
-      line.put(" reason=").put(comms::to_string(static_cast<comms::CancelReason>(e.code)));
-      break;
-    case mission::MissionEventType::ProceedSent: line.put(" eta=").put_fixed(e.value_a, 1); break;
-    case mission::MissionEventType::RequestReceived: line.put(" tr=").put_fixed(e.value_a, 1); break;
-    case mission::MissionEventType::Arrived:
-    case mission::MissionEventType::Met:
-    case mission::MissionEventType::Failsafe: line.put(" t_minus_tr=").put_fixed(e.value_a, 1); break;
-    case mission::MissionEventType::ModemSilence: line.put(" silent_s=").put_fixed(e.value_a, 1); break;
-    case mission::MissionEventType::LoiterMoved:
-    case mission::MissionEventType::LoiterHold:
-    case mission::MissionEventType::EvadeHold:
-    case mission::MissionEventType::EvadeEnd:
-      line.put(" north=").put_fixed(e.value_a, 1).put(" east=").put_fixed(e.value_b, 1);
-      break;
-  }
+  namespace key_of = mission::event_key;
+  EventLine line;
+  line.put(key_of::kType.name).put('=').put(mission::to_string(e.type()));
+  number(line, key_of::kTime, e.time_s());
+  key(line, key_of::kRequest).put_u64(e.request_id());
+  mission::visit_payload(e, [&](const auto& payload) { put_payload(line, e.type(), payload); });
   hal_.log.write(hal::LogLevel::Info, "event", line.c_str());
 }
 

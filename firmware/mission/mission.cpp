@@ -16,30 +16,6 @@ const char* to_string(MissionState s) {
   return "?";
 }
 
-const char* to_string(MissionEventType t) {
-  switch (t) {
-    case MissionEventType::RequestReceived: return "request_received";
-    case MissionEventType::RequestRejected: return "request_rejected";
-    case MissionEventType::PlanAccepted: return "plan_accepted";
-    case MissionEventType::PlanFailed: return "plan_failed";
-    case MissionEventType::ProceedSent: return "proceed_sent";
-    case MissionEventType::CancelSent: return "cancel_sent";
-    case MissionEventType::ReplanStarted: return "replan_started";
-    case MissionEventType::ReplanAccepted: return "replan_accepted";
-    case MissionEventType::ReplanRejected: return "replan_rejected";
-    case MissionEventType::Arrived: return "arrived";
-    case MissionEventType::Met: return "rendezvous";
-    case MissionEventType::ModemSilence: return "modem_silence";
-    case MissionEventType::Failsafe: return "failsafe";
-    case MissionEventType::AvoidanceAccepted: return "avoidance_accepted";
-    case MissionEventType::LoiterMoved: return "loiter_moved";
-    case MissionEventType::LoiterHold: return "loiter_hold";
-    case MissionEventType::EvadeHold: return "evade_hold";
-    case MissionEventType::EvadeEnd: return "evade_end";
-  }
-  return "?";
-}
-
 namespace {
 bool same_rendezvous(const comms::RendezvousRequest& a, const comms::RendezvousRequest& b) {
   return a.request_id == b.request_id && a.north_m == b.north_m && a.east_m == b.east_m && a.depth_m == b.depth_m &&
@@ -86,16 +62,10 @@ Status Mission::configure(const MissionConfig& config) {
   return Status::Ok;
 }
 
-void Mission::emit(MissionEventType type, float now_s, float a, float b, std::uint8_t code, std::uint32_t evals) {
-  MissionEvent e;
-  e.type = type;
-  e.time_s = now_s;
-  e.value_a = a;
-  e.value_b = b;
-  e.code = code;
-  e.request_id = request_.request_id;
-  e.evaluations = evals;
-  events_.push_overwrite(e);  // keeps the newest; drops are counted (events_dropped)
+template <MissionEventType K>
+void Mission::emit(float now_s, const typename PayloadOf<K>::Type& payload) {
+  // Keeps the newest; drops are counted (events_dropped).
+  events_.push_overwrite(MissionEvent::make<K>(now_s, request_.request_id, payload));
 }
 
 void Mission::send_cancel(comms::CancelReason reason, const Vec3f& pos, float now_s) {
@@ -106,7 +76,7 @@ void Mission::send_cancel(comms::CancelReason reason, const Vec3f& pos, float no
   c.follower_east_m = pos.y();
   c.follower_depth_m = pos.z();
   outbox_.push_overwrite(comms::Message::of(c));
-  emit(MissionEventType::CancelSent, now_s, 0.0f, 0.0f, static_cast<std::uint8_t>(reason));
+  emit<MissionEventType::CancelSent>(now_s, {reason});
 }
 
 void Mission::send_proceed(const Vec3f& pos, float now_s) {
@@ -119,7 +89,7 @@ void Mission::send_proceed(const Vec3f& pos, float now_s) {
   m.follower_east_m = pos.y();
   m.follower_depth_m = pos.z();
   outbox_.push_overwrite(comms::Message::of(m));
-  emit(MissionEventType::ProceedSent, now_s, static_cast<float>(m.eta_s));
+  emit<MissionEventType::ProceedSent>(now_s, {static_cast<float>(m.eta_s)});
 }
 
 bool Mission::validate(const comms::RendezvousRequest& r, float now_s, comms::CancelReason& why) const {
@@ -266,11 +236,11 @@ void Mission::keep_loiter_clear(const Vec3f& pos, float now_s) {
     loiter_centre_ = centre;
     loiter_holding_ = false;
     guidance_.loiter(loiter_centre_, radius);
-    emit(MissionEventType::LoiterMoved, now_s, centre.x(), centre.y());
+    emit<MissionEventType::LoiterMoved>(now_s, {centre.x(), centre.y()});
   } else if (!loiter_holding_) {
     loiter_holding_ = true;
     guidance_.hold(Vec3f(pos.x(), pos.y(), loiter_centre_.z()));
-    emit(MissionEventType::LoiterHold, now_s, pos.x(), pos.y());
+    emit<MissionEventType::LoiterHold>(now_s, {pos.x(), pos.y()});
   }
 }
 
@@ -321,7 +291,7 @@ void Mission::evade(const Vec3f& pos, float now_s) {
     if (evading_) {  // the way ahead is clear again: fly the path on
       evading_ = false;
       follow_current_path();
-      emit(MissionEventType::EvadeEnd, now_s, pos.x(), pos.y());
+      emit<MissionEventType::EvadeEnd>(now_s, {pos.x(), pos.y()});
     }
     return;
   }
@@ -336,7 +306,7 @@ void Mission::evade(const Vec3f& pos, float now_s) {
     // it a little at every check).
     if (!evading_ || (centre - evade_logged_m_).norm() >= 10.0f) {
       evade_logged_m_ = centre;
-      emit(MissionEventType::EvadeHold, now_s, centre.x(), centre.y());
+      emit<MissionEventType::EvadeHold>(now_s, {centre.x(), centre.y()});
     }
     if (!evading_) evade_arc_m_ = from;
     evading_ = true;
@@ -359,9 +329,9 @@ void Mission::tick(const hal::NavEstimate& nav, float now_s) {
       comms::CancelReason why = comms::CancelReason::Other;
       const comms::RendezvousRequest previous = request_;
       request_ = r;
-      emit(MissionEventType::RequestReceived, now_s, static_cast<float>(r.rendezvous_time_s));
+      emit<MissionEventType::RequestReceived>(now_s, {static_cast<float>(r.rendezvous_time_s)});
       if (!validate(r, now_s, why)) {
-        emit(MissionEventType::RequestRejected, now_s, 0.0f, 0.0f, static_cast<std::uint8_t>(why));
+        emit<MissionEventType::RequestRejected>(now_s, {why});
         send_cancel(why, pos, now_s);
         refused_request_id_ = r.request_id;
         has_request_ = true;
@@ -385,7 +355,7 @@ void Mission::tick(const hal::NavEstimate& nav, float now_s) {
   // Modem silence: keep going to the point already known (its place and time do not need the
   // link), but say so; if the silence outlasts the rendezvous window, give up safely.
   if (engaged && now_s - last_heard_s_ > config_.modem_silence_s) {
-    emit(MissionEventType::ModemSilence, now_s, now_s - last_heard_s_);
+    emit<MissionEventType::ModemSilence>(now_s, {now_s - last_heard_s_});
     last_heard_s_ = now_s;  // one event per silence period
   }
 
@@ -397,15 +367,15 @@ void Mission::tick(const hal::NavEstimate& nav, float now_s) {
       if (!planner_.planning()) {
         if (planner_.outcome() == plan::PlanOutcome::Feasible) {
           const plan::Plan& p = planner_.current();
-          emit(MissionEventType::PlanAccepted, now_s, p.breakdown.tf_s, p.breakdown.total, 0,
-               p.first_feasible_evaluation);
+          emit<MissionEventType::PlanAccepted>(
+              now_s, {p.breakdown.tf_s, p.breakdown.total, p.first_feasible_evaluation, plan::ReplanReason::None});
           follow_current_path();
           send_proceed(pos, now_s);
           state_ = MissionState::Transit;
           last_replan_s_ = now_s;
         } else {
-          emit(MissionEventType::PlanFailed, now_s, planner_.last_candidate().breakdown.tf_s,
-               planner_.last_candidate().breakdown.total);
+          emit<MissionEventType::PlanFailed>(
+              now_s, {planner_.last_candidate().breakdown.tf_s, planner_.last_candidate().breakdown.total});
           send_cancel(comms::CancelReason::NoFeasiblePath, pos, now_s);
           refused_request_id_ = request_.request_id;
           go_loiter(pos);
@@ -417,23 +387,23 @@ void Mission::tick(const hal::NavEstimate& nav, float now_s) {
         replanning_ = false;
         if (planner_.outcome() == plan::PlanOutcome::Feasible) {
           const plan::Plan& p = planner_.current();
-          emit(MissionEventType::ReplanAccepted, now_s, p.breakdown.tf_s, p.breakdown.total,
-               static_cast<std::uint8_t>(last_reason_), p.first_feasible_evaluation);
+          emit<MissionEventType::ReplanAccepted>(
+              now_s, {p.breakdown.tf_s, p.breakdown.total, p.first_feasible_evaluation, last_reason_});
           follow_current_path();
           path_feasible_ = true;
           escalate_ = false;
           evading_ = false;
           if (last_reason_ == plan::ReplanReason::NewRendezvous) send_proceed(pos, now_s);
         } else {
-          emit(MissionEventType::ReplanRejected, now_s, planner_.last_candidate().breakdown.tf_s,
-               planner_.last_candidate().breakdown.total, static_cast<std::uint8_t>(last_reason_));
+          emit<MissionEventType::ReplanRejected>(
+              now_s, {planner_.last_candidate().breakdown.tf_s, planner_.last_candidate().breakdown.total});
           // The path being flown is predicted to collide and no feasible path was found: a
           // collision-free path that is only late is taken over the path that collides.
           if (last_reason_ == plan::ReplanReason::PredictedViolation && !path_feasible_ &&
               planner_.accept_candidate_for_safety() == Status::Ok) {
             const plan::Plan& p = planner_.current();
-            emit(MissionEventType::AvoidanceAccepted, now_s, p.breakdown.tf_s, p.breakdown.total,
-                 static_cast<std::uint8_t>(last_reason_), p.first_feasible_evaluation);
+            emit<MissionEventType::AvoidanceAccepted>(
+                now_s, {p.breakdown.tf_s, p.breakdown.total, p.first_feasible_evaluation, last_reason_});
             follow_current_path();
             path_feasible_ = true;
             escalate_ = false;
@@ -458,14 +428,14 @@ void Mission::tick(const hal::NavEstimate& nav, float now_s) {
       if (evading_ && !replanning_ && now_s - last_evade_check_s_ >= config_.check_interval_s) evade(pos, now_s);
       if ((pos - point_of(request_)).norm() < config_.arrive_radius_m) {
         evading_ = false;
-        emit(MissionEventType::Arrived, now_s, now_s - tr);
+        emit<MissionEventType::Arrived>(now_s, {now_s - tr});
         state_ = MissionState::Waiting;
         guidance_.hold(point_of(request_));
         break;
       }
       if (now_s > tr + eps) {
         evading_ = false;
-        emit(MissionEventType::Failsafe, now_s, now_s - tr);
+        emit<MissionEventType::Failsafe>(now_s, {now_s - tr});
         send_cancel(comms::CancelReason::Other, pos, now_s);
         state_ = MissionState::Failsafe;
         guidance_.hold(pos);
@@ -496,8 +466,7 @@ void Mission::tick(const hal::NavEstimate& nav, float now_s) {
           last_reason_ = reason;
           last_replan_s_ = now_s;
           ++replans_;
-          emit(MissionEventType::ReplanStarted, now_s, last_check_collision_, last_check_obstacle_m_,
-               static_cast<std::uint8_t>(reason));
+          emit<MissionEventType::ReplanStarted>(now_s, {reason, last_check_collision_, last_check_obstacle_m_});
           start_plan(pos, now_s, !escalate_, escalate_ ? config_.plan_iterations : config_.replan_iterations);
           escalate_ = false;
           replanning_ = true;
@@ -507,10 +476,10 @@ void Mission::tick(const hal::NavEstimate& nav, float now_s) {
     }
     case MissionState::Waiting:
       if (now_s >= tr - eps) {
-        emit(MissionEventType::Met, now_s, now_s - tr);
+        emit<MissionEventType::Met>(now_s, {now_s - tr});
         state_ = MissionState::Met;
       } else if (now_s > tr + eps) {
-        emit(MissionEventType::Failsafe, now_s, now_s - tr);
+        emit<MissionEventType::Failsafe>(now_s, {now_s - tr});
         state_ = MissionState::Failsafe;
       }
       break;

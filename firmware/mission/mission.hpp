@@ -14,6 +14,7 @@
 #include "firmware/core/ring_buffer.hpp"
 #include "firmware/core/status.hpp"
 #include "firmware/mission/guidance.hpp"
+#include "firmware/mission/mission_event.hpp"
 #include "firmware/plan/planner.hpp"
 #include "firmware/world/coast_map.hpp"
 #include "firmware/world/current_field.hpp"
@@ -30,39 +31,6 @@ enum class MissionState : std::uint8_t {
   Failsafe,  // gave the rendezvous up (modem silence, missed time): holding at a safe point
 };
 const char* to_string(MissionState s);
-
-enum class MissionEventType : std::uint8_t {
-  RequestReceived,
-  RequestRejected,  // validated and refused: cancel with reason
-  PlanAccepted,     // first plan: value_a = tf, value_b = cost
-  PlanFailed,       // no feasible path within the budget
-  ProceedSent,
-  CancelSent,      // code = comms::CancelReason
-  ReplanStarted,   // code = plan::ReplanReason; value_a = collision term, value_b = obstacle clearance
-  ReplanAccepted,  // value_a = tf, value_b = cost
-  ReplanRejected,  // kept the path being flown
-  Arrived,
-  Met,
-  ModemSilence,
-  Failsafe,
-  AvoidanceAccepted,  // no feasible re-plan, but a collision-free late one replaced a colliding path
-  LoiterMoved,        // the loiter circle moved clear of a tracked obstacle: value_a/b = new centre N/E
-  LoiterHold,         // no clear circle (coast): holding position instead
-  EvadeHold,          // transit: the flown path enters an obstacle's boundary within evade_distance_m
-                      // and no path avoids it: holding clear at value_a/b = N/E (re-planning goes on)
-  EvadeEnd,           // the way ahead is clear again: following the path on from value_a/b = N/E
-};
-const char* to_string(MissionEventType t);
-
-struct MissionEvent {
-  MissionEventType type = MissionEventType::RequestReceived;
-  float time_s = 0.0f;
-  float value_a = 0.0f;
-  float value_b = 0.0f;
-  std::uint8_t code = 0;
-  std::uint16_t request_id = 0;
-  std::uint32_t evaluations = 0;  // planner evaluations (plans) / first feasible evaluation
-};
 
 struct MissionConfig {
   Vec3f loiter_centre_m = Vec3f(500.0f, 500.0f, 30.0f);
@@ -108,8 +76,8 @@ class Mission {
   plan::ReplanReason last_replan_reason() const { return last_reason_; }
 
  private:
-  void emit(MissionEventType type, float now_s, float a = 0.0f, float b = 0.0f, std::uint8_t code = 0,
-            std::uint32_t evals = 0);
+  template <MissionEventType K>
+  void emit(float now_s, const typename PayloadOf<K>::Type& payload);
   void send_cancel(comms::CancelReason reason, const Vec3f& pos, float now_s);
   void send_proceed(const Vec3f& pos, float now_s);
   bool validate(const comms::RendezvousRequest& r, float now_s, comms::CancelReason& why) const;

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "firmware/mission/event_names.hpp"
 #include "sil/report/chart.hpp"
 #include "sil/report/csv.hpp"
 
@@ -778,7 +779,9 @@ bool event_style(const json& e, EventStyle& out) {
 std::string event_tooltip(const json& e) {
   std::string s = num(jnum(e, "time_s", 0.0), 2) + " s " + jstr(e, "source") + " " + jstr(e, "type");
   for (auto it = e.begin(); it != e.end(); ++it) {
-    if (it.key() == "source" || it.key() == "type" || it.key() == "time_s" || it.key() == "t") continue;
+    if (it.key() == "source" || it.key() == "type" || it.key() == "time_s" ||
+        it.key() == mission::event_key::kTime.name)
+      continue;
     s += " " + it.key() + "=" + (it->is_string() ? it->get<std::string>() : it->dump());
   }
   return s;
@@ -991,7 +994,9 @@ std::string table_messages(const RunData& d) {
       continue;
     std::string detail;
     for (auto it = e.begin(); it != e.end(); ++it) {
-      if (it.key() == "source" || it.key() == "type" || it.key() == "time_s" || it.key() == "t") continue;
+      if (it.key() == "source" || it.key() == "type" || it.key() == "time_s" ||
+          it.key() == mission::event_key::kTime.name)
+        continue;
       detail += (detail.empty() ? "" : ", ") + it.key() + "=" + (it->is_string() ? it->get<std::string>() : it->dump());
     }
     rows.push_back({jnum(e, "time_s", 0.0), src + " " + type, detail});
@@ -1014,15 +1019,17 @@ std::string table_messages(const RunData& d) {
 std::string table_plans(const RunData& d) {
   // Why each plan was made: the mission logs one plan_accepted / replan_accepted event per
   // accepted plan, in order (at its next tick, so not at the same time as the runner sees it).
+  using mission::MissionEventType;
+  const char* const reason = mission::AcceptedPathKeys::kReason.name;
   std::vector<std::string> reasons;
   for (const json& e : d.events) {
-    const std::string type = jstr(e, "type");
-    if (type == "plan_accepted")
-      reasons.push_back("first plan of request " + num(jnum(e, "request", 0.0), 0));
-    else if (type == "replan_accepted")
-      reasons.push_back(jstr(e, "reason"));
-    else if (type == "avoidance_accepted")
-      reasons.push_back(jstr(e, "reason") + " (late but collision-free)");
+    const std::string type = jstr(e, mission::event_key::kType.name);
+    if (type == to_string(MissionEventType::PlanAccepted))
+      reasons.push_back("first plan of request " + num(jnum(e, mission::event_key::kRequest.name, 0.0), 0));
+    else if (type == to_string(MissionEventType::ReplanAccepted))
+      reasons.push_back(jstr(e, reason));
+    else if (type == to_string(MissionEventType::AvoidanceAccepted))
+      reasons.push_back(jstr(e, reason) + " (late but collision-free)");
   }
   const CsvTable& t = d.plan_summary;
   std::vector<std::vector<std::string>> extra;

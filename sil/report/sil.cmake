@@ -1,7 +1,8 @@
 # sil/report: the mission report (`rdv-sim report DIR`, `rdv-sim run --report`): one
 # self-contained HTML page with static inline SVG figures, built from a run's log files.
 # rdv_sil_report_logs: the runner's hooks that write the extra logs the report reads (linked by
-# rdv_sil_run). rdv_sil_report: reads a run directory and writes report.html (no firmware).
+# rdv_sil_run). rdv_sil_report: reads a run directory and writes report.html (no firmware code;
+# the mission events' names come from the header-only firmware/mission/event_names.hpp).
 find_package(nlohmann_json CONFIG REQUIRED)
 add_library(rdv_sil_report_logs STATIC report/run_logs.cpp)
 target_include_directories(rdv_sil_report_logs PUBLIC ${PROJECT_SOURCE_DIR})
