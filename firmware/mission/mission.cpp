@@ -40,13 +40,12 @@ Status Mission::configure(const MissionConfig& config) {
   has_request_ = has_pending_ = false;
   refused_request_id_ = 0xffffu;
   rendezvous_version_ = 0;
-  replanning_ = false;
+  transit_ = TransitMode::Follow;
   last_replan_s_ = last_check_s_ = -1e9f;
   last_heard_s_ = 0.0f;
   path_feasible_ = true;
   last_check_collision_ = last_check_obstacle_m_ = 0.0f;
   replans_ = 0;
-  escalate_ = false;
   last_reason_ = plan::ReplanReason::None;
   obstacle_count_ = 0;
   outbox_.clear();
@@ -55,7 +54,6 @@ Status Mission::configure(const MissionConfig& config) {
   loiter_centre_ = config.loiter_centre_m;
   loiter_holding_ = false;
   last_loiter_check_s_ = -1e9f;
-  evading_ = false;
   last_evade_check_s_ = -1e9f;
   guidance_.loiter(config.loiter_centre_m, config.loiter_radius_m);
   configured_ = true;
@@ -165,10 +163,21 @@ void Mission::follow_current_path() {
   if (planner_.sample_current(world_view(), path_samples_).ok()) guidance_.follow(path_samples_);
 }
 
+// The planner's current path is the one flown from now on: the first plan (PlanAccepted), a
+// feasible re-plan (ReplanAccepted) or a late but collision-free one (AvoidanceAccepted). A new
+// path has not been checked yet and the transit starts over: no hold, the next re-plan warm.
+template <MissionEventType K>
+void Mission::fly_accepted_path(float now_s) {
+  const plan::Plan& p = planner_.current();
+  const plan::ReplanReason reason = K == MissionEventType::PlanAccepted ? plan::ReplanReason::None : last_reason_;
+  emit<K>(now_s, {p.breakdown.tf_s, p.breakdown.total, p.first_feasible_evaluation, reason});
+  follow_current_path();
+  path_feasible_ = true;
+  transit_ = TransitMode::Follow;
+}
+
 void Mission::go_loiter(const Vec3f& pos) {
   state_ = MissionState::Loiter;
-  replanning_ = false;
-  evading_ = false;
   planner_.clear_current();
   loiter_centre_ = Vec3f(pos.x(), pos.y(), config_.loiter_centre_m.z());
   loiter_holding_ = false;
@@ -283,206 +292,217 @@ void Mission::evade(const Vec3f& pos, float now_s) {
   if (!tracker_.ready() || config_.evade_distance_m < 0.0f) return;
   obstacle_count_ = tracker_.forecasts(obstacles_, cap::kMaxTracks);
   last_evade_check_s_ = now_s;
-  const float from = evading_ ? evade_arc_m_ : guidance_.along_m();
+  const bool holding = evading();
+  const float from = holding ? evade_arc_m_ : guidance_.along_m();
   // Where the vehicle is on the path, not where the plan's timing puts it: a vehicle held back is
   // behind its schedule, and the time-based check (Planner::check_current) would look past the
   // obstacle it is still in front of.
   if (!path_enters_zone(from, config_.evade_distance_m, now_s)) {
-    if (evading_) {  // the way ahead is clear again: fly the path on
-      evading_ = false;
+    if (holding) {  // the way ahead is clear again: fly the path on (the next re-plan stays cold)
+      transit_ = TransitMode::Retry;
       follow_current_path();
       emit<MissionEventType::EvadeEnd>(now_s, {pos.x(), pos.y()});
     }
     return;
   }
   const float radius = guidance_.hold_radius_m();
-  Vec3f centre = evading_ ? evade_centre_ : Vec3f(pos.x(), pos.y(), pos.z());
+  Vec3f centre = holding ? evade_centre_ : Vec3f(pos.x(), pos.y(), pos.z());
   const bool moved = move_clear(centre, radius, now_s, true);
   // A point that cannot be placed (coast, volume): stop where the vehicle is, which at least
   // does not fly on into the obstacle.
   if (moved && !placeable(centre, radius)) centre = Vec3f(pos.x(), pos.y(), pos.z());
-  if (!evading_ || moved) {
+  if (!holding || moved) {
     // Logged when the hold begins and when it has moved 10 m since (a growing boundary moves
     // it a little at every check).
-    if (!evading_ || (centre - evade_logged_m_).norm() >= 10.0f) {
+    if (!holding || (centre - evade_logged_m_).norm() >= 10.0f) {
       evade_logged_m_ = centre;
       emit<MissionEventType::EvadeHold>(now_s, {centre.x(), centre.y()});
     }
-    if (!evading_) evade_arc_m_ = from;
-    evading_ = true;
+    if (!holding) evade_arc_m_ = from;
+    transit_ = TransitMode::Evade;
     evade_centre_ = centre;
     guidance_.hold(evade_centre_);
+  }
+}
+
+// A request that arrived since the last tick. A repeat of the request being served changes
+// nothing, nor does, when idle, a repeat of the one last refused; anything else is validated and
+// either refused (cancel with the reason), planned for (idle), or, while engaged, a new
+// rendezvous that the transit re-plans towards (Fig. 3: X_f <- X_nf).
+void Mission::take_request(const Vec3f& pos, float now_s) {
+  has_pending_ = false;
+  const comms::RendezvousRequest r = pending_;
+  const bool idle = state_ == MissionState::Loiter || state_ == MissionState::Failsafe || state_ == MissionState::Met;
+  const bool repeat = has_request_ && same_rendezvous(r, request_);
+  if (repeat && (!idle || r.request_id == refused_request_id_)) return;
+  comms::CancelReason why = comms::CancelReason::Other;
+  request_ = r;
+  emit<MissionEventType::RequestReceived>(now_s, {static_cast<float>(r.rendezvous_time_s)});
+  if (!validate(r, now_s, why)) {
+    emit<MissionEventType::RequestRejected>(now_s, {why});
+    send_cancel(why, pos, now_s);
+    refused_request_id_ = r.request_id;
+    has_request_ = true;
+    if (!idle) go_loiter(pos);
+  } else if (idle) {
+    has_request_ = true;
+    state_ = MissionState::Planning;
+    start_plan(pos, now_s, false, config_.plan_iterations);
+  } else {
+    ++rendezvous_version_;
+  }
+}
+
+// Modem silence: keep going to the point already known (its place and time do not need the
+// link), but say so; if the silence outlasts the rendezvous window, the window decides.
+void Mission::watch_link(float now_s) {
+  const bool engaged =
+      state_ == MissionState::Planning || state_ == MissionState::Transit || state_ == MissionState::Waiting;
+  if (engaged && now_s - last_heard_s_ > config_.modem_silence_s) {
+    emit<MissionEventType::ModemSilence>(now_s, {now_s - last_heard_s_});
+    last_heard_s_ = now_s;  // one event per silence period
+  }
+}
+
+void Mission::tick_planning(const Vec3f& pos, float now_s) {
+  if (planner_.planning()) return;
+  if (planner_.outcome() == plan::PlanOutcome::Feasible) {
+    fly_accepted_path<MissionEventType::PlanAccepted>(now_s);
+    send_proceed(pos, now_s);
+    state_ = MissionState::Transit;
+    last_replan_s_ = now_s;
+  } else {
+    const plan::CostBreakdown& best = planner_.last_candidate().breakdown;
+    emit<MissionEventType::PlanFailed>(now_s, {best.tf_s, best.total});
+    send_cancel(comms::CancelReason::NoFeasiblePath, pos, now_s);
+    refused_request_id_ = request_.request_id;
+    go_loiter(pos);
+  }
+}
+
+// The re-plan in flight has finished. Feasible: it is flown. Refused: the path being flown stays
+// (Fig. 3) and the next re-plan is escalated -- except that a path predicted to collide is
+// replaced by a late but collision-free candidate if there is one, or else left for an evade
+// hold; and a refused new rendezvous is cancelled. False when this tick's transit step ends here.
+bool Mission::finish_replan(const Vec3f& pos, float now_s) {
+  if (planner_.outcome() == plan::PlanOutcome::Feasible) {
+    fly_accepted_path<MissionEventType::ReplanAccepted>(now_s);
+    if (last_reason_ == plan::ReplanReason::NewRendezvous) send_proceed(pos, now_s);
+    return true;
+  }
+  const plan::CostBreakdown& best = planner_.last_candidate().breakdown;
+  emit<MissionEventType::ReplanRejected>(now_s, {best.tf_s, best.total});
+  const bool collides = last_reason_ == plan::ReplanReason::PredictedViolation && !path_feasible_;
+  if (collides && planner_.accept_candidate_for_safety() == Status::Ok) {
+    fly_accepted_path<MissionEventType::AvoidanceAccepted>(now_s);
+    return false;
+  }
+  // The warm start stayed near the path being flown and found nothing feasible: the next attempt
+  // starts cold with the first plan's budget (a wider search), not the same again.
+  transit_ = transit_ == TransitMode::EvadeReplan ? TransitMode::Evade : TransitMode::Retry;
+  // Not even a collision-free late path: near the obstacle, stop and hold clear of it.
+  if (collides) evade(pos, now_s);
+  if (last_reason_ == plan::ReplanReason::NewRendezvous) {
+    // The path being flown leads to the old point: it no longer serves the request.
+    send_cancel(comms::CancelReason::NoFeasiblePath, pos, now_s);
+    refused_request_id_ = request_.request_id;
+    go_loiter(pos);
+    return false;
+  }
+  return true;
+}
+
+// Past Tr + eps the window has closed: a vehicle not yet at the point, or only reaching it now
+// (a late arrival), gives the rendezvous up. Tested before arrival, so a late arrival is never
+// Waiting (docs/mission.md "The rendezvous window").
+bool Mission::window_closed(const Vec3f& pos, float now_s) {
+  const float tr = static_cast<float>(request_.rendezvous_time_s);
+  const float eps = static_cast<float>(request_.tolerance_s);
+  if (!(now_s > tr + eps)) return false;
+  emit<MissionEventType::Failsafe>(now_s, {now_s - tr});
+  send_cancel(comms::CancelReason::Other, pos, now_s);
+  state_ = MissionState::Failsafe;
+  guidance_.hold(pos);
+  return true;
+}
+
+bool Mission::arrived(const Vec3f& pos, float now_s) {
+  if (!((pos - point_of(request_)).norm() < config_.arrive_radius_m)) return false;
+  const float tr = static_cast<float>(request_.rendezvous_time_s);
+  emit<MissionEventType::Arrived>(now_s, {now_s - tr});
+  state_ = MissionState::Waiting;
+  guidance_.hold(point_of(request_));
+  return true;
+}
+
+// Re-checks the flown path in the latest world (every check interval).
+void Mission::check_path(float now_s) {
+  last_check_s_ = now_s;
+  const Result<plan::CostBreakdown> r = planner_.check_current(now_s, world_view());
+  path_feasible_ = !r.ok() || r.value().collision <= 0.0f;
+  last_check_collision_ = r.ok() ? r.value().collision : 0.0f;
+  last_check_obstacle_m_ = r.ok() ? r.value().min_obstacle_clearance_m : 0.0f;
+  // The time-based check follows the plan's schedule; the vehicle may be behind it (held back by
+  // an evade hold, or by the current). The stretch right ahead of where it is entering a boundary
+  // is a predicted violation too; while holding clear the path stays refused (re-planning goes
+  // on) until evade() finds the way ahead clear.
+  if (path_feasible_ && config_.evade_distance_m >= 0.0f &&
+      (transit_ == TransitMode::Evade || (guidance_.mode() == GuidanceMode::FollowPath &&
+                                          path_enters_zone(guidance_.along_m(), config_.evade_distance_m, now_s)))) {
+    path_feasible_ = false;
+    last_check_collision_ = -1.0f;  // logged: flagged by the look-ahead, not by the cost
+  }
+}
+
+// Starts a re-plan when a trigger fires: urgent ones at once, the others at most every
+// replan_min_interval_s. Warm from the flown path, or cold with the full budget when escalated.
+void Mission::replan_on_trigger(const Vec3f& pos, float now_s) {
+  const plan::ReplanReason reason = monitor_.check(inputs(guidance_.cross_track_m(), path_feasible_));
+  const bool urgent = reason == plan::ReplanReason::NewRendezvous || reason == plan::ReplanReason::PredictedViolation;
+  if (reason == plan::ReplanReason::None || !(urgent || now_s - last_replan_s_ >= config_.replan_min_interval_s))
+    return;
+  last_reason_ = reason;
+  last_replan_s_ = now_s;
+  ++replans_;
+  emit<MissionEventType::ReplanStarted>(now_s, {reason, last_check_collision_, last_check_obstacle_m_});
+  const bool cold = transit_ == TransitMode::Retry || transit_ == TransitMode::Evade;
+  start_plan(pos, now_s, !cold, cold ? config_.plan_iterations : config_.replan_iterations);
+  transit_ = transit_ == TransitMode::Evade ? TransitMode::EvadeReplan : TransitMode::Replan;
+}
+
+void Mission::tick_transit(const Vec3f& pos, float now_s) {
+  if (replanning() && !planner_.planning() && !finish_replan(pos, now_s)) return;
+  // Holding clear: follow a moving obstacle's forecast (the hold point moves away from it).
+  if (transit_ == TransitMode::Evade && now_s - last_evade_check_s_ >= config_.check_interval_s) evade(pos, now_s);
+  if (window_closed(pos, now_s) || arrived(pos, now_s)) return;
+  if (replanning() || planner_.planning()) return;
+  if (now_s - last_check_s_ >= config_.check_interval_s) check_path(now_s);
+  replan_on_trigger(pos, now_s);
+}
+
+// At the point by Tr + eps (Transit fails safe past it): the rendezvous is met once the window
+// has opened.
+void Mission::tick_waiting(float now_s) {
+  const float tr = static_cast<float>(request_.rendezvous_time_s);
+  const float eps = static_cast<float>(request_.tolerance_s);
+  if (now_s >= tr - eps) {
+    emit<MissionEventType::Met>(now_s, {now_s - tr});
+    state_ = MissionState::Met;
   }
 }
 
 void Mission::tick(const hal::NavEstimate& nav, float now_s) {
   if (!configured_ || !nav.valid) return;
   const Vec3f pos(static_cast<float>(nav.north_m), static_cast<float>(nav.east_m), static_cast<float>(nav.depth_m));
-
-  // A request that arrived since the last tick.
-  if (has_pending_) {
-    has_pending_ = false;
-    const comms::RendezvousRequest r = pending_;
-    const bool idle = state_ == MissionState::Loiter || state_ == MissionState::Failsafe || state_ == MissionState::Met;
-    const bool repeat = has_request_ && same_rendezvous(r, request_);
-    if (!(repeat && !idle) && !(idle && r.request_id == refused_request_id_ && repeat)) {
-      comms::CancelReason why = comms::CancelReason::Other;
-      const comms::RendezvousRequest previous = request_;
-      request_ = r;
-      emit<MissionEventType::RequestReceived>(now_s, {static_cast<float>(r.rendezvous_time_s)});
-      if (!validate(r, now_s, why)) {
-        emit<MissionEventType::RequestRejected>(now_s, {why});
-        send_cancel(why, pos, now_s);
-        refused_request_id_ = r.request_id;
-        has_request_ = true;
-        if (!idle) go_loiter(pos);
-      } else if (idle) {
-        has_request_ = true;
-        state_ = MissionState::Planning;
-        start_plan(pos, now_s, false, config_.plan_iterations);
-      } else {
-        // A new rendezvous during transit: re-plan towards it (Fig. 3: X_f <- X_nf).
-        (void)previous;
-        ++rendezvous_version_;
-      }
-    }
-  }
-
-  const float tr = static_cast<float>(request_.rendezvous_time_s);
-  const float eps = static_cast<float>(request_.tolerance_s);
-  const bool engaged =
-      state_ == MissionState::Planning || state_ == MissionState::Transit || state_ == MissionState::Waiting;
-  // Modem silence: keep going to the point already known (its place and time do not need the
-  // link), but say so; if the silence outlasts the rendezvous window, give up safely.
-  if (engaged && now_s - last_heard_s_ > config_.modem_silence_s) {
-    emit<MissionEventType::ModemSilence>(now_s, {now_s - last_heard_s_});
-    last_heard_s_ = now_s;  // one event per silence period
-  }
-
+  if (has_pending_) take_request(pos, now_s);
+  watch_link(now_s);
   switch (state_) {
     case MissionState::Loiter: keep_loiter_clear(pos, now_s); break;
+    case MissionState::Planning: tick_planning(pos, now_s); break;
+    case MissionState::Transit: tick_transit(pos, now_s); break;
+    case MissionState::Waiting: tick_waiting(now_s); break;
     case MissionState::Met:
-    case MissionState::Failsafe: break;
-    case MissionState::Planning:
-      if (!planner_.planning()) {
-        if (planner_.outcome() == plan::PlanOutcome::Feasible) {
-          const plan::Plan& p = planner_.current();
-          emit<MissionEventType::PlanAccepted>(
-              now_s, {p.breakdown.tf_s, p.breakdown.total, p.first_feasible_evaluation, plan::ReplanReason::None});
-          follow_current_path();
-          send_proceed(pos, now_s);
-          state_ = MissionState::Transit;
-          last_replan_s_ = now_s;
-        } else {
-          emit<MissionEventType::PlanFailed>(
-              now_s, {planner_.last_candidate().breakdown.tf_s, planner_.last_candidate().breakdown.total});
-          send_cancel(comms::CancelReason::NoFeasiblePath, pos, now_s);
-          refused_request_id_ = request_.request_id;
-          go_loiter(pos);
-        }
-      }
-      break;
-    case MissionState::Transit: {
-      if (replanning_ && !planner_.planning()) {
-        replanning_ = false;
-        if (planner_.outcome() == plan::PlanOutcome::Feasible) {
-          const plan::Plan& p = planner_.current();
-          emit<MissionEventType::ReplanAccepted>(
-              now_s, {p.breakdown.tf_s, p.breakdown.total, p.first_feasible_evaluation, last_reason_});
-          follow_current_path();
-          path_feasible_ = true;
-          escalate_ = false;
-          evading_ = false;
-          if (last_reason_ == plan::ReplanReason::NewRendezvous) send_proceed(pos, now_s);
-        } else {
-          emit<MissionEventType::ReplanRejected>(
-              now_s, {planner_.last_candidate().breakdown.tf_s, planner_.last_candidate().breakdown.total});
-          // The path being flown is predicted to collide and no feasible path was found: a
-          // collision-free path that is only late is taken over the path that collides.
-          if (last_reason_ == plan::ReplanReason::PredictedViolation && !path_feasible_ &&
-              planner_.accept_candidate_for_safety() == Status::Ok) {
-            const plan::Plan& p = planner_.current();
-            emit<MissionEventType::AvoidanceAccepted>(
-                now_s, {p.breakdown.tf_s, p.breakdown.total, p.first_feasible_evaluation, last_reason_});
-            follow_current_path();
-            path_feasible_ = true;
-            escalate_ = false;
-            evading_ = false;
-            break;
-          }
-          // Not even a collision-free late path: near the obstacle, stop and hold clear of it.
-          if (last_reason_ == plan::ReplanReason::PredictedViolation && !path_feasible_) evade(pos, now_s);
-          // The warm start stayed near the path being flown and found nothing feasible: the next
-          // attempt starts cold with the first plan's budget (a wider search), not the same again.
-          escalate_ = true;
-          if (last_reason_ == plan::ReplanReason::NewRendezvous) {
-            // The path being flown leads to the old point: it no longer serves the request.
-            send_cancel(comms::CancelReason::NoFeasiblePath, pos, now_s);
-            refused_request_id_ = request_.request_id;
-            go_loiter(pos);
-            break;
-          }
-        }
-      }
-      // Holding clear: follow a moving obstacle's forecast (the hold point moves away from it).
-      if (evading_ && !replanning_ && now_s - last_evade_check_s_ >= config_.check_interval_s) evade(pos, now_s);
-      if ((pos - point_of(request_)).norm() < config_.arrive_radius_m) {
-        evading_ = false;
-        emit<MissionEventType::Arrived>(now_s, {now_s - tr});
-        state_ = MissionState::Waiting;
-        guidance_.hold(point_of(request_));
-        break;
-      }
-      if (now_s > tr + eps) {
-        evading_ = false;
-        emit<MissionEventType::Failsafe>(now_s, {now_s - tr});
-        send_cancel(comms::CancelReason::Other, pos, now_s);
-        state_ = MissionState::Failsafe;
-        guidance_.hold(pos);
-        break;
-      }
-      if (!replanning_ && !planner_.planning()) {
-        if (now_s - last_check_s_ >= config_.check_interval_s) {
-          last_check_s_ = now_s;
-          const Result<plan::CostBreakdown> r = planner_.check_current(now_s, world_view());
-          path_feasible_ = !r.ok() || r.value().collision <= 0.0f;
-          last_check_collision_ = r.ok() ? r.value().collision : 0.0f;
-          last_check_obstacle_m_ = r.ok() ? r.value().min_obstacle_clearance_m : 0.0f;
-          // The time-based check follows the plan's schedule; the vehicle may be behind it (held
-          // back by an evade hold, or by the current). The stretch right ahead of where it is
-          // entering a boundary is a predicted violation too; while holding clear the path stays
-          // refused (re-planning goes on) until evade() finds the way ahead clear.
-          if (path_feasible_ && config_.evade_distance_m >= 0.0f &&
-              (evading_ || (guidance_.mode() == GuidanceMode::FollowPath &&
-                            path_enters_zone(guidance_.along_m(), config_.evade_distance_m, now_s)))) {
-            path_feasible_ = false;
-            last_check_collision_ = -1.0f;  // logged: flagged by the look-ahead, not by the cost
-          }
-        }
-        const plan::ReplanReason reason = monitor_.check(inputs(guidance_.cross_track_m(), path_feasible_));
-        const bool urgent =
-            reason == plan::ReplanReason::NewRendezvous || reason == plan::ReplanReason::PredictedViolation;
-        if (reason != plan::ReplanReason::None && (urgent || now_s - last_replan_s_ >= config_.replan_min_interval_s)) {
-          last_reason_ = reason;
-          last_replan_s_ = now_s;
-          ++replans_;
-          emit<MissionEventType::ReplanStarted>(now_s, {reason, last_check_collision_, last_check_obstacle_m_});
-          start_plan(pos, now_s, !escalate_, escalate_ ? config_.plan_iterations : config_.replan_iterations);
-          escalate_ = false;
-          replanning_ = true;
-        }
-      }
-      break;
-    }
-    case MissionState::Waiting:
-      if (now_s >= tr - eps) {
-        emit<MissionEventType::Met>(now_s, {now_s - tr});
-        state_ = MissionState::Met;
-      } else if (now_s > tr + eps) {
-        emit<MissionEventType::Failsafe>(now_s, {now_s - tr});
-        state_ = MissionState::Failsafe;
-      }
-      break;
+    case MissionState::Failsafe: break;  // holding; only a new request moves on
   }
 }
 

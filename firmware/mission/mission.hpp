@@ -32,6 +32,19 @@ enum class MissionState : std::uint8_t {
 };
 const char* to_string(MissionState s);
 
+// Transit's sub-state: whether a re-plan is in flight, whether the vehicle holds clear of an
+// obstacle (the evade hold), and whether the next re-plan is escalated (cold, with the first
+// plan's budget) because the last one was rejected. Only the five combinations that occur are
+// states. Entering Transit sets Follow. The evade hold's extra state (its hold point, where on the
+// path it began, the point last logged, its last check) is in Mission's evade_* members.
+enum class TransitMode : std::uint8_t {
+  Follow,       // flying the accepted path; the next re-plan is a warm start
+  Replan,       // flying it while a re-plan is in flight
+  Retry,        // flying it after a rejected re-plan: the next re-plan is cold, with the full budget
+  Evade,        // holding clear of an obstacle after a rejected re-plan; the next re-plan is cold
+  EvadeReplan,  // holding clear while a re-plan is in flight
+};
+
 struct MissionConfig {
   Vec3f loiter_centre_m = Vec3f(500.0f, 500.0f, 30.0f);
   float loiter_radius_m = 150.0f;
@@ -69,6 +82,7 @@ class Mission {
   bool pop_event(MissionEvent& out) { return events_.pop(out) == Status::Ok; }
 
   MissionState state() const { return state_; }
+  TransitMode transit_mode() const { return transit_; }  // meaningful in Transit
   bool has_request() const { return has_request_; }
   const comms::RendezvousRequest& request() const { return request_; }
   std::uint32_t replans() const { return replans_; }
@@ -85,6 +99,8 @@ class Mission {
   plan::WorldView world_view();
   void start_plan(const Vec3f& pos, float now_s, bool warm, std::uint16_t iterations);
   void follow_current_path();
+  template <MissionEventType K>
+  void fly_accepted_path(float now_s);
   void go_loiter(const Vec3f& pos);
   bool move_clear(Vec3f& centre, float radius, float now_s, bool disc) const;
   bool placeable(const Vec3f& centre, float radius) const;
@@ -92,6 +108,20 @@ class Mission {
   bool path_enters_zone(float from_arc_m, float ahead_m, float now_s) const;
   void evade(const Vec3f& pos, float now_s);
   plan::ReplanInputs inputs(float cross_track_m, bool feasible) const;
+  // The steps of tick(): the request intake, the link watch, then one handler per state.
+  void take_request(const Vec3f& pos, float now_s);
+  void watch_link(float now_s);
+  void tick_planning(const Vec3f& pos, float now_s);
+  void tick_transit(const Vec3f& pos, float now_s);
+  void tick_waiting(float now_s);
+  // Transit's steps.
+  bool finish_replan(const Vec3f& pos, float now_s);
+  bool window_closed(const Vec3f& pos, float now_s);
+  bool arrived(const Vec3f& pos, float now_s);
+  void check_path(float now_s);
+  void replan_on_trigger(const Vec3f& pos, float now_s);
+  bool replanning() const { return transit_ == TransitMode::Replan || transit_ == TransitMode::EvadeReplan; }
+  bool evading() const { return transit_ == TransitMode::Evade || transit_ == TransitMode::EvadeReplan; }
 
   plan::Planner& planner_;
   Guidance& guidance_;
@@ -107,12 +137,10 @@ class Mission {
   bool has_pending_ = false;
   std::uint16_t refused_request_id_ = 0xffffu;  // do not re-plan a request already refused
   std::uint32_t rendezvous_version_ = 0;
-  bool replanning_ = false;
-  bool escalate_ = false;                // the last re-plan was rejected: the next one is a cold, full-budget plan
+  TransitMode transit_ = TransitMode::Follow;
   Vec3f loiter_centre_ = Vec3f::Zero();  // the circle guidance flies while loitering
   bool loiter_holding_ = false;
   float last_loiter_check_s_ = -1e9f;
-  bool evading_ = false;  // transit, holding clear of an obstacle (evade)
   Vec3f evade_centre_ = Vec3f::Zero();
   float evade_arc_m_ = 0.0f;              // where on the flown path the hold began
   Vec3f evade_logged_m_ = Vec3f::Zero();  // the hold point last logged

@@ -1,5 +1,7 @@
-# SIL integration tests (host only): whole missions through the runner. Label `mission`; the
-# 16-run scenario group is also `slow` (the host-asan preset runs only the smoke mission).
+# The mission suite. test_mission_window: the firmware Mission alone, fast, every preset.
+# test_missions, SIL integration (host only): whole missions through the runner. Label `mission`;
+# the 16-run scenario group is also `slow` (the host-asan preset runs only the smoke mission).
+rdv_add_cpputest(test_mission_window SOURCES test_mission_window.cpp LIBS rdv_fw_mission LABELS mission)
 if(RDV_BUILD_SIL)
   rdv_add_cpputest(test_missions SOURCES test_missions.cpp LIBS rdv_sil_run rdv_test_alloc_counter LABELS sil mission)
   target_compile_definitions(test_missions PRIVATE RDV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

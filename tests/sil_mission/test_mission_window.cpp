@@ -1,0 +1,191 @@
+// The rendezvous window (docs/mission.md "The rendezvous window"): a follower that reaches the
+// point after Tr + eps has missed it -- failsafe and a cancel, never Arrived, Waiting or Met --
+// while one at the point by Tr + eps meets the leader even if the tick that says so comes later.
+// And Transit's sub-state lives in Transit: a re-plan still in flight when a transit ended is not
+// taken up by the next one.
+// The real Mission, planner and guidance in open water (no map, current or tracks); the vehicle is
+// placed by the navigation estimate the test gives each tick.
+#include <cstdint>
+#include <vector>
+
+#include "firmware/mission/guidance.hpp"
+#include "firmware/mission/mission.hpp"
+#include "firmware/plan/planner.hpp"
+#include "firmware/world/coast_map.hpp"
+#include "firmware/world/current_field.hpp"
+#include "firmware/world/obstacle_tracker.hpp"
+
+#include <CppUTest/TestHarness.h>
+
+using namespace rdv;
+using namespace rdv::mission;
+
+namespace {
+
+// Static storage, as on the vehicle (the coast map alone is ~0.5 MB).
+plan::Planner g_planner;
+Guidance g_guidance;
+world::CoastMap g_coast;
+world::CurrentField g_current;
+world::ObstacleTracker g_tracker;
+
+constexpr float kTr = 400.0f;   // rendezvous time
+constexpr float kEps = 200.0f;  // window [200, 600] s
+const Vec3f kStart(500.0f, 500.0f, 50.0f);
+const Vec3f kPoint(1000.0f, 500.0f, 50.0f);  // 500 m: 200 s at 2.5 m/s, inside the window
+
+hal::NavEstimate at(const Vec3f& p) {
+  hal::NavEstimate n;
+  n.north_m = p.x();
+  n.east_m = p.y();
+  n.depth_m = p.z();
+  n.valid = true;
+  return n;
+}
+
+comms::RendezvousRequest request(std::uint16_t id, const Vec3f& point, float tr_s) {
+  comms::RendezvousRequest r;
+  r.request_id = id;
+  r.north_m = point.x();
+  r.east_m = point.y();
+  r.depth_m = point.z();
+  r.rendezvous_time_s = tr_s;
+  r.tolerance_s = kEps;
+  return r;
+}
+
+struct Window {
+  Mission mission{g_planner, g_guidance, g_coast, g_current, g_tracker};
+
+  Window() {
+    plan::PlannerConfig pc;
+    pc.optimizer.algorithm = plan::Algorithm::De;
+    pc.optimizer.population = 30;
+    pc.optimizer.iterations = 40;
+    pc.optimizer.seed = 7;
+    pc.samples = 32;
+    pc.evaluations_per_slice = 400;
+    CHECK(g_planner.configure(pc) == Status::Ok);
+    MissionConfig mc;
+    mc.volume_max_m = Vec3f(1500.0f, 1500.0f, 200.0f);
+    mc.plan_iterations = 40;
+    CHECK(mission.configure(mc) == Status::Ok);
+  }
+
+  // Loiter (or Met) -> Planning -> Transit with a feasible first plan, one second after t0_s.
+  void start_transit(const comms::RendezvousRequest& r = request(1, kPoint, kTr), float t0_s = 0.0f) {
+    mission.on_request(r, t0_s);
+    mission.tick(at(kStart), t0_s);
+    CHECK(mission.state() == MissionState::Planning);
+    while (g_planner.planning()) (void)g_planner.slice();
+    mission.tick(at(kStart), t0_s + 1.0f);
+    CHECK_TEXT(mission.state() == MissionState::Transit, "the first plan was not feasible");
+    drain();
+    LONGS_EQUAL(1, sent.size());  // the proceed
+    sent.clear();
+  }
+  // Transit ticks away from the point, up to `t_s`.
+  void fly_until(float t_s) {
+    for (float t = 5.0f; t < t_s; t += 5.0f) mission.tick(at(kStart), t);
+    CHECK(mission.state() == MissionState::Transit);
+    drain();
+  }
+  std::vector<MissionEventType> drain() {
+    std::vector<MissionEventType> types;
+    MissionEvent e;
+    while (mission.pop_event(e)) {
+      types.push_back(e.type());
+      visit_payload(e, [&](const auto& p) { remember(p); });
+    }
+    comms::Message m;
+    while (mission.pop_outgoing(m)) sent.push_back(m);
+    return types;
+  }
+  template <class P>
+  void remember(const P&) {}
+  void remember(const WindowTime& w) { t_minus_tr.push_back(w.t_minus_tr_s); }
+
+  std::vector<comms::Message> sent;
+  std::vector<float> t_minus_tr;
+};
+
+bool has(const std::vector<MissionEventType>& v, MissionEventType t) {
+  for (MissionEventType x : v)
+    if (x == t) return true;
+  return false;
+}
+
+}  // namespace
+
+TEST_GROUP(MissionWindow){};
+
+TEST(MissionWindow, ReachingThePointAfterTrPlusEpsIsAFailsafeNotARendezvous) {
+  Window w;
+  w.start_transit();
+  w.fly_until(kTr + kEps);
+  w.mission.tick(at(kPoint), kTr + kEps + 0.2f);  // at the point, one tick after the window closed
+  const std::vector<MissionEventType> ev = w.drain();
+  CHECK(w.mission.state() == MissionState::Failsafe);
+  CHECK_TRUE(has(ev, MissionEventType::Failsafe));
+  CHECK_FALSE(has(ev, MissionEventType::Arrived));
+  LONGS_EQUAL(1, w.sent.size());
+  CHECK(w.sent[0].type == comms::MessageType::Cancel);
+  CHECK(w.sent[0].cancel.reason == comms::CancelReason::Other);
+  // And it stays given up: no later tick turns it into a rendezvous.
+  w.mission.tick(at(kPoint), kTr + kEps + 0.4f);
+  CHECK(w.mission.state() == MissionState::Failsafe);
+  CHECK_FALSE(has(w.drain(), MissionEventType::Met));
+}
+
+TEST(MissionWindow, AtThePointByTrPlusEpsMeetsEvenWhenTheNextTickIsPastIt) {
+  Window w;
+  w.start_transit();
+  w.fly_until(kTr + kEps);
+  w.mission.tick(at(kPoint), kTr + kEps - 0.1f);  // arrives inside the window
+  CHECK_TRUE(has(w.drain(), MissionEventType::Arrived));
+  CHECK(w.mission.state() == MissionState::Waiting);
+  w.mission.tick(at(kPoint), kTr + kEps + 0.1f);
+  CHECK_TRUE(has(w.drain(), MissionEventType::Met));
+  CHECK(w.mission.state() == MissionState::Met);
+  LONGS_EQUAL(0, w.sent.size());  // no cancel
+}
+
+TEST(MissionWindow, EarlyArrivalWaitsForTheWindowToOpen) {
+  Window w;
+  w.start_transit();
+  w.mission.tick(at(kPoint), 100.0f);
+  CHECK(w.mission.state() == MissionState::Waiting);
+  w.mission.tick(at(kPoint), kTr - kEps - 0.2f);
+  CHECK(w.mission.state() == MissionState::Waiting);
+  w.mission.tick(at(kPoint), kTr - kEps);
+  CHECK(w.mission.state() == MissionState::Met);
+  w.drain();
+  LONGS_EQUAL(2, w.t_minus_tr.size());  // arrived, rendezvous
+  DOUBLES_EQUAL(100.0f - kTr, w.t_minus_tr[0], 1e-3);
+  DOUBLES_EQUAL(-kEps, w.t_minus_tr[1], 1e-3);
+}
+
+TEST(MissionWindow, ANewTransitDoesNotTakeUpTheLastOnesReplan) {
+  Window w;
+  w.start_transit();
+  // A new point during the transit: an urgent re-plan starts ...
+  const Vec3f moved(1100.0f, 500.0f, 50.0f);
+  w.mission.on_request(request(2, moved, kTr), 10.0f);
+  w.mission.tick(at(kStart), 10.0f);
+  CHECK(w.mission.transit_mode() == TransitMode::Replan);
+  // ... and the vehicle is at the new point before it finishes: Waiting, then Met.
+  w.mission.tick(at(moved), 100.0f);
+  w.mission.tick(at(moved), 200.0f);
+  CHECK(w.mission.state() == MissionState::Met);
+  while (g_planner.planning()) (void)g_planner.slice();
+  w.drain();
+  w.sent.clear();
+  // A new request after the rendezvous: planned, proceeded, flown -- and nothing else.
+  w.start_transit(request(3, kPoint, 700.0f), 300.0f);
+  CHECK(w.mission.transit_mode() == TransitMode::Follow);
+  w.mission.tick(at(kStart), 302.0f);
+  const std::vector<MissionEventType> ev = w.drain();
+  CHECK_FALSE(has(ev, MissionEventType::ReplanAccepted));
+  CHECK_FALSE(has(ev, MissionEventType::ReplanRejected));
+  LONGS_EQUAL(0, w.sent.size());  // no second proceed
+}
