@@ -14,6 +14,7 @@
 #include "firmware/core/ring_buffer.hpp"
 #include "firmware/core/status.hpp"
 #include "firmware/mission/guidance.hpp"
+#include "firmware/mission/mission_event.hpp"
 #include "firmware/plan/planner.hpp"
 #include "firmware/world/coast_map.hpp"
 #include "firmware/world/current_field.hpp"
@@ -31,37 +32,17 @@ enum class MissionState : std::uint8_t {
 };
 const char* to_string(MissionState s);
 
-enum class MissionEventType : std::uint8_t {
-  RequestReceived,
-  RequestRejected,  // validated and refused: cancel with reason
-  PlanAccepted,     // first plan: value_a = tf, value_b = cost
-  PlanFailed,       // no feasible path within the budget
-  ProceedSent,
-  CancelSent,      // code = comms::CancelReason
-  ReplanStarted,   // code = plan::ReplanReason; value_a = collision term, value_b = obstacle clearance
-  ReplanAccepted,  // value_a = tf, value_b = cost
-  ReplanRejected,  // kept the path being flown
-  Arrived,
-  Met,
-  ModemSilence,
-  Failsafe,
-  AvoidanceAccepted,  // no feasible re-plan, but a collision-free late one replaced a colliding path
-  LoiterMoved,        // the loiter circle moved clear of a tracked obstacle: value_a/b = new centre N/E
-  LoiterHold,         // no clear circle (coast): holding position instead
-  EvadeHold,          // transit: the flown path enters an obstacle's boundary within evade_distance_m
-                      // and no path avoids it: holding clear at value_a/b = N/E (re-planning goes on)
-  EvadeEnd,           // the way ahead is clear again: following the path on from value_a/b = N/E
-};
-const char* to_string(MissionEventType t);
-
-struct MissionEvent {
-  MissionEventType type = MissionEventType::RequestReceived;
-  float time_s = 0.0f;
-  float value_a = 0.0f;
-  float value_b = 0.0f;
-  std::uint8_t code = 0;
-  std::uint16_t request_id = 0;
-  std::uint32_t evaluations = 0;  // planner evaluations (plans) / first feasible evaluation
+// Transit's sub-state: whether a re-plan is in flight, whether the vehicle holds clear of an
+// obstacle (the evade hold), and whether the next re-plan is escalated (cold, with the first
+// plan's budget) because the last one was rejected. Only the five combinations that occur are
+// states. Entering Transit sets Follow. The evade hold's extra state (its hold point, where on the
+// path it began, the point last logged, its last check) is in Mission's evade_* members.
+enum class TransitMode : std::uint8_t {
+  Follow,       // flying the accepted path; the next re-plan is a warm start
+  Replan,       // flying it while a re-plan is in flight
+  Retry,        // flying it after a rejected re-plan: the next re-plan is cold, with the full budget
+  Evade,        // holding clear of an obstacle after a rejected re-plan; the next re-plan is cold
+  EvadeReplan,  // holding clear while a re-plan is in flight
 };
 
 struct MissionConfig {
@@ -101,6 +82,7 @@ class Mission {
   bool pop_event(MissionEvent& out) { return events_.pop(out) == Status::Ok; }
 
   MissionState state() const { return state_; }
+  TransitMode transit_mode() const { return transit_; }  // meaningful in Transit
   bool has_request() const { return has_request_; }
   const comms::RendezvousRequest& request() const { return request_; }
   std::uint32_t replans() const { return replans_; }
@@ -108,8 +90,8 @@ class Mission {
   plan::ReplanReason last_replan_reason() const { return last_reason_; }
 
  private:
-  void emit(MissionEventType type, float now_s, float a = 0.0f, float b = 0.0f, std::uint8_t code = 0,
-            std::uint32_t evals = 0);
+  template <MissionEventType K>
+  void emit(float now_s, const typename PayloadOf<K>::Type& payload);
   void send_cancel(comms::CancelReason reason, const Vec3f& pos, float now_s);
   void send_proceed(const Vec3f& pos, float now_s);
   bool validate(const comms::RendezvousRequest& r, float now_s, comms::CancelReason& why) const;
@@ -117,6 +99,8 @@ class Mission {
   plan::WorldView world_view();
   void start_plan(const Vec3f& pos, float now_s, bool warm, std::uint16_t iterations);
   void follow_current_path();
+  template <MissionEventType K>
+  void fly_accepted_path(float now_s);
   void go_loiter(const Vec3f& pos);
   bool move_clear(Vec3f& centre, float radius, float now_s, bool disc) const;
   bool placeable(const Vec3f& centre, float radius) const;
@@ -124,6 +108,20 @@ class Mission {
   bool path_enters_zone(float from_arc_m, float ahead_m, float now_s) const;
   void evade(const Vec3f& pos, float now_s);
   plan::ReplanInputs inputs(float cross_track_m, bool feasible) const;
+  // The steps of tick(): the request intake, the link watch, then one handler per state.
+  void take_request(const Vec3f& pos, float now_s);
+  void watch_link(float now_s);
+  void tick_planning(const Vec3f& pos, float now_s);
+  void tick_transit(const Vec3f& pos, float now_s);
+  void tick_waiting(float now_s);
+  // Transit's steps.
+  bool finish_replan(const Vec3f& pos, float now_s);
+  bool window_closed(const Vec3f& pos, float now_s);
+  bool arrived(const Vec3f& pos, float now_s);
+  void check_path(float now_s);
+  void replan_on_trigger(const Vec3f& pos, float now_s);
+  bool replanning() const { return transit_ == TransitMode::Replan || transit_ == TransitMode::EvadeReplan; }
+  bool evading() const { return transit_ == TransitMode::Evade || transit_ == TransitMode::EvadeReplan; }
 
   plan::Planner& planner_;
   Guidance& guidance_;
@@ -139,12 +137,10 @@ class Mission {
   bool has_pending_ = false;
   std::uint16_t refused_request_id_ = 0xffffu;  // do not re-plan a request already refused
   std::uint32_t rendezvous_version_ = 0;
-  bool replanning_ = false;
-  bool escalate_ = false;                // the last re-plan was rejected: the next one is a cold, full-budget plan
+  TransitMode transit_ = TransitMode::Follow;
   Vec3f loiter_centre_ = Vec3f::Zero();  // the circle guidance flies while loitering
   bool loiter_holding_ = false;
   float last_loiter_check_s_ = -1e9f;
-  bool evading_ = false;  // transit, holding clear of an obstacle (evade)
   Vec3f evade_centre_ = Vec3f::Zero();
   float evade_arc_m_ = 0.0f;              // where on the flown path the hold began
   Vec3f evade_logged_m_ = Vec3f::Zero();  // the hold point last logged
@@ -160,8 +156,8 @@ class Mission {
   world::ObstacleForecast obstacles_[cap::kMaxTracks];
   std::size_t obstacle_count_ = 0;
   plan::TrajectoryHistory path_samples_{};
-  RingBuffer<comms::Message, 4> outbox_{};
-  RingBuffer<MissionEvent, 32> events_{};
+  RingBuffer<comms::Message, cap::kMissionOutbox> outbox_{};
+  RingBuffer<MissionEvent, cap::kMissionEvents> events_{};
   bool configured_ = false;
 };
 
