@@ -86,6 +86,7 @@ Status RendezvousCost::configure(const BSplineBasis& basis, const PlanProblem& p
     }
   }
   evaluations_ = 0;
+  speed2_ = limits.speed_mps * limits.speed_mps;
   tan_theta_max_ = fm::sinf(limits.theta_max_rad) / fm::cosf(limits.theta_max_rad);
   inv_margin2_ = 1.0f / (weights.coast_margin_m * weights.coast_margin_m);
   return Status::Ok;
@@ -185,237 +186,311 @@ CostBreakdown RendezvousCost::run(const float* x, TrajectoryHistory* history) {
   return run_controls<kDetail>(ctrl, history);
 }
 
-template <bool kDetail>
-CostBreakdown RendezvousCost::run_controls(const Vec3f* ctrl, TrajectoryHistory* history) {
-  ++evaluations_;
-  CostBreakdown out;
-  const std::uint16_t samples = basis_->samples();
-  Vec3f p[cap::kMaxSamples];
-  basis_->evaluate(ctrl, p);
+// ---- run_controls, pass by pass --------------------------------------------------------------
+// The passes run in this order and share one Scratch and one Sums on the caller's stack. The
+// collision sum (Eq. 14, 7th term) is built in a fixed order: coast segments, then samples (coast
+// and depth), then obstacles, each in path order; another order would change the result's bits.
+// Every pass is forced inline: GCC 12 -O2 keeps the ones called from both run_controls
+// instantiations out of line, which costs about 3 % more instructions per evaluation (callgrind).
 
-  const float speed = limits_.speed_mps;
-  const float v2 = speed * speed;
-  const float tan_theta_max = tan_theta_max_;  // sin / cos of theta_max, once per configure
-  const float margin = weights_.coast_margin_m;
-  const float inv_margin2 = inv_margin2_;
+// Per-evaluation arrays (never outlive one run_controls).
+struct RendezvousCost::Scratch {
+  std::uint16_t samples = 0;
+  Vec3f p[cap::kMaxSamples];        // B-spline samples
+  float t_at[cap::kMaxSamples];     // time since X0 at each sample
+  float coast_d[cap::kMaxSamples];  // coast clearance at each sample (1e30: no coast)
+  // Per segment, CoastMap::lipschitz_length_m of its horizontal extent; -1 for a segment too
+  // short to fly, which the coast test skips. Written by the kinematics pass, which has d at hand.
+  float coast_len[cap::kMaxSamples];
+};
 
-  float t_at[cap::kMaxSamples];  // time since X0 at each sample
-  t_at[0] = 0.0f;
+// Per-evaluation running sums, apart from Scratch: the samples' address is handed to the
+// B-spline, so across every later call (current, coast) the compiler must assume Scratch
+// changed; these stay in registers instead (the same bits either way; 3 % fewer instructions
+// per evaluation than with the sums inside Scratch, callgrind on bench_cost).
+struct RendezvousCost::Sums {
   float sum_surge = 0.0f, sum_sway = 0.0f, sum_pitch = 0.0f, sum_yaw = 0.0f;
   float collision = 0.0f;
   float length = 0.0f;
-  float min_coast = 1e30f;
+  float min_coast = 1e30f, min_obst = 1e30f;
   std::uint16_t unflyable = 0;
+  // Heading and time of the previous segment that was flown (the yaw rate of Eq. 5).
   float prev_cos_psi = 0.0f, prev_sin_psi = 0.0f, prev_dt = 0.0f;
   bool have_prev = false;
+};
 
-  // Coast clearance at every sample (Eq. 14, 7th term); penalised below, once times are known.
-  float coast_d[cap::kMaxSamples];
-  for (std::uint16_t k = 0; k < samples; ++k)
-    coast_d[k] = world_.coast != nullptr ? world_.coast->clearance_m(p[k].x(), p[k].y()) : 1e30f;
+// One segment's states for the history; all zero for a segment too short to fly.
+struct RendezvousCost::SegmentState {
+  float u = 0.0f, v = 0.0f, w = 0.0f, theta = 0.0f, psi = 0.0f, r = 0.0f, ground = 0.0f;
+  Vec3f c = Vec3f::Zero();  // current at the midpoint
+};
 
-  for (std::uint16_t k = 0; k + 1 < samples; ++k) {
-    const Vec3f d = p[k + 1] - p[k];
+// Chunk boxes of the path and the chunks' time windows (mission time): they do not depend on the
+// obstacle, so they are built once per evaluation, with the whole path's box.
+struct RendezvousCost::PathChunks {
+  Vec3f lo[kMaxChunks], hi[kMaxChunks];
+  float ta[kMaxChunks], tb[kMaxChunks];
+  Vec3f path_lo, path_hi;
+  std::uint16_t count = 0;
+};
+
+// Kinematics of one segment d = p[k+1] - p[k] of squared length len2 (Eq. 3-7; docs/planner.md
+// "Kinematics along the path"): the crab-angle ground speed in the current at the midpoint, the
+// body-frame velocities, pitch and yaw rate, and their state-bound terms (Eq. 11, Eq. 14 2nd-5th
+// terms, summed here and averaged in assemble). Returns the segment time.
+[[gnu::always_inline]] inline float RendezvousCost::fly_segment(const Scratch& s, Sums& sum, std::uint16_t k,
+                                                                const Vec3f& d, float len2, bool detail,
+                                                                SegmentState& st) const {
+  const float len = fm::sqrtf(len2);
+  sum.length += len;
+  const Vec3f t = d / len;
+  if (world_.current != nullptr) {
+    const Vec3f mid = 0.5f * (s.p[k] + s.p[k + 1]);
+    st.c = world_.current->sample(mid.x(), mid.y(), mid.z());  // Eq. 6, current at the midpoint
+  }
+  const Vec3f& c = st.c;
+  // Crab: choose the heading so that V h + c points along t; ground speed along t is
+  // s = c.t + sqrt(V^2 - |c - (c.t) t|^2) (MODEL.md).
+  const float cpar = c.dot(t);
+  const float cperp2 = (c - cpar * t).squaredNorm();
+  const float disc = speed2_ - cperp2;
+  float ground = disc >= 0.0f ? cpar + fm::sqrtf(disc) : -1.0f;
+  if (!(ground > kGroundSpeedFloorMps)) {
+    ++sum.unflyable;
+    ground = kGroundSpeedFloorMps;
+    sum.sum_surge += 1.0f;  // the largest speed penalty: |u| twice the limit
+  }
+  st.ground = ground;
+  const float dt = len / ground;
+  const Vec3f g = ground * t;  // ground velocity
+  const Vec3f water = g - c;   // velocity through the water: the heading direction
+  const float wh = fm::sqrtf(water.x() * water.x() + water.y() * water.y());
+  const float cos_psi = wh > 1e-6f ? water.x() / wh : (sum.have_prev ? sum.prev_cos_psi : 1.0f);
+  const float sin_psi = wh > 1e-6f ? water.y() / wh : (sum.have_prev ? sum.prev_sin_psi : 0.0f);
+  // Path pitch (MODEL.md, signed form of Eq. 4): theta = atan2(-dz, |d_h|), z down.
+  const float horiz = fm::sqrtf(d.x() * d.x() + d.y() * d.y());
+  const float cos_th = horiz / len;
+  const float sin_th = -d.z() / len;
+  // u, v, w of Eq. 7: body-frame components of the ground velocity (Eq. 3 axes).
+  st.u = g.x() * cos_psi * cos_th + g.y() * sin_psi * cos_th - g.z() * sin_th;
+  st.v = -g.x() * sin_psi + g.y() * cos_psi;
+  st.w = g.x() * cos_psi * sin_th + g.y() * sin_psi * sin_th + g.z() * cos_th;
+  sum.sum_surge += excess_sq(st.u, limits_.u_max_mps);
+  sum.sum_sway += excess_sq(st.v, limits_.v_max_mps);
+  if (std::fabs(d.z()) > tan_theta_max_ * horiz || detail) {
+    st.theta = fm::atan2_fast(sin_th, cos_th);
+    sum.sum_pitch += excess_sq(st.theta, limits_.theta_max_rad);
+  }
+  // Yaw rate (Eq. 5): heading change between consecutive segments over the time between
+  // their midpoints, the angle wrapped to (-pi, pi] by atan2 of cross and dot products.
+  if (sum.have_prev) {
+    const float cross = sum.prev_cos_psi * sin_psi - sum.prev_sin_psi * cos_psi;
+    const float dot = sum.prev_cos_psi * cos_psi + sum.prev_sin_psi * sin_psi;
+    const float h = 0.5f * (sum.prev_dt + dt);
+    // For dot > 0, |atan2(cross, dot)| <= |cross| / dot: a turn certainly inside r_max adds
+    // exactly 0, so the atan2 is needed only near or beyond the limit (or for the history).
+    const bool inside = dot > 0.0f && std::fabs(cross) < kYawSafety * limits_.r_max_radps * h * dot;
+    if (!inside || detail) {
+      st.r = h > 0.0f ? fm::atan2_fast(cross, dot) / h : 0.0f;
+      sum.sum_yaw += excess_sq(st.r, limits_.r_max_radps);
+    }
+  }
+  if (detail) st.psi = fm::atan2_fast(sin_psi, cos_psi);
+  sum.prev_cos_psi = cos_psi;
+  sum.prev_sin_psi = sin_psi;
+  sum.prev_dt = dt;
+  sum.have_prev = true;
+  return dt;
+}
+
+// Pass 1, kinematics (Eq. 3-8): every segment's time (a segment shorter than a millimetre takes
+// none), hence t_at and tf, and the state-bound sums; the per-segment states if a history is
+// requested.
+[[gnu::always_inline]] inline void RendezvousCost::kinematics_pass(Scratch& s, Sums& sum,
+                                                                   TrajectoryHistory* history) const {
+  const std::uint16_t n = s.samples;  // a local: the calls below could change s as far as the compiler knows
+  s.t_at[0] = 0.0f;
+  for (std::uint16_t k = 0; k + 1 < n; ++k) {
+    const Vec3f d = s.p[k + 1] - s.p[k];
     const float len2 = d.squaredNorm();
+    SegmentState st;
     float dt = 0.0f;
-    float u = 0.0f, v = 0.0f, w = 0.0f, theta = 0.0f, psi = 0.0f, r = 0.0f, ground = 0.0f;
-    Vec3f c = Vec3f::Zero();
+    s.coast_len[k] = -1.0f;
     if (len2 > kTinySegmentM * kTinySegmentM) {
-      const float len = fm::sqrtf(len2);
-      length += len;
-      const Vec3f t = d / len;
-      if (world_.current != nullptr) {
-        const Vec3f mid = 0.5f * (p[k] + p[k + 1]);
-        c = world_.current->sample(mid.x(), mid.y(), mid.z());  // Eq. 6, current at the midpoint
-      }
-      // Crab: choose the heading so that V h + c points along t; ground speed along t is
-      // s = c.t + sqrt(V^2 - |c - (c.t) t|^2) (MODEL.md).
-      const float cpar = c.dot(t);
-      const float cperp2 = (c - cpar * t).squaredNorm();
-      const float disc = v2 - cperp2;
-      float s = disc >= 0.0f ? cpar + fm::sqrtf(disc) : -1.0f;
-      if (!(s > kGroundSpeedFloorMps)) {
-        ++unflyable;
-        s = kGroundSpeedFloorMps;
-        sum_surge += 1.0f;  // the largest speed penalty: |u| twice the limit
-      }
-      ground = s;
-      dt = len / s;
-      const Vec3f g = s * t;      // ground velocity
-      const Vec3f water = g - c;  // velocity through the water: the heading direction
-      const float wh = fm::sqrtf(water.x() * water.x() + water.y() * water.y());
-      float cos_psi = wh > 1e-6f ? water.x() / wh : (have_prev ? prev_cos_psi : 1.0f);
-      float sin_psi = wh > 1e-6f ? water.y() / wh : (have_prev ? prev_sin_psi : 0.0f);
-      // Path pitch (MODEL.md, signed form of Eq. 4): theta = atan2(-dz, |d_h|), z down.
-      const float horiz = fm::sqrtf(d.x() * d.x() + d.y() * d.y());
-      const float cos_th = horiz / len;
-      const float sin_th = -d.z() / len;
-      // u, v, w of Eq. 7: body-frame components of the ground velocity (Eq. 3 axes).
-      u = g.x() * cos_psi * cos_th + g.y() * sin_psi * cos_th - g.z() * sin_th;
-      v = -g.x() * sin_psi + g.y() * cos_psi;
-      w = g.x() * cos_psi * sin_th + g.y() * sin_psi * sin_th + g.z() * cos_th;
-      sum_surge += excess_sq(u, limits_.u_max_mps);
-      sum_sway += excess_sq(v, limits_.v_max_mps);
-      if (std::fabs(d.z()) > tan_theta_max * horiz || history != nullptr) {
-        theta = fm::atan2_fast(sin_th, cos_th);
-        sum_pitch += excess_sq(theta, limits_.theta_max_rad);
-      }
-      // Yaw rate (Eq. 5): heading change between consecutive segments over the time between
-      // their midpoints, the angle wrapped to (-pi, pi] by atan2 of cross and dot products.
-      if (have_prev) {
-        const float cross = prev_cos_psi * sin_psi - prev_sin_psi * cos_psi;
-        const float dot = prev_cos_psi * cos_psi + prev_sin_psi * sin_psi;
-        const float h = 0.5f * (prev_dt + dt);
-        // For dot > 0, |atan2(cross, dot)| <= |cross| / dot: a turn certainly inside r_max adds
-        // exactly 0, so the atan2 is needed only near or beyond the limit (or for the history).
-        const bool inside = dot > 0.0f && std::fabs(cross) < kYawSafety * limits_.r_max_radps * h * dot;
-        if (!inside || history != nullptr) {
-          r = h > 0.0f ? fm::atan2_fast(cross, dot) / h : 0.0f;
-          sum_yaw += excess_sq(r, limits_.r_max_radps);
-        }
-      }
-      if (history != nullptr) psi = fm::atan2_fast(sin_psi, cos_psi);
-      prev_cos_psi = cos_psi;
-      prev_sin_psi = sin_psi;
-      prev_dt = dt;
-      have_prev = true;
-      if (world_.coast != nullptr && t_at[k] + dt >= problem_.check_from_s) {
-        // The first test of coast_segment_violation inline: most segments pass it and add 0.
-        const float da = coast_d[k] - margin, db = coast_d[k + 1] - margin;
-        if (!(da + db >= world::CoastMap::lipschitz_length_m(d.x(), d.y()))) {
-          const float viol = coast_segment_violation(p[k], p[k + 1], da, db, kCoastSubdivisionDepth);
-          collision += viol * viol * inv_margin2;
-        }
-      }
+      dt = fly_segment(s, sum, k, d, len2, history != nullptr, st);
+      s.coast_len[k] = world::CoastMap::lipschitz_length_m(d.x(), d.y());
     }
-    t_at[k + 1] = t_at[k] + dt;
+    s.t_at[k + 1] = s.t_at[k] + dt;
     if (history != nullptr) {
-      history->u_mps[k] = u;
-      history->v_mps[k] = v;
-      history->w_mps[k] = w;
-      history->theta_rad[k] = theta;
-      history->psi_rad[k] = psi;
-      history->r_radps[k] = r;
-      history->ground_speed_mps[k] = ground;
-      history->current_mps[k] = c;
+      history->u_mps[k] = st.u;
+      history->v_mps[k] = st.v;
+      history->w_mps[k] = st.w;
+      history->theta_rad[k] = st.theta;
+      history->psi_rad[k] = st.psi;
+      history->r_radps[k] = st.r;
+      history->ground_speed_mps[k] = st.ground;
+      history->current_mps[k] = st.c;
     }
   }
-  const float tf = t_at[samples - 1];
+}
 
-  // Coast and depth clearance at every sample still ahead (Eq. 14, 7th term).
-  for (std::uint16_t k = 0; k < samples; ++k) {
-    if (t_at[k] < problem_.check_from_s) continue;
-    if (coast_d[k] < min_coast) min_coast = coast_d[k];
-    const float dm = coast_d[k] - margin;
-    if (dm < 0.0f) collision += dm * dm * inv_margin2;
-    const float above = p[k].z() - limits_.depth_min_m;
-    const float below = limits_.depth_max_m - p[k].z();
-    if (above < 0.0f) collision += above * above * inv_margin2;
-    if (below < 0.0f) collision += below * below * inv_margin2;
-  }
-
-  // Obstacles, spatio-temporally (MODEL.md): each segment is checked against the obstacle where
-  // it will be when the vehicle flies that segment. In the obstacle's frame both move linearly
-  // within the segment, so the closest approach is a point-to-segment distance. Chunks of
-  // segments are culled first by boxes swept over their time window.
-  float min_obst = 1e30f;
-  if (world_.obstacle_count > 0) {
-    const float t0 = problem_.t0_s;
-    // Chunk boxes of the path (they do not depend on the obstacle) and the whole path's box.
-    // Also each chunk's time window [ta, tb] (mission time).
-    Vec3f box_lo[kMaxChunks], box_hi[kMaxChunks];
-    float chunk_ta[kMaxChunks], chunk_tb[kMaxChunks];
-    Vec3f path_lo = p[0], path_hi = p[0];
-    std::uint16_t chunks = 0;
-    for (std::uint16_t k0 = 0; k0 + 1 < samples; k0 = static_cast<std::uint16_t>(k0 + kChunk), ++chunks) {
-      const std::uint16_t k1 = static_cast<std::uint16_t>((k0 + kChunk < samples - 1) ? k0 + kChunk : samples - 1);
-      Vec3f lo = p[k0], hi = p[k0];
-      for (std::uint16_t k = static_cast<std::uint16_t>(k0 + 1); k <= k1; ++k) {
-        lo = lo.cwiseMin(p[k]);
-        hi = hi.cwiseMax(p[k]);
-      }
-      box_lo[chunks] = lo;
-      box_hi[chunks] = hi;
-      chunk_ta[chunks] = t0 + t_at[k0];
-      chunk_tb[chunks] = t0 + t_at[k1];
-      path_lo = path_lo.cwiseMin(lo);
-      path_hi = path_hi.cwiseMax(hi);
-    }
-    for (std::size_t o = 0; o < world_.obstacle_count; ++o) {
-      const world::ObstacleForecast& ob = world_.obstacles[o];
-      const float vel = ob.velocity_mps.norm();
-      const bool monotone = boundary_monotone(ob);
-      float boundary_end = 0.0f;  // the boundary at the end of the plan: >= every earlier one
-      if (monotone) {
-        // Whole-path test first: with a boundary that never shrinks, the reach over the whole
-        // plan contains every chunk's reach below, so an obstacle clear of it (by kCullPadM more,
-        // for rounding) would be culled by every chunk test too.
-        const float ta = t0 + t_at[0], tb = t0 + tf;
-        const Vec3f cmid = ob.centre_at(0.5f * (ta + tb));
-        boundary_end = ob.boundary_at(tb);
-        const float reach = 0.5f * vel * (tb - ta) + boundary_end + weights_.obstacle_margin_m + kCullPadM;
-        if (box_apart(cmid, reach, path_lo, path_hi)) continue;
-      }
-      std::uint16_t chunk = 0;
-      for (std::uint16_t k0 = 0; k0 + 1 < samples; k0 = static_cast<std::uint16_t>(k0 + kChunk), ++chunk) {
-        const std::uint16_t k1 = static_cast<std::uint16_t>((k0 + kChunk < samples - 1) ? k0 + kChunk : samples - 1);
-        // Chunk box of the path and the obstacle's reach over the chunk's time window.
-        const float ta = chunk_ta[chunk], tb = chunk_tb[chunk];
-        const Vec3f cmid = ob.centre_at(0.5f * (ta + tb));
-        const float sweep = 0.5f * vel * (tb - ta);
-        // With the (larger) boundary at the end of the plan first: apart then means apart with
-        // the chunk's own boundary too (the same decision), and saves its square root.
-        if (monotone &&
-            box_apart(cmid, sweep + boundary_end + weights_.obstacle_margin_m, box_lo[chunk], box_hi[chunk]))
-          continue;
-        const float boundary_tb = ob.boundary_at(tb);  // >= every segment's boundary in the chunk
-        const float reach = sweep + boundary_tb + weights_.obstacle_margin_m;
-        if (box_apart(cmid, reach, box_lo[chunk], box_hi[chunk])) {
-          // Far from this chunk; its clearance is still at least the box gap.
-          continue;
-        }
-        // A segment whose closest approach exceeds the chunk's largest boundary plus the margin
-        // adds exactly 0; evaluate() skips the rest of its work (the exact minimum clearance is
-        // only reported by the detailed evaluations).
-        const float skip2 =
-            (boundary_tb + weights_.obstacle_margin_m) * (boundary_tb + weights_.obstacle_margin_m) * kClearSkipFactor;
-        Vec3f centre_a = ob.centre_at(t0 + t_at[k0]);
-        for (std::uint16_t k = k0; k < k1; ++k) {
-          const float tkb = t0 + t_at[k + 1];
-          const Vec3f centre_b = ob.centre_at(tkb);
-          const Vec3f a = p[k] - centre_a;
-          centre_a = centre_b;
-          if (t_at[k + 1] < problem_.check_from_s) continue;  // already flown
-          const Vec3f b = p[k + 1] - centre_b;
-          const Vec3f ab = b - a;
-          const float ab2 = ab.squaredNorm();
-          float s = ab2 > 0.0f ? -a.dot(ab) / ab2 : 0.0f;
-          s = s < 0.0f ? 0.0f : (s > 1.0f ? 1.0f : s);
-          const float dist2 = (a + s * ab).squaredNorm();
-          if (!kDetail && monotone && dist2 > skip2) continue;
-          const float dist = fm::sqrtf(dist2);  // == (a + s * ab).norm()
-          const float clear = dist - ob.boundary_at(tkb);
-          if (clear < min_obst) min_obst = clear;
-          const float dd = clear - weights_.obstacle_margin_m;
-          if (dd < 0.0f) collision += dd * dd * inv_margin2;
-        }
+// Pass 2, coast and depth clearance (Eq. 14, 7th term; docs/planner.md "Clearance along whole
+// segments"): the coast along every flown segment still ahead (the Lipschitz test, bisected
+// where it fails), then the coast and the depth limits at every sample still ahead.
+[[gnu::always_inline]] inline void RendezvousCost::coast_depth_pass(Scratch& s, Sums& sum) const {
+  const std::uint16_t n = s.samples;
+  const float margin = weights_.coast_margin_m;
+  for (std::uint16_t k = 0; k < n; ++k)
+    s.coast_d[k] = world_.coast != nullptr ? world_.coast->clearance_m(s.p[k].x(), s.p[k].y()) : 1e30f;
+  if (world_.coast != nullptr) {
+    for (std::uint16_t k = 0; k + 1 < n; ++k) {
+      if (s.coast_len[k] < 0.0f || !(s.t_at[k + 1] >= problem_.check_from_s)) continue;
+      // The first test of coast_segment_violation inline: most segments pass it and add 0.
+      const float da = s.coast_d[k] - margin, db = s.coast_d[k + 1] - margin;
+      if (!(da + db >= s.coast_len[k])) {
+        const float viol = coast_segment_violation(s.p[k], s.p[k + 1], da, db, kCoastSubdivisionDepth);
+        sum.collision += viol * viol * inv_margin2_;
       }
     }
   }
+  for (std::uint16_t k = 0; k < n; ++k) {
+    if (s.t_at[k] < problem_.check_from_s) continue;
+    if (s.coast_d[k] < sum.min_coast) sum.min_coast = s.coast_d[k];
+    const float dm = s.coast_d[k] - margin;
+    if (dm < 0.0f) sum.collision += dm * dm * inv_margin2_;
+    const float above = s.p[k].z() - limits_.depth_min_m;
+    const float below = limits_.depth_max_m - s.p[k].z();
+    if (above < 0.0f) sum.collision += above * above * inv_margin2_;
+    if (below < 0.0f) sum.collision += below * below * inv_margin2_;
+  }
+}
 
-  const float segments = static_cast<float>(samples - 1);
+// The chunk boxes, their time windows and the whole path's box (obstacle culling below).
+[[gnu::always_inline]] inline void RendezvousCost::build_chunks(const Scratch& s, PathChunks& ch) const {
+  const float t0 = problem_.t0_s;
+  ch.path_lo = s.p[0];
+  ch.path_hi = s.p[0];
+  ch.count = 0;
+  for (std::uint16_t k0 = 0; k0 + 1 < s.samples; k0 = static_cast<std::uint16_t>(k0 + kChunk), ++ch.count) {
+    const std::uint16_t k1 = static_cast<std::uint16_t>((k0 + kChunk < s.samples - 1) ? k0 + kChunk : s.samples - 1);
+    Vec3f lo = s.p[k0], hi = s.p[k0];
+    for (std::uint16_t k = static_cast<std::uint16_t>(k0 + 1); k <= k1; ++k) {
+      lo = lo.cwiseMin(s.p[k]);
+      hi = hi.cwiseMax(s.p[k]);
+    }
+    ch.lo[ch.count] = lo;
+    ch.hi[ch.count] = hi;
+    ch.ta[ch.count] = t0 + s.t_at[k0];
+    ch.tb[ch.count] = t0 + s.t_at[k1];
+    ch.path_lo = ch.path_lo.cwiseMin(lo);
+    ch.path_hi = ch.path_hi.cwiseMax(hi);
+  }
+}
+
+// Segments k0..k1-1 of one chunk against obstacle ob (docs/planner.md "Obstacles,
+// spatio-temporally"): in the obstacle's frame both move linearly within a segment, so the
+// closest approach is a point-to-segment distance, compared with the 2-sigma boundary at the
+// segment's end time plus the margin.
+template <bool kDetail>
+[[gnu::always_inline]] inline void RendezvousCost::chunk_segments(const Scratch& s, Sums& sum,
+                                                                  const world::ObstacleForecast& ob, std::uint16_t k0,
+                                                                  std::uint16_t k1, float boundary_tb,
+                                                                  bool monotone) const {
+  const float t0 = problem_.t0_s;
+  // A segment whose closest approach exceeds the chunk's largest boundary plus the margin
+  // adds exactly 0; evaluate() skips the rest of its work (the exact minimum clearance is
+  // only reported by the detailed evaluations).
+  const float skip2 =
+      (boundary_tb + weights_.obstacle_margin_m) * (boundary_tb + weights_.obstacle_margin_m) * kClearSkipFactor;
+  Vec3f centre_a = ob.centre_at(t0 + s.t_at[k0]);
+  for (std::uint16_t k = k0; k < k1; ++k) {
+    const float tkb = t0 + s.t_at[k + 1];
+    const Vec3f centre_b = ob.centre_at(tkb);
+    const Vec3f a = s.p[k] - centre_a;
+    centre_a = centre_b;
+    if (s.t_at[k + 1] < problem_.check_from_s) continue;  // already flown
+    const Vec3f b = s.p[k + 1] - centre_b;
+    const Vec3f ab = b - a;
+    const float ab2 = ab.squaredNorm();
+    float f = ab2 > 0.0f ? -a.dot(ab) / ab2 : 0.0f;
+    f = f < 0.0f ? 0.0f : (f > 1.0f ? 1.0f : f);
+    const float dist2 = (a + f * ab).squaredNorm();
+    if (!kDetail && monotone && dist2 > skip2) continue;
+    const float dist = fm::sqrtf(dist2);  // == (a + f * ab).norm()
+    const float clear = dist - ob.boundary_at(tkb);
+    if (clear < sum.min_obst) sum.min_obst = clear;
+    const float dd = clear - weights_.obstacle_margin_m;
+    if (dd < 0.0f) sum.collision += dd * dd * inv_margin2_;
+  }
+}
+
+// One obstacle against the whole path: culled first by the whole path's box, then chunk by
+// chunk by the boxes swept over the chunks' time windows (docs/performance-planner.md, items 2
+// and 3); only the chunks left are checked segment by segment.
+template <bool kDetail>
+[[gnu::always_inline]] inline void RendezvousCost::obstacle_terms(const Scratch& s, Sums& sum, const PathChunks& ch,
+                                                                  const world::ObstacleForecast& ob) const {
+  const float t0 = problem_.t0_s;
+  const std::uint16_t n = s.samples;
+  const float vel = ob.velocity_mps.norm();
+  const bool monotone = boundary_monotone(ob);
+  float boundary_end = 0.0f;  // the boundary at the end of the plan: >= every earlier one
+  if (monotone) {
+    // Whole-path test first: with a boundary that never shrinks, the reach over the whole
+    // plan contains every chunk's reach below, so an obstacle clear of it (by kCullPadM more,
+    // for rounding) would be culled by every chunk test too.
+    const float ta = t0 + s.t_at[0], tb = t0 + s.t_at[n - 1];
+    const Vec3f cmid = ob.centre_at(0.5f * (ta + tb));
+    boundary_end = ob.boundary_at(tb);
+    const float reach = 0.5f * vel * (tb - ta) + boundary_end + weights_.obstacle_margin_m + kCullPadM;
+    if (box_apart(cmid, reach, ch.path_lo, ch.path_hi)) return;
+  }
+  std::size_t chunk = 0;  // not uint16_t: GCC then steps the chunk addresses (1.6 % fewer instructions)
+  for (std::uint16_t k0 = 0; k0 + 1 < n; k0 = static_cast<std::uint16_t>(k0 + kChunk), ++chunk) {
+    const std::uint16_t k1 = static_cast<std::uint16_t>((k0 + kChunk < n - 1) ? k0 + kChunk : n - 1);
+    // Chunk box of the path and the obstacle's reach over the chunk's time window.
+    const float ta = ch.ta[chunk], tb = ch.tb[chunk];
+    const Vec3f cmid = ob.centre_at(0.5f * (ta + tb));
+    const float sweep = 0.5f * vel * (tb - ta);
+    // With the (larger) boundary at the end of the plan first: apart then means apart with
+    // the chunk's own boundary too (the same decision), and saves its square root.
+    if (monotone && box_apart(cmid, sweep + boundary_end + weights_.obstacle_margin_m, ch.lo[chunk], ch.hi[chunk]))
+      continue;
+    const float boundary_tb = ob.boundary_at(tb);  // >= every segment's boundary in the chunk
+    const float reach = sweep + boundary_tb + weights_.obstacle_margin_m;
+    if (box_apart(cmid, reach, ch.lo[chunk], ch.hi[chunk])) continue;  // far from this chunk
+    chunk_segments<kDetail>(s, sum, ob, k0, k1, boundary_tb, monotone);
+  }
+}
+
+// Pass 3, obstacles (Eq. 14, 7th term, spatio-temporally; MODEL.md "Cost"): every segment still
+// ahead against every obstacle where it will be when the vehicle flies that segment.
+template <bool kDetail>
+[[gnu::always_inline]] inline void RendezvousCost::obstacle_pass(const Scratch& s, Sums& sum) const {
+  if (world_.obstacle_count == 0) return;
+  PathChunks ch;
+  build_chunks(s, ch);
+  for (std::size_t o = 0; o < world_.obstacle_count; ++o) obstacle_terms<kDetail>(s, sum, ch, world_.obstacles[o]);
+}
+
+// Pass 4, assembly of Eq. 14: the time term (Eq. 8), the mean state-bound terms, the time window
+// (Eq. 12), collision and terminal terms, their weighted sum, the violation and feasibility.
+[[gnu::always_inline]] inline CostBreakdown RendezvousCost::assemble(const Scratch& s, const Sums& sum) const {
+  CostBreakdown out;
+  const float tf = s.t_at[s.samples - 1];
+  const float segments = static_cast<float>(s.samples - 1);
   const float tr = problem_.time_to_go_s;
   out.tf_s = tf;
-  out.length_m = length;
-  out.time = sq(tf - tr) / (tr * tr);  // Eq. 8, scaled
-  out.surge = sum_surge / segments;    // Eq. 14, 2nd term
-  out.sway = sum_sway / segments;      // 3rd
-  out.pitch = sum_pitch / segments;    // 4th
-  out.yaw_rate = sum_yaw / segments;   // 5th (by r_max)
+  out.length_m = sum.length;
+  out.time = sq(tf - tr) / (tr * tr);     // Eq. 8, scaled
+  out.surge = sum.sum_surge / segments;   // Eq. 14, 2nd term
+  out.sway = sum.sum_sway / segments;     // 3rd
+  out.pitch = sum.sum_pitch / segments;   // 4th
+  out.yaw_rate = sum.sum_yaw / segments;  // 5th (by r_max)
   const float late = std::fabs(tf - tr) - problem_.eps_s;
-  out.time_window = late > 0.0f ? sq(late) / sq(problem_.eps_s) : 0.0f;                             // 6th
-  out.collision = collision;                                                                        // 7th
-  out.terminal = (p[samples - 1] - problem_.goal_m).squaredNorm() / sq(weights_.terminal_scale_m);  // 8th
+  out.time_window = late > 0.0f ? sq(late) / sq(problem_.eps_s) : 0.0f;                                 // 6th
+  out.collision = sum.collision;                                                                        // 7th
+  out.terminal = (s.p[s.samples - 1] - problem_.goal_m).squaredNorm() / sq(weights_.terminal_scale_m);  // 8th
   out.violation = out.surge + out.sway + out.pitch + out.yaw_rate + out.time_window + out.collision;
   // The terminal term is zero by construction (clamped spline ends on Xf); below a centimetre
   // it is rounding, not a violation.
@@ -423,33 +498,51 @@ CostBreakdown RendezvousCost::run_controls(const Vec3f* ctrl, TrajectoryHistory*
   out.total = out.time + weights_.b_surge * out.surge + weights_.b_sway * out.sway + weights_.b_pitch * out.pitch +
               weights_.b_yaw_rate * out.yaw_rate + weights_.b_time_window * out.time_window +
               weights_.b_collision * out.collision + weights_.b_terminal * out.terminal;
-  out.min_coast_clearance_m = min_coast;
-  out.min_obstacle_clearance_m = min_obst;
-  out.unflyable_segments = unflyable;
-  out.feasible = out.violation == 0.0f && std::fabs(tf - tr) < problem_.eps_s && unflyable == 0;
+  out.min_coast_clearance_m = sum.min_coast;
+  out.min_obstacle_clearance_m = sum.min_obst;
+  out.unflyable_segments = sum.unflyable;
+  out.feasible = out.violation == 0.0f && std::fabs(tf - tr) < problem_.eps_s && sum.unflyable == 0;
   if (!std::isfinite(out.total)) {
     out.total = kBigCost;
     out.violation = kBigCost;
     out.feasible = false;
   }
-  if (history != nullptr) {
-    history->samples = samples;
-    for (std::uint16_t k = 0; k < samples; ++k) {
-      history->t_s[k] = t_at[k];
-      history->position_m[k] = p[k];
-    }
-    if (samples >= 2) {  // the last sample repeats the last segment's state
-      const std::uint16_t l = static_cast<std::uint16_t>(samples - 1);
-      history->u_mps[l] = history->u_mps[l - 1];
-      history->v_mps[l] = history->v_mps[l - 1];
-      history->w_mps[l] = history->w_mps[l - 1];
-      history->theta_rad[l] = history->theta_rad[l - 1];
-      history->psi_rad[l] = history->psi_rad[l - 1];
-      history->r_radps[l] = history->r_radps[l - 1];
-      history->ground_speed_mps[l] = history->ground_speed_mps[l - 1];
-      history->current_mps[l] = history->current_mps[l - 1];
-    }
+  return out;
+}
+
+// The history's times and positions at every sample; the last sample repeats the last segment's
+// state (the per-segment states are written by the kinematics pass).
+[[gnu::always_inline]] inline void RendezvousCost::finish_history(const Scratch& s, TrajectoryHistory& history) {
+  history.samples = s.samples;
+  for (std::uint16_t k = 0; k < s.samples; ++k) {
+    history.t_s[k] = s.t_at[k];
+    history.position_m[k] = s.p[k];
   }
+  if (s.samples >= 2) {
+    const std::uint16_t l = static_cast<std::uint16_t>(s.samples - 1);
+    history.u_mps[l] = history.u_mps[l - 1];
+    history.v_mps[l] = history.v_mps[l - 1];
+    history.w_mps[l] = history.w_mps[l - 1];
+    history.theta_rad[l] = history.theta_rad[l - 1];
+    history.psi_rad[l] = history.psi_rad[l - 1];
+    history.r_radps[l] = history.r_radps[l - 1];
+    history.ground_speed_mps[l] = history.ground_speed_mps[l - 1];
+    history.current_mps[l] = history.current_mps[l - 1];
+  }
+}
+
+template <bool kDetail>
+CostBreakdown RendezvousCost::run_controls(const Vec3f* ctrl, TrajectoryHistory* history) {
+  ++evaluations_;
+  Scratch s;
+  s.samples = basis_->samples();
+  basis_->evaluate(ctrl, s.p);
+  Sums sum;
+  kinematics_pass(s, sum, history);
+  coast_depth_pass(s, sum);
+  obstacle_pass<kDetail>(s, sum);
+  CostBreakdown out = assemble(s, sum);
+  if (history != nullptr) finish_history(s, *history);
   return out;
 }
 

@@ -137,6 +137,29 @@ class RendezvousCost final : public CostFunction {
   CostBreakdown run_controls(const Vec3f* ctrl, TrajectoryHistory* history);
   float coast_segment_violation(const Vec3f& a, const Vec3f& b, float da, float db, int depth) const;
 
+  // run_controls in passes, in this order (defined and inlined in cost.cpp; docs/planner.md
+  // "Cost"): kinematics (Eq. 3-8 and the state bounds), coast and depth clearance, obstacles (both
+  // the 7th term of Eq. 14), assembly of Eq. 14 and the optional history.
+  struct Scratch;       // samples, times and coast clearances of one evaluation
+  struct Sums;          // its running sums (the terms before assembly)
+  struct SegmentState;  // one segment's u, v, w, theta, psi, r, ground speed and current
+  struct PathChunks;    // the path's chunk boxes and time windows for the obstacle culling
+  inline float fly_segment(const Scratch& s, Sums& sum, std::uint16_t k, const Vec3f& d, float len2, bool detail,
+                           SegmentState& st) const;
+  inline void kinematics_pass(Scratch& s, Sums& sum, TrajectoryHistory* history) const;
+  inline void coast_depth_pass(Scratch& s, Sums& sum) const;
+  inline void build_chunks(const Scratch& s, PathChunks& ch) const;
+  template <bool kDetail>
+  inline void chunk_segments(const Scratch& s, Sums& sum, const world::ObstacleForecast& ob, std::uint16_t k0,
+                             std::uint16_t k1, float boundary_tb, bool monotone) const;
+  template <bool kDetail>
+  inline void obstacle_terms(const Scratch& s, Sums& sum, const PathChunks& ch,
+                             const world::ObstacleForecast& ob) const;
+  template <bool kDetail>
+  inline void obstacle_pass(const Scratch& s, Sums& sum) const;
+  inline CostBreakdown assemble(const Scratch& s, const Sums& sum) const;
+  static inline void finish_history(const Scratch& s, TrajectoryHistory& history);
+
   const BSplineBasis* basis_ = nullptr;
   PlanProblem problem_{};
   VehicleLimits limits_{};
@@ -147,6 +170,7 @@ class RendezvousCost final : public CostFunction {
   float span_[cap::kMaxDims] = {};
   std::uint64_t evaluations_ = 0;
   // Per-configure constants of the evaluation (hoisted out of the hot loop).
+  float speed2_ = 0.0f;  // V^2
   float tan_theta_max_ = 0.0f;
   float inv_margin2_ = 0.0f;
 };
