@@ -28,13 +28,20 @@ void axis_weights(float x, float origin, float spacing, std::uint16_t n, std::si
   t = f - fl;
 }
 
+// Spreading weights in grid units (header, "HADCP blending"): sigma_h = 1 horizontal spacing,
+// sigma_z = 0.5 vertical spacing, both cut at 3 sigma.
+constexpr float kCutH = 3.0f;         // 3 sigma_h, in nodes
+constexpr float kCutZ = 1.5f;         // 3 sigma_z, in nodes
+constexpr float kInvTwoSigH2 = 0.5f;  // 1 / (2 * 1^2)
+constexpr float kInvTwoSigZ2 = 2.0f;  // 1 / (2 * 0.5^2)
+
+}  // namespace
+
 // One accepted HADCP cell: fractional grid coordinates and innovation (measured - sampled).
-struct CellInnovation {
+struct CurrentField::CellInnovation {
   float fi, fj, fk;
   float du, dv;
 };
-
-}  // namespace
 
 Status CurrentField::init(const hal::CurrentForecastView& f) {
   ready_ = false;
@@ -112,45 +119,30 @@ Vec3f CurrentField::sample(float north_m, float east_m, float depth_m) const {
   return Vec3f(blend(u_), blend(v_), blend(w_));
 }
 
-Status CurrentField::assimilate(const hal::HadcpProfile& p, const hal::NavEstimate& nav) {
-  stats_.last_max_correction_mps = 0.0f;
-  if (!ready_) {
-    ++stats_.profiles_rejected;
-    return Status::NotReady;
-  }
-  // --- the whole profile: count, nav, heading, depth, time ---------------------------------
-  if (p.count > hal::kHadcpMaxCells) {
-    ++stats_.profiles_rejected;
-    return Status::OutOfRange;
-  }
-  if (!nav.valid) {
-    ++stats_.profiles_rejected;
-    return Status::InvalidArgument;
-  }
-  if (!finite(nav.north_m) || !finite(nav.east_m) || !finite(p.beam_heading_rad) || !finite(p.depth_m)) {
-    ++stats_.profiles_rejected;
+// Step 1 of the blending (docs/ocean-currents.md "HADCP blending"): the whole profile (count,
+// nav, heading, depth, time). Ok, or why it is refused.
+Status CurrentField::check_profile(const hal::HadcpProfile& p, const hal::NavEstimate& nav) const {
+  if (!ready_) return Status::NotReady;
+  if (p.count > hal::kHadcpMaxCells) return Status::OutOfRange;
+  if (!nav.valid) return Status::InvalidArgument;
+  if (!finite(nav.north_m) || !finite(nav.east_m) || !finite(p.beam_heading_rad) || !finite(p.depth_m))
     return Status::NotFinite;
-  }
   const float top = origin_depth_m_, bottom = origin_depth_m_ + spacing_z_m_ * static_cast<float>(nz_ - 1);
-  if (p.depth_m < 0.0f || (nz_ > 1 && (p.depth_m < top || p.depth_m > bottom))) {
-    ++stats_.profiles_rejected;
-    return Status::OutOfRange;
-  }
+  if (p.depth_m < 0.0f || (nz_ > 1 && (p.depth_m < top || p.depth_m > bottom))) return Status::OutOfRange;
   const hal::TimeUs skew = p.time_us > nav.time_us ? p.time_us - nav.time_us : nav.time_us - p.time_us;
-  if (skew > kMaxNavSkewUs || (have_profile_ && p.time_us <= last_profile_us_)) {
-    ++stats_.profiles_rejected;
-    return Status::Stale;
-  }
-  last_profile_us_ = p.time_us;
-  have_profile_ = true;
+  if (skew > kMaxNavSkewUs || (have_profile_ && p.time_us <= last_profile_us_)) return Status::Stale;
+  return Status::Ok;
+}
 
-  // --- pass 1: accept cells, compute innovations against the grid before this profile ------
+// Steps 2 and 3: accept cells (each refusal counted with its reason) and compute their
+// innovations against the grid before this profile, at fractional grid coordinates (vertical
+// fk). Returns the number of cells written to `cells`.
+std::size_t CurrentField::innovations(const hal::HadcpProfile& p, const hal::NavEstimate& nav, float fk,
+                                      CellInnovation* cells) {
   const float cb = fm::cosf(p.beam_heading_rad), sb = fm::sinf(p.beam_heading_rad);
   const float n0 = static_cast<float>(nav.north_m), e0 = static_cast<float>(nav.east_m);
   const float north_max = origin_north_m_ + spacing_xy_m_ * static_cast<float>(nx_ - 1);
   const float east_max = origin_east_m_ + spacing_xy_m_ * static_cast<float>(ny_ - 1);
-  const float fk = nz_ > 1 ? (p.depth_m - origin_depth_m_) / spacing_z_m_ : 0.0f;
-  CellInnovation cells[hal::kHadcpMaxCells];
   std::size_t used = 0;
   for (std::size_t c = 0; c < p.count; ++c) {
     const hal::HadcpCell& cell = p.cells[c];
@@ -179,14 +171,12 @@ Status CurrentField::assimilate(const hal::HadcpProfile& p, const hal::NavEstima
     }
     ++stats_.cells_rejected;
   }
-  if (used == 0) return Status::Empty;
+  return used;
+}
 
-  // --- pass 2: spread to the nodes within 3 sigma of any cell -------------------------------
-  // Weights in grid units: sigma_h = 1 horizontal spacing, sigma_z = 0.5 vertical spacing.
-  constexpr float kCutH = 3.0f;         // 3 sigma_h, in nodes
-  constexpr float kCutZ = 1.5f;         // 3 sigma_z, in nodes
-  constexpr float kInvTwoSigH2 = 0.5f;  // 1 / (2 * 1^2)
-  constexpr float kInvTwoSigZ2 = 2.0f;  // 1 / (2 * 0.5^2)
+// Step 4: spread the innovations of `used` (>= 1) cells to the nodes within 3 sigma of any of
+// them, with the weights of the header's scheme. Returns the largest node change.
+float CurrentField::spread(const CellInnovation* cells, std::size_t used, float fk) {
   float lo_i = cells[0].fi, hi_i = cells[0].fi, lo_j = cells[0].fj, hi_j = cells[0].fj;
   for (std::size_t c = 1; c < used; ++c) {
     lo_i = cells[c].fi < lo_i ? cells[c].fi : lo_i;
@@ -233,6 +223,24 @@ Status CurrentField::assimilate(const hal::HadcpProfile& p, const hal::NavEstima
       }
     }
   }
+  return max_change;
+}
+
+Status CurrentField::assimilate(const hal::HadcpProfile& p, const hal::NavEstimate& nav) {
+  stats_.last_max_correction_mps = 0.0f;
+  const Status refused = check_profile(p, nav);
+  if (refused != Status::Ok) {
+    ++stats_.profiles_rejected;
+    return refused;
+  }
+  last_profile_us_ = p.time_us;
+  have_profile_ = true;
+
+  const float fk = nz_ > 1 ? (p.depth_m - origin_depth_m_) / spacing_z_m_ : 0.0f;
+  CellInnovation cells[hal::kHadcpMaxCells];
+  const std::size_t used = innovations(p, nav, fk, cells);
+  if (used == 0) return Status::Empty;
+  const float max_change = spread(cells, used, fk);
 
   stats_.cells_used += static_cast<std::uint32_t>(used);
   ++stats_.profiles_used;

@@ -91,6 +91,11 @@ class CurrentField {
  private:
   static constexpr std::size_t kMaxNodes = cap::kCurrentMaxNodesXY * cap::kCurrentMaxNodesXY * cap::kCurrentMaxLayers;
   std::size_t index(std::size_t i, std::size_t j, std::size_t k) const { return (k * ny_ + j) * nx_ + i; }
+  // The steps of assimilate(), in order (docs/ocean-currents.md "HADCP blending").
+  struct CellInnovation;
+  Status check_profile(const hal::HadcpProfile& p, const hal::NavEstimate& nav) const;
+  std::size_t innovations(const hal::HadcpProfile& p, const hal::NavEstimate& nav, float fk, CellInnovation* cells);
+  float spread(const CellInnovation* cells, std::size_t used, float fk);
 
   float u_[kMaxNodes] = {};
   float v_[kMaxNodes] = {};
