@@ -17,6 +17,8 @@ using Mat6 = ObstacleTrack::Cov;
 bool finite(float v) { return std::isfinite(v); }
 bool finite(double v) { return std::isfinite(v); }
 
+constexpr float kNoPair = -1.0f;  // d2_ of a (contact, track) pair outside the gate
+
 float seconds_between(hal::TimeUs from_us, hal::TimeUs to_us) {
   if (to_us <= from_us) return 0.0f;
   return static_cast<float>(static_cast<double>(to_us - from_us) * 1.0e-6);
@@ -242,28 +244,22 @@ void ObstacleTracker::announce_all() {
     if (tracks_[i].confirmed) tracks_[i].announced = forecast_of(tracks_[i]);
 }
 
-Status ObstacleTracker::update(const hal::SonarScan& scan, const hal::NavEstimate& nav) {
-  if (!ready_) return Status::NotReady;
-  Status refused = Status::Ok;
+// Whole-scan checks: Ok, or why the scan is refused (the nav pose places every contact).
+Status ObstacleTracker::check_scan(const hal::SonarScan& scan, const hal::NavEstimate& nav) const {
   if (!finite(nav.north_m) || !finite(nav.east_m) || !finite(nav.depth_m) || !finite(nav.heading_rad) ||
       !finite(nav.pitch_rad) || !finite(nav.position_sigma_m))
-    refused = Status::NotFinite;
-  else if (!nav.valid || scan.count > cap::kMaxContactsPerScan || std::fabs(nav.heading_rad) > kMaxAngleRad ||
-           std::fabs(nav.pitch_rad) > kMaxAngleRad || nav.position_sigma_m > kMaxNavSigmaM)
-    refused = Status::InvalidArgument;
-  else if (scan.time_us < last_scan_us_)
-    refused = Status::Stale;
-  if (refused != Status::Ok) {
-    ++stats_.scans_rejected;
-    return refused;
-  }
-  predict_all(scan.time_us);
-  last_scan_us_ = scan.time_us;
-  const std::size_t n = scan.count;
-  const float rel_t_s = static_cast<float>(static_cast<double>(scan.time_us) * 1.0e-6);
+    return Status::NotFinite;
+  if (!nav.valid || scan.count > cap::kMaxContactsPerScan || std::fabs(nav.heading_rad) > kMaxAngleRad ||
+      std::fabs(nav.pitch_rad) > kMaxAngleRad || nav.position_sigma_m > kMaxNavSigmaM)
+    return Status::InvalidArgument;
+  if (scan.time_us < last_scan_us_) return Status::Stale;
+  return Status::Ok;
+}
 
-  // 1. Validate and convert; a bad contact is counted and goes no further.
-  for (std::size_t c = 0; c < n; ++c) {
+// Step 1: validate and convert each contact to NED with its covariance; a bad contact is counted
+// and goes no further.
+void ObstacleTracker::convert_contacts(const hal::SonarScan& scan, const hal::NavEstimate& nav) {
+  for (std::size_t c = 0; c < scan.count; ++c) {
     contact_ok_[c] = false;
     switch (check_contact(scan.contacts[c], nav, z_[c])) {
       case ContactVerdict::Ok:
@@ -276,10 +272,11 @@ Status ObstacleTracker::update(const hal::SonarScan& scan, const hal::NavEstimat
       case ContactVerdict::Volume: ++stats_.rejected_volume; break;
     }
   }
+}
 
-  // 2. Gate: squared Mahalanobis distance of each contact to each predicted track centre.
-  constexpr float kNoPair = -1.0f;
-  const std::size_t existing = count_;
+// Step 2, gate: squared Mahalanobis distance of each contact to each of the first `existing`
+// (predicted) track centres, kNoPair outside the gate.
+void ObstacleTracker::gate_contacts(std::size_t n, std::size_t existing) {
   for (std::size_t c = 0; c < n; ++c) {
     for (std::size_t k = 0; k < existing; ++k) {
       d2_[c][k] = kNoPair;
@@ -292,16 +289,37 @@ Status ObstacleTracker::update(const hal::SonarScan& scan, const hal::NavEstimat
       if (finite(d2) && d2 <= config_.gate_chi2) d2_[c][k] = d2;
     }
   }
+}
 
-  // 3. Greedy global nearest neighbour: repeatedly take the closest gated (contact, track) pair;
-  // ties break by the lower contact then track index, so the result is deterministic.
-  bool contact_taken[cap::kMaxContactsPerScan] = {};
+// A track that took a contact: the hit counts towards confirmation; a confirmed track whose
+// updated sphere no longer fits inside the announced 2-sigma boundary is a change. Returns
+// whether the planner's picture changed.
+bool ObstacleTracker::register_hit(ObstacleTrack& t, hal::TimeUs time_us, float rel_t_s) {
+  t.last_hit_us = time_us;
+  if (t.hits < 0xFFFFu) ++t.hits;
+  if (!t.confirmed) {
+    if (t.hits < config_.confirm_hits) return false;
+    t.confirmed = true;
+    ++stats_.tracks_confirmed;
+    return true;
+  }
+  const float off = (t.x.head<3>() - t.announced.centre_at(rel_t_s)).norm();
+  if (!(off + t.radius_m > t.announced.boundary_at(rel_t_s))) return false;
+  ++stats_.boundary_breaches;
+  return true;
+}
+
+// Step 3, greedy global nearest neighbour: repeatedly take the closest gated (contact, track)
+// pair; ties break by the lower contact then track index, so the result is deterministic.
+// Marks the contacts taken; returns whether a track was confirmed or left its boundary.
+bool ObstacleTracker::associate(const hal::SonarScan& scan, std::size_t existing, bool* contact_taken) {
+  const float rel_t_s = static_cast<float>(static_cast<double>(scan.time_us) * 1.0e-6);
   bool track_taken[cap::kMaxTracks] = {};
   bool changed = false;
   for (;;) {
     float best = kNoPair;
     std::size_t bc = 0, bk = 0;
-    for (std::size_t c = 0; c < n; ++c) {
+    for (std::size_t c = 0; c < scan.count; ++c) {
       if (contact_taken[c]) continue;
       for (std::size_t k = 0; k < existing; ++k) {
         if (track_taken[k] || d2_[c][k] < 0.0f) continue;
@@ -318,27 +336,17 @@ Status ObstacleTracker::update(const hal::SonarScan& scan, const hal::NavEstimat
     ObstacleTrack& t = tracks_[bk];
     if (!correct(t, z_[bc], R_[bc], scan.contacts[bc].radius_m)) continue;
     ++stats_.contacts_used;
-    t.last_hit_us = scan.time_us;
-    if (t.hits < 0xFFFFu) ++t.hits;
-    if (!t.confirmed) {
-      if (t.hits >= config_.confirm_hits) {
-        t.confirmed = true;
-        ++stats_.tracks_confirmed;
-        changed = true;
-      }
-    } else {
-      // Change signal: the updated sphere no longer fits inside the announced 2-sigma boundary.
-      const float off = (t.x.head<3>() - t.announced.centre_at(rel_t_s)).norm();
-      if (off + t.radius_m > t.announced.boundary_at(rel_t_s)) {
-        ++stats_.boundary_breaches;
-        changed = true;
-      }
-    }
+    if (register_hit(t, scan.time_us, rel_t_s)) changed = true;
   }
+  return changed;
+}
 
-  // 4. Unassociated contacts start tentative tracks; a second echo of an object that started a
-  // track in this same ping refines that track instead of starting a duplicate.
-  for (std::size_t c = 0; c < n; ++c) {
+// Step 4: unassociated contacts start tentative tracks; a second echo of an object that started
+// a track in this same ping refines that track instead of starting a duplicate. Returns whether
+// a track was confirmed at once (confirm_hits <= 1).
+bool ObstacleTracker::start_tracks(const hal::SonarScan& scan, std::size_t existing, const bool* contact_taken) {
+  bool changed = false;
+  for (std::size_t c = 0; c < scan.count; ++c) {
     if (!contact_ok_[c] || contact_taken[c]) continue;
     bool merged = false;
     for (std::size_t k = existing; k < count_ && !merged; ++k) {
@@ -364,7 +372,24 @@ Status ObstacleTracker::update(const hal::SonarScan& scan, const hal::NavEstimat
       changed = true;
     }
   }
+  return changed;
+}
 
+Status ObstacleTracker::update(const hal::SonarScan& scan, const hal::NavEstimate& nav) {
+  if (!ready_) return Status::NotReady;
+  const Status refused = check_scan(scan, nav);
+  if (refused != Status::Ok) {
+    ++stats_.scans_rejected;
+    return refused;
+  }
+  predict_all(scan.time_us);
+  last_scan_us_ = scan.time_us;
+  convert_contacts(scan, nav);
+  const std::size_t existing = count_;  // tracks before this ping: the only ones gated
+  gate_contacts(scan.count, existing);
+  bool contact_taken[cap::kMaxContactsPerScan] = {};
+  bool changed = associate(scan, existing, contact_taken);
+  if (start_tracks(scan, existing, contact_taken)) changed = true;
   drop_stale(scan.time_us);
   if (changed) {
     ++version_;

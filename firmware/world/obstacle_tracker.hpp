@@ -145,6 +145,13 @@ class ObstacleTracker {
   bool correct(ObstacleTrack& t, const Vec3f& z, const Matf<3, 3>& R, float radius_m);
   void start_track(const Vec3f& z, const Matf<3, 3>& R, float radius_m, hal::TimeUs t_us);
   void announce_all();
+  // The steps of update(), in order (docs/ocean-obstacles.md "One ping").
+  Status check_scan(const hal::SonarScan& scan, const hal::NavEstimate& nav) const;
+  void convert_contacts(const hal::SonarScan& scan, const hal::NavEstimate& nav);
+  void gate_contacts(std::size_t n, std::size_t existing);
+  bool associate(const hal::SonarScan& scan, std::size_t existing, bool* contact_taken);
+  bool register_hit(ObstacleTrack& t, hal::TimeUs time_us, float rel_t_s);
+  bool start_tracks(const hal::SonarScan& scan, std::size_t existing, const bool* contact_taken);
 
   ObstacleTrackerConfig config_{};
   OperatingVolume volume_{};
