@@ -1,4 +1,4 @@
-// mission/mission.hpp — the follower's rendezvous state machine (paper Sec. 2, MODEL.md
+// mission/mission.hpp — the follower's rendezvous state machine (paper Sec. 2, docs/model.md
 // "Rendezvous"): loiter until a request; validate it; plan; proceed and fly, or cancel and keep
 // loitering; re-plan on the triggers during transit; arrive, wait, meet — with failsafes for
 // modem silence and for requests that cannot be met.

@@ -7,7 +7,7 @@
 namespace rdv::plan {
 namespace {
 
-constexpr float kGroundSpeedFloorMps = 0.05f;  // MODEL.md: time of an unflyable segment
+constexpr float kGroundSpeedFloorMps = 0.05f;  // docs/model.md: time of an unflyable segment
 constexpr float kTinySegmentM = 1e-3f;
 constexpr float kBigCost = 1e30f;
 constexpr int kCoastSubdivisionDepth = 4;  // 16 sub-segments at most per sample segment
@@ -62,6 +62,7 @@ Status RendezvousCost::configure(const BSplineBasis& basis, const PlanProblem& p
   const std::uint8_t n = basis.control_points();
   const std::uint8_t free_points = static_cast<std::uint8_t>(n - 2);
   dims_ = static_cast<std::uint16_t>(3 * free_points);
+  const float nfree = static_cast<float>(free_points);  // the same value the int division promoted to
   for (std::uint8_t i = 0; i < free_points; ++i) {
     for (int a = 0; a < 3; ++a) {
       float lo = problem.volume_min_m[a];
@@ -70,10 +71,9 @@ Status RendezvousCost::configure(const BSplineBasis& basis, const PlanProblem& p
         // Eq. 24: control point i lies between split points i and i+1 of the start-goal line.
         // A zero-width box along an axis the line does not move on would forbid any detour, so
         // each box is at least a tenth of the start-goal distance wide (documented).
-        const float s0 =
-            problem.start_m[a] + (problem.goal_m[a] - problem.start_m[a]) * static_cast<float>(i) / free_points;
+        const float s0 = problem.start_m[a] + (problem.goal_m[a] - problem.start_m[a]) * static_cast<float>(i) / nfree;
         const float s1 =
-            problem.start_m[a] + (problem.goal_m[a] - problem.start_m[a]) * static_cast<float>(i + 1) / free_points;
+            problem.start_m[a] + (problem.goal_m[a] - problem.start_m[a]) * static_cast<float>(i + 1) / nfree;
         const float half_min = 0.05f * (problem.goal_m - problem.start_m).norm();
         const float mid = 0.5f * (s0 + s1);
         const float half = std::fmax(0.5f * std::fabs(s1 - s0), half_min);
@@ -135,7 +135,7 @@ CostBreakdown RendezvousCost::evaluate_detailed(const float* x, TrajectoryHistor
   return run<true>(x, history);
 }
 
-// Coast clearance along a segment (MODEL.md): the distance field changes no faster than the
+// Coast clearance along a segment (docs/model.md): the distance field changes no faster than the
 // distance travelled, so the segment a-b is clear of the coast-plus-margin when da + db >= L
 // (da, db already minus the margin). L is CoastMap::lipschitz_length_m, the horizontal
 // |dn| + |de|: the bilinear lookup is 1-Lipschitz in that norm, not in the Euclidean one
@@ -250,7 +250,7 @@ struct RendezvousCost::PathChunks {
   }
   const Vec3f& c = st.c;
   // Crab: choose the heading so that V h + c points along t; ground speed along t is
-  // s = c.t + sqrt(V^2 - |c - (c.t) t|^2) (MODEL.md).
+  // s = c.t + sqrt(V^2 - |c - (c.t) t|^2) (docs/model.md).
   const float cpar = c.dot(t);
   const float cperp2 = (c - cpar * t).squaredNorm();
   const float disc = speed2_ - cperp2;
@@ -267,7 +267,7 @@ struct RendezvousCost::PathChunks {
   const float wh = fm::sqrtf(water.x() * water.x() + water.y() * water.y());
   const float cos_psi = wh > 1e-6f ? water.x() / wh : (sum.have_prev ? sum.prev_cos_psi : 1.0f);
   const float sin_psi = wh > 1e-6f ? water.y() / wh : (sum.have_prev ? sum.prev_sin_psi : 0.0f);
-  // Path pitch (MODEL.md, signed form of Eq. 4): theta = atan2(-dz, |d_h|), z down.
+  // Path pitch (docs/model.md, signed form of Eq. 4): theta = atan2(-dz, |d_h|), z down.
   const float horiz = fm::sqrtf(d.x() * d.x() + d.y() * d.y());
   const float cos_th = horiz / len;
   const float sin_th = -d.z() / len;
@@ -463,7 +463,7 @@ template <bool kDetail>
   }
 }
 
-// Pass 3, obstacles (Eq. 14, 7th term, spatio-temporally; MODEL.md "Cost"): every segment still
+// Pass 3, obstacles (Eq. 14, 7th term, spatio-temporally; docs/model.md "Cost"): every segment still
 // ahead against every obstacle where it will be when the vehicle flies that segment.
 template <bool kDetail>
 [[gnu::always_inline]] inline void RendezvousCost::obstacle_pass(const Scratch& s, Sums& sum) const {

@@ -462,7 +462,7 @@ bool RouteSearch::clear(Point2 a, Point2 b, float margin_m) const {
 }
 
 // Time to fly a -> b at the search depth: on each piece the vehicle crabs so that V h + c points
-// along the leg, ground speed s = c.t + sqrt(V^2 - |c - (c.t) t|^2) (MODEL.md, as the cost); a
+// along the leg, ground speed s = c.t + sqrt(V^2 - |c - (c.t) t|^2) (docs/model.md, as the cost); a
 // piece with no real root or s <= the floor makes the leg unflyable (+inf).
 float RouteSearch::leg_time_s(Point2 a, Point2 b) const {
   const float dn = b.n - a.n, de = b.e - a.e;
