@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sil/common/format.hpp"
 #include "sil/plot/svg.hpp"
 
 namespace rdv::sil::campaign {
@@ -17,14 +18,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string f(double v, int decimals) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", decimals, v);
-  if (std::string(b) == "-0" || std::string(b).find_first_not_of("-0.") == std::string::npos) {
-    std::snprintf(b, sizeof b, "%.*f", decimals, 0.0);  // no "-0.0"
-  }
-  return b;
-}
+// The campaign's tables and figures print no "-0.0" (they are compared across shards and machines).
+constexpr auto f = &fixed_unsigned_zero;
 
 bool is_temp(const std::string& name) { return name.find(".tmp.") != std::string::npos; }
 

@@ -10,6 +10,8 @@
 #include <iterator>
 #include <sstream>
 
+#include "sil/common/format.hpp"
+
 namespace rdv::sil::maps {
 namespace {
 
@@ -84,12 +86,6 @@ std::string printable(const std::string& s) {
     }
   }
   return o;
-}
-
-std::string fmt(double v, int decimals) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", decimals, v);
-  return b;
 }
 
 // Whitespace-separated words of s.
@@ -317,10 +313,10 @@ Loaded<MapMetadata> parse_metadata(const std::string& data, const std::string& p
   const double tol = 0.01 * m.cell_m;
   const double we = m.cols * m.cell_m, wn = m.rows * m.cell_m;
   if (std::fabs((m.e_max_m - m.e_min_m) - we) > tol || std::fabs((m.n_max_m - m.n_min_m) - wn) > tol) {
-    return R::failure(fail_msg(path, "extent " + fmt(m.e_max_m - m.e_min_m, 1) + " m x " +
-                                         fmt(m.n_max_m - m.n_min_m, 1) + " m (E x N) does not match size " +
+    return R::failure(fail_msg(path, "extent " + fixed(m.e_max_m - m.e_min_m, 1) + " m x " +
+                                         fixed(m.n_max_m - m.n_min_m, 1) + " m (E x N) does not match size " +
                                          std::to_string(m.cols) + " x " + std::to_string(m.rows) + " pixels at " +
-                                         fmt(m.cell_m, 3) + " m/pixel"));
+                                         fixed(m.cell_m, 3) + " m/pixel"));
   }
   return R::success(std::move(m));
 }
@@ -329,15 +325,15 @@ std::string write_metadata(const std::string& path, const MapMetadata& m) {
   std::ofstream out(path);
   if (!out) return fail_msg(path, std::string("cannot create (") + std::strerror(errno) + ")");
   if (!m.name.empty()) out << "name: " << m.name << '\n';
-  out << "size: " << m.cols << " x " << m.rows << " pixels, " << fmt(m.cell_m, 3) << " m/pixel\n";
+  out << "size: " << m.cols << " x " << m.rows << " pixels, " << fixed(m.cell_m, 3) << " m/pixel\n";
   if (m.epsg == 0) {
     out << "projection: local\n";
   } else {
     out << "projection: WGS84 UTM, " << m.epsg << '\n';
   }
-  out << "UTM extent (outer pixel edges): E " << fmt(m.e_min_m, 1) << " .. " << fmt(m.e_max_m, 1) << ", N "
-      << fmt(m.n_min_m, 1) << " .. " << fmt(m.n_max_m, 1) << '\n';
-  if (m.water_fraction >= 0.0) out << "water fraction: " << fmt(m.water_fraction, 3) << '\n';
+  out << "UTM extent (outer pixel edges): E " << fixed(m.e_min_m, 1) << " .. " << fixed(m.e_max_m, 1) << ", N "
+      << fixed(m.n_min_m, 1) << " .. " << fixed(m.n_max_m, 1) << '\n';
+  if (m.water_fraction >= 0.0) out << "water fraction: " << fixed(m.water_fraction, 3) << '\n';
   for (const auto& [k, v] : m.extra) out << k << (v.empty() ? "" : ": " + v) << '\n';
   out.close();
   if (!out) return fail_msg(path, "write error");

@@ -9,7 +9,7 @@ add_library(rdv_sil_maps STATIC
   maps/map_render.cpp
   plot/svg.cpp)
 target_include_directories(rdv_sil_maps PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(rdv_sil_maps PUBLIC rdv_hal rdv_fw_core rdv_fw_world_map PNG::PNG)
+target_link_libraries(rdv_sil_maps PUBLIC rdv_hal rdv_fw_core rdv_fw_world_map PNG::PNG PRIVATE rdv_sil_common)
 target_compile_definitions(rdv_sil_maps PRIVATE RDV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(rdv_sil_maps PRIVATE -Wall -Wextra)
 

@@ -5,10 +5,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "firmware/core/fmath.hpp"
+
 namespace rdv::sil {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using fm::kPi;
 
 // RNG streams per purpose, so that adding draws to one never shifts another.
 constexpr std::uint64_t kStreamPlacement = 1;

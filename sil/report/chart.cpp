@@ -4,14 +4,11 @@
 #include <cmath>
 #include <cstdio>
 
+#include "sil/common/format.hpp"
+
 namespace rdv::sil::report {
 
-std::string num(double v, int decimals) {
-  if (!std::isfinite(v)) return "0";
-  char b[48];
-  std::snprintf(b, sizeof b, "%.*f", decimals, v);
-  return b;
-}
+std::string num(double v, int decimals) { return std::isfinite(v) ? fixed(v, decimals) : "0"; }
 
 std::string esc(const std::string& s) {
   std::string o;
@@ -113,8 +110,7 @@ void Plot::axes(const std::string& xlabel, const std::string& ylabel, const std:
     for (double t : nice_ticks(lo, hi, std::max(2, static_cast<int>(h_ / 35.0)))) {
       const double Y = py(t);
       const double shown = t * y_tick_scale;
-      char b[32];
-      std::snprintf(b, sizeof b, "%g", std::fabs(shown) < 1e-12 ? 0.0 : shown);
+      const std::string b = general(std::fabs(shown) < 1e-12 ? 0.0 : shown, 6);
       o << "<line x1=\"" << num(x_) << "\" y1=\"" << num(Y) << "\" x2=\"" << num(x_ + w_) << "\" y2=\"" << num(Y)
         << "\" class=\"grid\"/>\n<text x=\"" << num(x_ - 4) << "\" y=\"" << num(Y + 4) << "\" class=\"tick\" "
         << "text-anchor=\"end\">" << esc(b) << "</text>\n";

@@ -10,14 +10,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "firmware/core/fmath.hpp"
+#include "sil/common/format.hpp"
 #include "sil/report/chart.hpp"
 #include "sil/report/csv.hpp"
 
 namespace rdv::sil::report {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = 180.0 / kPi;
+constexpr double kDeg = 180.0 / fm::kPi;
 constexpr double kLogFloor = 1e-6;  // zero costs and violations are drawn at this floor
 
 using nlohmann::json;
@@ -898,12 +899,7 @@ std::string figure_messages(const RunData& d) {
 std::string fmt_value(const json& v) {
   if (v.is_number_float()) {
     const double x = v.get<double>();
-    char b[48];
-    if (std::fabs(x) >= 1e8)
-      std::snprintf(b, sizeof b, "%.3g", x);
-    else
-      std::snprintf(b, sizeof b, "%.1f", x);
-    return b;
+    return std::fabs(x) >= 1e8 ? general(x, 3) : fixed(x, 1);
   }
   if (v.is_string()) return v.get<std::string>();
   if (v.is_array()) {

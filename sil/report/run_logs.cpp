@@ -7,20 +7,12 @@
 
 #include "firmware/core/fmath.hpp"
 #include "firmware/plan/planner.hpp"
+#include "sil/common/format.hpp"
 
 namespace rdv::sil::report {
 namespace {
 
-std::string fx(double v, int decimals) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", decimals, v);
-  return b;
-}
-std::string gx(double v) {  // costs and violations span many decades
-  char b[64];
-  std::snprintf(b, sizeof b, "%.7g", v);
-  return b;
-}
+constexpr int kCostDigits = 7;  // significant digits of costs and violations: they span many decades
 
 }  // namespace
 
@@ -70,8 +62,8 @@ void ReportLogs::open(const std::string& dir, const run::Scenario& s, const maps
       }
       int c1 = c;
       while (c1 < map.cols && map.water[static_cast<std::size_t>(r) * map.cols + c1] == 0) ++c1;
-      land << fx((map.rows - 1 - r) * f_->cell_m, 1) << ',' << fx(c * f_->cell_m, 1) << ',' << fx(c1 * f_->cell_m, 1)
-           << '\n';
+      land << fixed((map.rows - 1 - r) * f_->cell_m, 1) << ',' << fixed(c * f_->cell_m, 1) << ','
+           << fixed(c1 * f_->cell_m, 1) << '\n';
       c = c1;
     }
   }
@@ -128,9 +120,9 @@ void ReportLogs::plan_accepted(double t_s, std::size_t plan_index, const app::Ve
   if (records_ok) {
     for (std::uint16_t i = 0; i < opt.records(); ++i) {
       const plan::IterationRecord& r = opt.record(i);
-      f_->convergence << fx(t_s, 3) << ',' << plan_index << ',' << cur.episode << ',' << i * opt.record_stride() << ','
-                      << r.evaluations << ',' << gx(static_cast<double>(r.best_cost)) << ','
-                      << gx(static_cast<double>(r.best_violation)) << '\n';
+      f_->convergence << fixed(t_s, 3) << ',' << plan_index << ',' << cur.episode << ',' << i * opt.record_stride()
+                      << ',' << r.evaluations << ',' << general(static_cast<double>(r.best_cost), kCostDigits) << ','
+                      << general(static_cast<double>(r.best_violation), kCostDigits) << '\n';
     }
   } else {
     ++convergence_mismatch_;
@@ -152,29 +144,28 @@ void ReportLogs::plan_accepted(double t_s, std::size_t plan_index, const app::Ve
     sil_violation = b.violation;
     const plan::TrajectoryHistory& h = *history_;
     for (std::uint16_t k = 0; k < h.samples; ++k) {
-      f_->states << fx(t_s, 3) << ',' << plan_index << ',' << cur.episode << ',' << k << ','
-                 << fx(static_cast<double>(cur.t0_s + h.t_s[k]), 2) << ','
-                 << fx(static_cast<double>(h.position_m[k].x()), 2) << ','
-                 << fx(static_cast<double>(h.position_m[k].y()), 2) << ','
-                 << fx(static_cast<double>(h.position_m[k].z()), 2) << ',' << fx(static_cast<double>(h.u_mps[k]), 4)
-                 << ',' << fx(static_cast<double>(h.v_mps[k]), 4) << ',' << fx(static_cast<double>(h.w_mps[k]), 4)
-                 << ',' << fx(static_cast<double>(h.theta_rad[k]), 5) << ',' << fx(static_cast<double>(h.psi_rad[k]), 5)
-                 << ',' << fx(static_cast<double>(h.r_radps[k]), 6) << ','
-                 << fx(static_cast<double>(h.ground_speed_mps[k]), 4) << '\n';
+      f_->states << fixed(t_s, 3) << ',' << plan_index << ',' << cur.episode << ',' << k << ','
+                 << fixed(static_cast<double>(cur.t0_s + h.t_s[k]), 2) << ','
+                 << fixed(static_cast<double>(h.position_m[k].x()), 2) << ','
+                 << fixed(static_cast<double>(h.position_m[k].y()), 2) << ','
+                 << fixed(static_cast<double>(h.position_m[k].z()), 2) << ','
+                 << fixed(static_cast<double>(h.u_mps[k]), 4) << ',' << fixed(static_cast<double>(h.v_mps[k]), 4) << ','
+                 << fixed(static_cast<double>(h.w_mps[k]), 4) << ',' << fixed(static_cast<double>(h.theta_rad[k]), 5)
+                 << ',' << fixed(static_cast<double>(h.psi_rad[k]), 5) << ','
+                 << fixed(static_cast<double>(h.r_radps[k]), 6) << ','
+                 << fixed(static_cast<double>(h.ground_speed_mps[k]), 4) << '\n';
     }
   }
   const plan::CostBreakdown& b = cur.breakdown;
-  f_->plan_summary << fx(t_s, 3) << ',' << plan_index << ',' << cur.episode << ','
-                   << fx(static_cast<double>(cur.t0_s), 2) << ',' << fx(static_cast<double>(b.tf_s), 2) << ','
-                   << gx(static_cast<double>(b.total)) << ',' << gx(static_cast<double>(b.violation)) << ','
-                   << cur.evaluations << ','
-                   << (cur.first_feasible_evaluation == 0xffffffffu
-                           ? -1
-                           : static_cast<long long>(cur.first_feasible_evaluation))
-                   << ',' << (cur.warm_started ? 1 : 0) << ',' << (records_ok ? opt.records() : 0) << ','
-                   << opt.record_stride() << ',' << fx(static_cast<double>(b.min_coast_clearance_m), 1) << ','
-                   << (b.min_obstacle_clearance_m < 1e29f ? fx(static_cast<double>(b.min_obstacle_clearance_m), 1) : "")
-                   << ',' << gx(static_cast<double>(sil_violation)) << '\n';
+  f_->plan_summary
+      << fixed(t_s, 3) << ',' << plan_index << ',' << cur.episode << ',' << fixed(static_cast<double>(cur.t0_s), 2)
+      << ',' << fixed(static_cast<double>(b.tf_s), 2) << ',' << general(static_cast<double>(b.total), kCostDigits)
+      << ',' << general(static_cast<double>(b.violation), kCostDigits) << ',' << cur.evaluations << ','
+      << (cur.first_feasible_evaluation == 0xffffffffu ? -1 : static_cast<long long>(cur.first_feasible_evaluation))
+      << ',' << (cur.warm_started ? 1 : 0) << ',' << (records_ok ? opt.records() : 0) << ',' << opt.record_stride()
+      << ',' << fixed(static_cast<double>(b.min_coast_clearance_m), 1) << ','
+      << (b.min_obstacle_clearance_m < 1e29f ? fixed(static_cast<double>(b.min_obstacle_clearance_m), 1) : "") << ','
+      << general(static_cast<double>(sil_violation), kCostDigits) << '\n';
 }
 
 void ReportLogs::frame(double t_s, std::uint64_t frame, const sim::VehiclePose& pose, const LambVortexField* currents) {
@@ -188,8 +179,8 @@ void ReportLogs::frame(double t_s, std::uint64_t frame, const sim::VehiclePose& 
         const CurrentVelocity c = currents->velocity(n, e, pose.position_m.z());
         // Position and depth to 1 mm: near a vortex core the field changes by ~1e-4 m/s over a few
         // centimetres, and a reader re-sampling it (test_sil_report) needs the point used.
-        f_->currents << fx(next_snapshot_s_, 1) << ',' << fx(n, 3) << ',' << fx(e, 3) << ','
-                     << fx(pose.position_m.z(), 3) << ',' << fx(c.u_mps, 4) << ',' << fx(c.v_mps, 4) << '\n';
+        f_->currents << fixed(next_snapshot_s_, 1) << ',' << fixed(n, 3) << ',' << fixed(e, 3) << ','
+                     << fixed(pose.position_m.z(), 3) << ',' << fixed(c.u_mps, 4) << ',' << fixed(c.v_mps, 4) << '\n';
       }
     next_snapshot_s_ += kCurrentSnapshotPeriodS;
   }
@@ -205,9 +196,9 @@ void ReportLogs::frame(double t_s, std::uint64_t frame, const sim::VehiclePose& 
   const double u = g.x() * cp * ct + g.y() * sp * ct - g.z() * st;
   const double v = -g.x() * sp + g.y() * cp;
   const double w = g.x() * cp * st + g.y() * sp * st + g.z() * ct;
-  f_->flown << fx(t_s, 2) << ',' << fx(pose.position_m.z(), 2) << ',' << fx(u, 4) << ',' << fx(v, 4) << ',' << fx(w, 4)
-            << ',' << fx(pose.pitch_rad, 5) << ',' << fx(pose.heading_rad, 5) << ',' << fx(r, 6) << ','
-            << fx(pose.water_speed_mps, 3) << '\n';
+  f_->flown << fixed(t_s, 2) << ',' << fixed(pose.position_m.z(), 2) << ',' << fixed(u, 4) << ',' << fixed(v, 4) << ','
+            << fixed(w, 4) << ',' << fixed(pose.pitch_rad, 5) << ',' << fixed(pose.heading_rad, 5) << ',' << fixed(r, 6)
+            << ',' << fixed(pose.water_speed_mps, 3) << '\n';
 }
 
 void ReportLogs::close(double end_s) {

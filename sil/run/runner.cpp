@@ -12,6 +12,8 @@
 #include "firmware/comms/link.hpp"
 #include "firmware/plan/bspline.hpp"
 #include "firmware/world/coast_map.hpp"
+#include "firmware/core/fmath.hpp"
+#include "sil/common/format.hpp"
 #include "sil/geo/geojson.hpp"
 #include "sil/maps/map_loader.hpp"
 #include "sil/ocean/currents_grid.hpp"
@@ -28,7 +30,7 @@ namespace {
 
 constexpr std::uint8_t kFollowerId = 1;
 constexpr std::uint8_t kLeaderId = 2;
-constexpr double kPi = 3.14159265358979323846;
+using fm::kPi;
 
 std::string resolve(const std::string& file, const std::string& scenario_file) {
   namespace fs = std::filesystem;
@@ -55,12 +57,6 @@ struct CsvFile {
     f << '\n';
   }
 };
-
-std::string fixed(double v, int decimals) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", decimals, v);
-  return b;
-}
 
 // The whole simulated world of one run. Heap-allocated: the firmware app alone is ~1 MB.
 struct World {

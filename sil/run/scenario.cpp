@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "firmware/comms/siphash.hpp"
+#include "firmware/core/fmath.hpp"
 #include "firmware/core/rng.hpp"
 #include "sil/run/json_fields.hpp"
 
@@ -13,7 +14,7 @@ namespace rdv::sil::run {
 namespace {
 
 constexpr double kBig = 1e9;
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = fm::kPi / 180.0;
 
 std::array<double, 3> vec3(Fields& f, const std::string& key, double hi) {
   const std::vector<double> v = f.numbers(key, 3, -kBig, hi);

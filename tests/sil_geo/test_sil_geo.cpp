@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "firmware/core/fmath.hpp"
 #include "sil/geo/geojson.hpp"
 #include "sil/geo/georef.hpp"
 #include "sil/maps/map_loader.hpp"
@@ -28,7 +29,7 @@ namespace {
 
 const std::string kMaps = std::string(RDV_SOURCE_DIR) + "/sil/data/maps/";
 
-constexpr double kPi = 3.14159265358979323846;
+using rdv::fm::kPi;
 // Tolerance of a published lon/lat printed with 6 decimals and computed from UTM values that the
 // .txt prints with 0.1 m: half a unit of the 6th decimal, plus what a 0.05 m error of the printed
 // easting and northing moves the point: up to 0.05 (cos g + sin g) / k ground metres with the grid

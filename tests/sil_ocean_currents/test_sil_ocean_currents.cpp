@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "firmware/core/fmath.hpp"
 #include "firmware/core/rng.hpp"
 #include "firmware/world/current_field.hpp"
 #include "sil/ocean/currents_grid.hpp"
@@ -23,7 +24,7 @@ using rdv::sil::VortexFieldParams;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using rdv::fm::kPi;
 
 // Textbook Lamb-Oseen vortex (Eq. 20 with x = north, y = east), written independently.
 void reference_lamb(const Vortex& v, double x, double y, double& u, double& w) {

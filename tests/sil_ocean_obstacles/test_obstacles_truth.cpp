@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "firmware/core/fmath.hpp"
 #include "sil/ocean/obstacles_truth.hpp"
 
 #include <CppUTest/TestHarness.h>
@@ -135,7 +136,7 @@ TEST(ObstacleTruthQuasiStatic, CentreFixedWhileUncertaintyGrowsLinearly) {
   }
   // Eq. 16's Theta_r ~ N(r0, Theta_Ur(t)) clamped above at the 2-sigma boundary (the lower clamp,
   // half of r0, lies at z <= -2 here): E z = 2 tail - phi(2), E z^2 = 1 - 2 phi(2) + 3 tail.
-  const double phi2 = std::exp(-2.0) / std::sqrt(2.0 * M_PI), tail = 0.5 * std::erfc(2.0 / std::sqrt(2.0));
+  const double phi2 = std::exp(-2.0) / std::sqrt(2.0 * rdv::fm::kPi), tail = 0.5 * std::erfc(2.0 / std::sqrt(2.0));
   DOUBLES_EQUAL(2.0 * tail - phi2, zsum / n, 0.02);
   DOUBLES_EQUAL(1.0 - 2.0 * phi2 + 3.0 * tail, z2sum / n, 0.025);
 }

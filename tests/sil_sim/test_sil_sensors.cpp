@@ -26,7 +26,7 @@ using namespace rdv::sil::sim;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using rdv::fm::kPi;
 constexpr double kDeg = kPi / 180.0;
 
 VehiclePose pose(double n, double e, double d, double heading, double pitch = 0.0) {

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "firmware/core/fmath.hpp"
 #include "hal/types.hpp"
 #include "sil/sim/vehicles.hpp"
 
@@ -18,7 +19,7 @@ using namespace rdv::sil::sim;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using rdv::fm::kPi;
 constexpr double kDeg = kPi / 180.0;
 
 FollowerState level_state(double north, double east, double depth, double heading, double speed) {
