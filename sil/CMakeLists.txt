@@ -7,20 +7,14 @@ if(NOT TARGET CLI11::CLI11)
   target_include_directories(CLI11::CLI11 INTERFACE ${RDV_CLI11_INCLUDE})
 endif()
 
-add_library(rdv_sil STATIC
-  src/sim_clock.cpp
-  src/console_log.cpp
-  plot/svg.cpp)
-target_include_directories(rdv_sil PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(rdv_sil PUBLIC rdv_firmware)
-target_compile_options(rdv_sil PRIVATE -Wall -Wextra)
-
+# rdv-sim, the command line (sil/src/: the entry point on top of every area; nothing below
+# includes it). Each area wires its subcommand in with target_sources(rdv-sim ...).
 add_executable(rdv-sim src/main.cpp src/sched_demo.cpp)
-target_link_libraries(rdv-sim PRIVATE rdv_sil CLI11::CLI11)
+target_link_libraries(rdv-sim PRIVATE rdv_sil_sim CLI11::CLI11)
 target_compile_options(rdv-sim PRIVATE -Wall -Wextra)
 
-# Each sil/ area adds its sources, tools and benchmarks in <area>/sil.cmake (paths relative to
-# sil/): target_sources(rdv_sil PRIVATE ...), add_executable(...), and so on.
+# Each sil/ area adds its library, tools and benchmarks in <area>/sil.cmake (paths relative to
+# sil/): add_library(rdv_sil_<area> ...), add_executable(...), target_sources(rdv-sim ...).
 file(GLOB _sil_fragments ${CMAKE_CURRENT_SOURCE_DIR}/*/sil.cmake)
 list(SORT _sil_fragments)
 foreach(_f ${_sil_fragments})

@@ -6,10 +6,9 @@ add_library(rdv_sil_maps STATIC
   maps/map_loader.cpp
   maps/png_io.cpp
   maps/kmeans.cpp
-  maps/map_render.cpp
-  plot/svg.cpp)
+  maps/map_render.cpp)
 target_include_directories(rdv_sil_maps PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(rdv_sil_maps PUBLIC rdv_hal rdv_fw_core rdv_fw_world_map PNG::PNG PRIVATE rdv_sil_common)
+target_link_libraries(rdv_sil_maps PUBLIC rdv_hal rdv_fw_core rdv_fw_world_map PNG::PNG PRIVATE rdv_sil_common rdv_sil_plot)
 target_compile_definitions(rdv_sil_maps PRIVATE RDV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(rdv_sil_maps PRIVATE -Wall -Wextra)
 

@@ -10,9 +10,7 @@ target_compile_options(rdv_sil_ocean_currents PRIVATE -Wall -Wextra)
 
 # rdv-oceanplot currents|forecast ...: pictures of the field for docs/, forecast files.
 add_executable(rdv-oceanplot ocean/currents_plot_main.cpp)
-# svg.cpp is compiled in (not rdv_sil) so that the tool does not wait for every firmware component.
-target_sources(rdv-oceanplot PRIVATE plot/svg.cpp)
-target_link_libraries(rdv-oceanplot PRIVATE rdv_sil_ocean_currents rdv_fw_world_current CLI11::CLI11)
+target_link_libraries(rdv-oceanplot PRIVATE rdv_sil_ocean_currents rdv_fw_world_current rdv_sil_plot CLI11::CLI11)
 target_compile_options(rdv-oceanplot PRIVATE -Wall -Wextra)
 
 # Benchmark (not a test): cost of one CurrentField::sample, one HADCP profile, one truth sample.
@@ -30,7 +28,7 @@ target_link_libraries(rdv_sil_ocean_obstacles PUBLIC rdv_hal rdv_fw_core)
 target_compile_options(rdv_sil_ocean_obstacles PRIVATE -Wall -Wextra)
 
 # rdv-obstacleplot --seed 1 --out docs/img/obstacles.svg
-add_executable(rdv-obstacleplot ocean/obstacles_plot_main.cpp plot/svg.cpp)
-target_link_libraries(rdv-obstacleplot PRIVATE rdv_sil_ocean_obstacles rdv_fw_world_obstacles CLI11::CLI11)
+add_executable(rdv-obstacleplot ocean/obstacles_plot_main.cpp)
+target_link_libraries(rdv-obstacleplot PRIVATE rdv_sil_ocean_obstacles rdv_fw_world_obstacles rdv_sil_plot CLI11::CLI11)
 target_compile_options(rdv-obstacleplot PRIVATE -Wall -Wextra)
 # ==== end obstacles =============================================================================

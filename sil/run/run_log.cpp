@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "sil/run/firmware_scope.hpp"
-#include "sil/src/console_log.hpp"
+#include "sil/sim/console_log.hpp"
 
 namespace rdv::sil::run {
 
@@ -39,7 +39,7 @@ void RunLog::write(hal::LogLevel level, const char* component, const char* text)
   const hal::TimeUs t = clock_.now_us();
   char stamp[40];
   std::snprintf(stamp, sizeof stamp, "%" PRIu64 ".%03" PRIu64, t / 1000000u, (t / 1000u) % 1000u);
-  if (text_) text_ << stamp << ' ' << level_name(level) << ' ' << component << ": " << text << '\n';
+  if (text_) text_ << stamp << ' ' << sim::level_name(level) << ' ' << component << ": " << text << '\n';
   if (std::string(component) == "event") {
     nlohmann::json j = parse_key_values(text);
     j["source"] = "follower";

@@ -23,7 +23,7 @@
 #include "sil/run/run_log.hpp"
 #include "sil/sim/faults.hpp"
 #include "sil/sim/sil_hal.hpp"
-#include "sil/src/sim_clock.hpp"
+#include "sil/sim/sim_clock.hpp"
 
 namespace rdv::sil::run {
 namespace {
@@ -60,7 +60,7 @@ struct CsvFile {
 
 // The whole simulated world of one run. Heap-allocated: the firmware app alone is ~1 MB.
 struct World {
-  SimClock clock;
+  sim::SimClock clock;
   maps::LoadedMap map;
   std::unique_ptr<world::CoastMap> truth_coast = std::make_unique<world::CoastMap>();
   std::unique_ptr<LambVortexField> currents;

@@ -3,7 +3,7 @@ find_package(nlohmann_json CONFIG REQUIRED)
 add_library(rdv_sil_run STATIC run/json_fields.cpp run/scenario.cpp run/run_log.cpp run/runner.cpp run/fp_traps.cpp)
 target_include_directories(rdv_sil_run PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rdv_sil_run PUBLIC rdv_sil_sim rdv_sil_maps rdv_sil_ocean_currents rdv_sil_ocean_obstacles rdv_sil_geo
-  rdv_sil rdv_firmware nlohmann_json::nlohmann_json rdv_sil_report_logs  # report logs: sil/report
+  rdv_sil_plot rdv_firmware nlohmann_json::nlohmann_json rdv_sil_report_logs  # report logs: sil/report
   PRIVATE rdv_sil_common)
 target_compile_options(rdv_sil_run PRIVATE -Wall -Wextra)
 # Floating-point traps in the firmware's code (sil/run/fp_traps.hpp): on by default in Debug

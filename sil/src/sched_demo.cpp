@@ -6,11 +6,14 @@
 #include "firmware/core/capacity.hpp"
 #include "firmware/core/rng.hpp"
 #include "firmware/sched/scheduler.hpp"
-#include "sil/src/console_log.hpp"
-#include "sil/src/sim_clock.hpp"
+#include "sil/sim/console_log.hpp"
+#include "sil/sim/sim_clock.hpp"
 
 namespace rdv::sil {
 namespace {
+
+using sim::ConsoleLog;
+using sim::SimClock;
 
 struct DemoContext {
   SimClock* clock = nullptr;

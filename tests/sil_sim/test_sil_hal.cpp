@@ -12,7 +12,7 @@
 
 #include "hal/interfaces.hpp"
 #include "sil/sim/sil_hal.hpp"
-#include "sil/src/sim_clock.hpp"
+#include "sil/sim/sim_clock.hpp"
 
 #include <CppUTest/TestHarness.h>
 
@@ -99,7 +99,7 @@ TEST(SilHal, ModemBackendIsOneEndpointOfTheChannel) {
   ModemChannel ch(ModemChannelParams::ideal(), 4);
   ch.set_position(Endpoint::Leader, Eigen::Vector3d(0, 0, 50));
   ch.set_position(Endpoint::Follower, Eigen::Vector3d(750, 0, 50));  // 0.5 s
-  sil::SimClock clock;
+  sil::sim::SimClock clock;
   SilModem follower(ch, Endpoint::Follower, clock);
   SilModem leader(ch, Endpoint::Leader, clock);
   hal::Modem& drv = follower;

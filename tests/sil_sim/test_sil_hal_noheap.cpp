@@ -9,7 +9,7 @@
 
 #include "hal/interfaces.hpp"
 #include "sil/sim/sil_hal.hpp"
-#include "sil/src/sim_clock.hpp"
+#include "sil/sim/sim_clock.hpp"
 #include "tests/heap/alloc_counter.hpp"
 
 #include <CppUTest/TestHarness.h>
@@ -34,7 +34,7 @@ TEST(SilHalNoHeap, FirmwareFacingCallsDoNotAllocate) {
   ModemChannelParams mp;
   mp.extra_loss_probability = 0.2;  // some losses, some deliveries
   ModemChannel channel(mp, 4);
-  sil::SimClock clock;
+  sil::sim::SimClock clock;
   SilModem follower(channel, Endpoint::Follower, clock);
   SilModem leader(channel, Endpoint::Leader, clock);
   SilAutopilot autopilot;

@@ -1,8 +1,8 @@
-#include "sil/src/console_log.hpp"
+#include "sil/sim/console_log.hpp"
 
 #include <cinttypes>
 
-namespace rdv::sil {
+namespace rdv::sil::sim {
 
 const char* level_name(hal::LogLevel level) {
   switch (level) {
@@ -23,4 +23,4 @@ void ConsoleLog::write(hal::LogLevel level, const char* component, const char* t
   lines_.push_back(std::move(line));
 }
 
-}  // namespace rdv::sil
+}  // namespace rdv::sil::sim

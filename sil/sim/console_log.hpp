@@ -1,5 +1,7 @@
-// sil/src/console_log.hpp — the SIL's log sink: every firmware log line, stamped with simulated
-// time, to a stream (stdout or a log file) and kept for the run summary.
+// sil/sim/console_log.hpp — a plain log sink for SIL programs without a run directory (the
+// scheduler demo): every firmware log line, stamped with simulated time, to a stream (stdout or
+// a log file) and kept in memory. The mission runner's sink is sil/run/run_log.hpp.
+// Owns: the lines it was given and the names of the log levels. Never: reads the wall clock.
 #pragma once
 #include <cstdio>
 #include <string>
@@ -7,7 +9,7 @@
 
 #include "hal/interfaces.hpp"
 
-namespace rdv::sil {
+namespace rdv::sil::sim {
 
 class ConsoleLog final : public hal::LogSink {
  public:
@@ -25,4 +27,4 @@ class ConsoleLog final : public hal::LogSink {
 
 const char* level_name(hal::LogLevel level);
 
-}  // namespace rdv::sil
+}  // namespace rdv::sil::sim

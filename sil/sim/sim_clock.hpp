@@ -1,11 +1,12 @@
-// sil/src/sim_clock.hpp — the SIL owns time: a lockstep clock that moves only when the
+// sil/sim/sim_clock.hpp — the SIL owns time: a lockstep clock that moves only when the
 // simulator steps it (and, for workload models, when a simulated task consumes time).
+// Owns: the simulated time of one run. Never: reads the wall clock, or goes backwards.
 #pragma once
 #include <cstdint>
 
 #include "hal/interfaces.hpp"
 
-namespace rdv::sil {
+namespace rdv::sil::sim {
 
 class SimClock final : public hal::Clock {
  public:
@@ -19,4 +20,4 @@ class SimClock final : public hal::Clock {
   hal::TimeUs now_us_ = 0;
 };
 
-}  // namespace rdv::sil
+}  // namespace rdv::sil::sim
