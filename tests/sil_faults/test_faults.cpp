@@ -19,8 +19,7 @@
 #include "sil/sim/faults.hpp"
 #include "tests/support/fakes.hpp"
 
-#include <CppUTest/TestHarness.h>
-#include <CppUTest/MemoryLeakWarningPlugin.h>
+#include "tests/support/sil_group.hpp"
 
 using namespace rdv;
 using namespace rdv::sil;
@@ -283,13 +282,7 @@ TEST(FaultySensors, NavigationJumpAppliesInItsWindow) {
   }
 }
 
-// The scenario reader keeps function-local statics (nlohmann's empty object) that CppUTest's
-// leak detector would blame on the first test to reach them: host-side code, not checked here.
-TEST_GROUP(FaultScenario){void setup() override{MemoryLeakWarningPlugin::saveAndDisableNewDeleteOverloads();
-}
-void teardown() override { MemoryLeakWarningPlugin::restoreNewDeleteOverloads(); }
-}
-;
+TEST_GROUP_BASE(FaultScenario, rdv::test::SilGroup){};
 
 TEST(FaultScenario, BaseFileAndFaultsObjectAreRead) {
   const std::string base = write_temp("fault_base.json", R"({"name": "b", "seed": 5, "duration_s": 100,

@@ -20,8 +20,9 @@
 #include "sil/run/runner.hpp"
 #include "sil/run/scenario.hpp"
 
-#include <CppUTest/TestHarness.h>
-#include <CppUTest/MemoryLeakWarningPlugin.h>
+#include "tests/support/sil_group.hpp"
+
+using rdv::test::SilGroup;
 
 using namespace rdv::sil::run;
 
@@ -100,11 +101,6 @@ int trap_child(float (*op)()) {
   std::fprintf(stderr, "not trapped\n");
   return 0;
 }
-
-struct SilGroup : public Utest {  // std::function and strings in the parent, _exit in the child
-  void setup() override { MemoryLeakWarningPlugin::saveAndDisableNewDeleteOverloads(); }
-  void teardown() override { MemoryLeakWarningPlugin::restoreNewDeleteOverloads(); }
-};
 
 }  // namespace
 

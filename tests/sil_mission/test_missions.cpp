@@ -16,10 +16,10 @@
 #include "sil/run/scenario.hpp"
 #include "tests/heap/alloc_counter.hpp"
 
-#include <CppUTest/TestHarness.h>
-#include <CppUTest/MemoryLeakWarningPlugin.h>
+#include "tests/support/sil_group.hpp"
 
 using namespace rdv::sil::run;
+using rdv::test::SilGroup;
 
 namespace {
 
@@ -72,13 +72,6 @@ void scenario_with_every_algorithm(int k) {
     check_met(r, "scenario" + std::to_string(k) + "/" + a);
   }
 }
-
-// Host-side SIL code keeps function-local statics (allocated on first use); CppUTest's leak
-// check would call them leaks. Leaks are LeakSanitizer's job in the host-asan preset.
-struct SilGroup : public Utest {
-  void setup() override { MemoryLeakWarningPlugin::saveAndDisableNewDeleteOverloads(); }
-  void teardown() override { MemoryLeakWarningPlugin::restoreNewDeleteOverloads(); }
-};
 
 }  // namespace
 

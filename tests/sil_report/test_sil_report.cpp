@@ -22,8 +22,9 @@
 #include "sil/run/runner.hpp"
 #include "sil/run/scenario.hpp"
 
-#include <CppUTest/TestHarness.h>
-#include <CppUTest/MemoryLeakWarningPlugin.h>
+#include "tests/support/sil_group.hpp"
+
+using rdv::test::SilGroup;
 
 namespace fs = std::filesystem;
 using rdv::sil::report::CsvTable;
@@ -133,13 +134,6 @@ int run_chromium(const std::string& args, const std::string& out, const std::str
   fs::remove_all(profile);
   return rc;
 }
-
-// Host-side SIL code keeps function-local statics (allocated on first use, like the run cached
-// here); CppUTest's leak check would call them leaks. Leaks are LeakSanitizer's job (host-asan).
-struct SilGroup : public Utest {
-  void setup() override { MemoryLeakWarningPlugin::saveAndDisableNewDeleteOverloads(); }
-  void teardown() override { MemoryLeakWarningPlugin::restoreNewDeleteOverloads(); }
-};
 
 }  // namespace
 
