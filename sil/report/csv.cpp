@@ -25,7 +25,7 @@ std::vector<std::string> split(const std::string& line) {
 
 }  // namespace
 
-int CsvTable::col(const std::string& name) const {
+int CsvTable::col(std::string_view name) const {
   for (std::size_t i = 0; i < header.size(); ++i)
     if (header[i] == name) return static_cast<int>(i);
   return -1;

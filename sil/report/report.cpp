@@ -14,6 +14,7 @@
 #include "sil/common/format.hpp"
 #include "sil/report/chart.hpp"
 #include "sil/report/csv.hpp"
+#include "sil/report/run_files.hpp"
 
 namespace rdv::sil::report {
 namespace {
@@ -71,12 +72,12 @@ std::string jstr(const json& j, const char* key) {
   return v.dump();
 }
 
-void read_optional(RunData& d, const std::string& name, CsvTable& t) {
+void read_optional(RunData& d, std::string_view name, CsvTable& t) {
   std::string err;
-  if (!read_csv(d.dir + "/" + name, t, err)) d.missing.push_back(name);
+  if (!read_csv(path_in(d.dir, name), t, err)) d.missing.emplace_back(name);
 }
 
-std::vector<double> column(const CsvTable& t, const std::string& name) {
+std::vector<double> column(const CsvTable& t, std::string_view name) {
   std::vector<double> v;
   const int c = t.col(name);
   v.reserve(t.size());
@@ -87,29 +88,29 @@ std::vector<double> column(const CsvTable& t, const std::string& name) {
 bool load(const std::string& dir, RunData& d, std::string& error) {
   d.dir = dir;
   {
-    std::ifstream f(dir + "/summary.json");
+    std::ifstream f(path_in(dir, kSummaryJson));
     if (!f) {
-      error = dir + "/summary.json: cannot open (is this a run directory?)";
+      error = path_in(dir, kSummaryJson) + ": cannot open (is this a run directory?)";
       return false;
     }
     d.summary = json::parse(f, nullptr, false);
     if (d.summary.is_discarded() || !d.summary.is_object()) {
-      error = dir + "/summary.json: not a JSON object";
+      error = path_in(dir, kSummaryJson) + ": not a JSON object";
       return false;
     }
   }
-  if (!read_csv(dir + "/follower.csv", d.follower, error)) return false;
+  if (!read_csv(path_in(dir, kFollowerCsv.file), d.follower, error)) return false;
   {
-    std::ifstream f(dir + "/report_meta.json");
+    std::ifstream f(path_in(dir, kReportMetaJson));
     if (f) d.meta = json::parse(f, nullptr, false);
     if (!f || d.meta.is_discarded()) {
       d.meta = json::object();
-      d.missing.push_back("report_meta.json");
+      d.missing.emplace_back(kReportMetaJson);
     }
   }
   {
-    std::ifstream f(dir + "/events.jsonl");
-    if (!f) d.missing.push_back("events.jsonl");
+    std::ifstream f(path_in(dir, kEventsJsonl));
+    if (!f) d.missing.emplace_back(kEventsJsonl);
     std::string line;
     while (std::getline(f, line)) {
       if (line.empty()) continue;
@@ -121,19 +122,19 @@ bool load(const std::string& dir, RunData& d, std::string& error) {
       d.events.push_back(std::move(j));
     }
   }
-  read_optional(d, "leader.csv", d.leader);
-  read_optional(d, "obstacles.csv", d.obstacles);
-  read_optional(d, "tracks.csv", d.tracks);
-  read_optional(d, "modem.csv", d.modem);
-  read_optional(d, "scheduler.csv", d.scheduler);
-  read_optional(d, "convergence.csv", d.convergence);
-  read_optional(d, "states.csv", d.states);
-  read_optional(d, "plan_summary.csv", d.plan_summary);
-  read_optional(d, "currents.csv", d.currents);
-  read_optional(d, "flown_states.csv", d.flown);
-  read_optional(d, "land.csv", d.land);
+  read_optional(d, kLeaderCsv.file, d.leader);
+  read_optional(d, kObstaclesCsv.file, d.obstacles);
+  read_optional(d, kTracksCsv.file, d.tracks);
+  read_optional(d, kModemCsv.file, d.modem);
+  read_optional(d, kSchedulerCsv.file, d.scheduler);
+  read_optional(d, kConvergenceCsv.file, d.convergence);
+  read_optional(d, kStatesCsv.file, d.states);
+  read_optional(d, kPlanSummaryCsv.file, d.plan_summary);
+  read_optional(d, kCurrentsCsv.file, d.currents);
+  read_optional(d, kFlownStatesCsv.file, d.flown);
+  read_optional(d, kLandCsv.file, d.land);
   CsvTable plans;
-  read_optional(d, "plans.csv", plans);
+  read_optional(d, kPlansCsv.file, plans);
 
   // Extents: the map from the metadata, else what the logs cover.
   const json map = d.meta.value("map", json::object());
@@ -142,8 +143,8 @@ bool load(const std::string& dir, RunData& d, std::string& error) {
   d.cell = jnum(map, "cell_m", 10.0);
   if (!(d.north_extent > 0.0) || !(d.east_extent > 0.0)) {
     double n = 1.0, e = 1.0;
-    for (double v : column(d.follower, "north_m")) n = std::max(n, v);
-    for (double v : column(d.follower, "east_m")) e = std::max(e, v);
+    for (double v : column(d.follower, kFollowerCsv["north_m"])) n = std::max(n, v);
+    for (double v : column(d.follower, kFollowerCsv["east_m"])) e = std::max(e, v);
     d.north_extent = d.east_extent = std::max(n, e) * 1.1;
   }
   d.end_s = jnum(d.meta, "end_s", jnum(d.summary, "sim_time_s", 0.0));
@@ -151,8 +152,9 @@ bool load(const std::string& dir, RunData& d, std::string& error) {
   if (!(d.end_s > 0.0)) d.end_s = 1.0;
 
   {
-    const int ct = plans.col("t_s"), cp = plans.col("plan"), ce = plans.col("episode"), cn = plans.col("north_m"),
-              cE = plans.col("east_m"), cd = plans.col("depth_m");
+    const int ct = plans.col(kPlansCsv["t_s"]), cp = plans.col(kPlansCsv["plan"]), ce = plans.col(kPlansCsv["episode"]),
+              cn = plans.col(kPlansCsv["north_m"]), cE = plans.col(kPlansCsv["east_m"]),
+              cd = plans.col(kPlansCsv["depth_m"]);
     for (std::size_t r = 0; r < plans.size(); ++r) {
       const int p = static_cast<int>(plans.num(r, cp));
       PlanPath& pp = d.plans[p];
@@ -164,8 +166,9 @@ bool load(const std::string& dir, RunData& d, std::string& error) {
     }
   }
   {
-    const int ct = d.currents.col("t_s"), cn = d.currents.col("north_m"), ce = d.currents.col("east_m"),
-              cu = d.currents.col("current_north_mps"), cv = d.currents.col("current_east_mps");
+    const CsvTable& c = d.currents;
+    const int ct = c.col(kCurrentsCsv["t_s"]), cn = c.col(kCurrentsCsv["north_m"]), ce = c.col(kCurrentsCsv["east_m"]),
+              cu = c.col(kCurrentsCsv["current_north_mps"]), cv = c.col(kCurrentsCsv["current_east_mps"]);
     for (std::size_t r = 0; r < d.currents.size(); ++r) {
       const double t = d.currents.num(r, ct);
       if (d.snapshots.empty() || d.snapshots.back().t_s != t) d.snapshots.push_back(Snapshot{t, {}, {}, {}, {}});
@@ -178,8 +181,9 @@ bool load(const std::string& dir, RunData& d, std::string& error) {
   }
   {
     const CsvTable& o = d.obstacles;
-    const int ct = o.col("t_s"), ci = o.col("id"), ck = o.col("kind"), cn = o.col("north_m"), ce = o.col("east_m"),
-              cr = o.col("radius_m"), cb = o.col("boundary_m");
+    const int ct = o.col(kObstaclesCsv["t_s"]), ci = o.col(kObstaclesCsv["id"]), ck = o.col(kObstaclesCsv["kind"]),
+              cn = o.col(kObstaclesCsv["north_m"]), ce = o.col(kObstaclesCsv["east_m"]),
+              cr = o.col(kObstaclesCsv["radius_m"]), cb = o.col(kObstaclesCsv["boundary_m"]);
     for (std::size_t r = 0; r < o.size(); ++r) {
       const double t = o.num(r, ct);
       if (d.obstacle_frames.empty() || d.obstacle_frames.back().first != t) d.obstacle_frames.push_back({t, {}});
@@ -189,8 +193,8 @@ bool load(const std::string& dir, RunData& d, std::string& error) {
   }
   {
     const CsvTable& o = d.tracks;
-    const int ct = o.col("t_s"), ci = o.col("track_id"), cn = o.col("north_m"), ce = o.col("east_m"),
-              cb = o.col("boundary_m");
+    const int ct = o.col(kTracksCsv["t_s"]), ci = o.col(kTracksCsv["track_id"]), cn = o.col(kTracksCsv["north_m"]),
+              ce = o.col(kTracksCsv["east_m"]), cb = o.col(kTracksCsv["boundary_m"]);
     for (std::size_t r = 0; r < o.size(); ++r) {
       const double t = o.num(r, ct);
       if (d.track_frames.empty() || d.track_frames.back().first != t) d.track_frames.push_back({t, {}});
@@ -217,9 +221,9 @@ const std::vector<ObstacleRow>* frame_at(const std::vector<std::pair<double, std
 }
 
 // Why a figure has no data: its log is missing, or the run produced none.
-std::string no_data(const RunData& d, const std::string& file, const std::string& what) {
+std::string no_data(const RunData& d, std::string_view file, const std::string& what) {
   const bool missing = std::find(d.missing.begin(), d.missing.end(), file) != d.missing.end();
-  const std::string text = missing ? "no " + what + ": " + file + " missing"
+  const std::string text = missing ? "no " + what + ": " + std::string(file) + " missing"
                                    : "no " + what + " in this run (outcome: " + jstr(d.summary, "outcome") + ")";
   return "<text x=\"20\" y=\"30\" class=\"nodata\">" + esc(text) + "</text>\n";
 }
@@ -236,7 +240,8 @@ struct MapFrame {  // world (north, east) metres -> px in a panel
 std::string land_defs(const RunData& d, const std::string& id) {
   std::ostringstream o;
   o << "<defs><path id=\"" << id << "\" d=\"";
-  const int c0 = d.land.col("north0_m"), c1 = d.land.col("east0_m"), c2 = d.land.col("east1_m");
+  const int c0 = d.land.col(kLandCsv["north0_m"]), c1 = d.land.col(kLandCsv["east0_m"]),
+            c2 = d.land.col(kLandCsv["east1_m"]);
   for (std::size_t r = 0; r < d.land.size(); ++r) {
     const double n0 = d.land.num(r, c0), e0 = d.land.num(r, c1), e1 = d.land.num(r, c2);
     o << 'M' << num(e0, 0) << ',' << num(d.north_extent - n0 - d.cell, 0) << 'h' << num(e1 - e0, 0) << 'v'
@@ -282,10 +287,12 @@ struct MapPanelOptions {
   bool labels = true;
 };
 
-// Column `name` up to time t_max (all when < 0), every `stride`-th row and the last one.
-std::vector<double> col_until(const CsvTable& t, const std::string& name, double t_max, std::size_t stride = 1) {
+// Column `name` up to time t_max (all when < 0; time in column `time`), every `stride`-th row and
+// the last one.
+std::vector<double> col_until(const CsvTable& t, std::string_view time, std::string_view name, double t_max,
+                              std::size_t stride = 1) {
   std::vector<double> v;
-  const int c = t.col(name), ct = t.col("t_s");
+  const int c = t.col(name), ct = t.col(time);
   std::size_t r = 0;
   for (; r < t.size(); ++r) {
     if (t_max >= 0.0 && t.num(r, ct) > t_max) break;
@@ -367,7 +374,8 @@ void draw_map_panel(SvgDoc& doc, const RunData& d, const MapFrame& m, const MapP
 
   // The leader's pattern.
   if (d.leader.size() > 0) {
-    std::vector<double> ln = col_until(d.leader, "north_m", t, 8), le = col_until(d.leader, "east_m", t, 8);
+    std::vector<double> ln = col_until(d.leader, kLeaderCsv["t_s"], kLeaderCsv["north_m"], t, 8),
+                        le = col_until(d.leader, kLeaderCsv["t_s"], kLeaderCsv["east_m"], t, 8);
     polyline_px(o, m, ln, le, "stroke:#555;stroke-width:1;stroke-dasharray:4,3", "leader", SIZE_MAX, "leader");
   }
 
@@ -413,8 +421,8 @@ void draw_map_panel(SvgDoc& doc, const RunData& d, const MapFrame& m, const MapP
 
   // The flown path (truth), the start and the rendezvous point.
   const std::size_t stride = t < 0.0 ? 1 : 4;  // the time steps are small: one point per 2 s
-  const std::vector<double> fn = col_until(d.follower, "north_m", t, stride),
-                            fe = col_until(d.follower, "east_m", t, stride);
+  const std::vector<double> fn = col_until(d.follower, kFollowerCsv["t_s"], kFollowerCsv["north_m"], t, stride),
+                            fe = col_until(d.follower, kFollowerCsv["t_s"], kFollowerCsv["east_m"], t, stride);
   polyline_px(o, m, fn, fe, "stroke:#b0171f;stroke-width:2.2", "flown path (truth)");
   if (t >= 0.0 && !fn.empty()) {
     const double X = m.px(fe.back()), Y = m.py(fn.back());
@@ -488,7 +496,7 @@ std::string figure_map_steps(const RunData& d) {
   SvgDoc doc("fig-map-steps", per_row * (pw + gap) + gap, rows * (ph + top + 10) + 10,
              "time steps: the current field, obstacles and plan at each current snapshot");
   if (n == 0) {
-    doc.out() << no_data(d, "currents.csv", "current snapshots");
+    doc.out() << no_data(d, kCurrentsCsv.file, "current snapshots");
     return doc.str();
   }
   doc.out() << land_defs(d, "land-shape-steps");
@@ -516,8 +524,9 @@ struct Series {
 std::string figure_convergence(const RunData& d) {
   std::map<int, Series> s;
   const CsvTable& c = d.convergence;
-  const int cp = c.col("plan"), ci = c.col("iteration"), ce = c.col("evaluations"), cc = c.col("best_cost"),
-            cv = c.col("best_violation");
+  const int cp = c.col(kConvergenceCsv["plan"]), ci = c.col(kConvergenceCsv["iteration"]),
+            ce = c.col(kConvergenceCsv["evaluations"]), cc = c.col(kConvergenceCsv["best_cost"]),
+            cv = c.col(kConvergenceCsv["best_violation"]);
   for (std::size_t r = 0; r < c.size(); ++r) {
     Series& x = s[static_cast<int>(c.num(r, cp))];
     x.plan = static_cast<int>(c.num(r, cp));
@@ -529,7 +538,7 @@ std::string figure_convergence(const RunData& d) {
   SvgDoc doc("fig-convergence", 1120, s.empty() ? 50 : 330,
              "cost and constraint violation per iteration for each accepted plan");
   if (s.empty()) {
-    doc.out() << no_data(d, "convergence.csv", "convergence records (no accepted plan)");
+    doc.out() << no_data(d, kConvergenceCsv.file, "convergence records (no accepted plan)");
     return doc.str();
   }
   double it_max = 1.0, cmin = 1e30, cmax = 0.0, vmax = 0.0;
@@ -579,11 +588,11 @@ std::string figure_convergence(const RunData& d) {
 // --- states (Fig. 18) -------------------------------------------------------------------------
 
 struct StateSpec {
-  const char* col;        // states.csv / flown_states.csv column
-  const char* label;      // y axis
-  double scale;           // display scale (rad -> deg)
-  double lim_lo, lim_hi;  // limits (display units), NaN: none
-  bool flip;              // depth: down is down
+  std::string_view planned, flown;  // the column of states.csv and of flown_states.csv
+  const char* label;                // y axis
+  double scale;                     // display scale (rad -> deg)
+  double lim_lo, lim_hi;            // limits (display units), NaN: none
+  bool flip;                        // depth: down is down
 };
 
 // Breaks a heading line where it wraps through +-180 deg (a NaN between the two samples).
@@ -602,24 +611,24 @@ std::string figure_states(const RunData& d) {
                rmax = jnum(lim, "r_max_radps") * kDeg, dmin = jnum(lim, "depth_min_m"), dmax = jnum(lim, "depth_max_m");
   const double nan = std::nan("");
   const std::vector<StateSpec> specs = {
-      {"u_mps", "u surge (m/s)", 1.0, -umax, umax, false},
-      {"v_mps", "v sway (m/s)", 1.0, -vmax, vmax, false},
-      {"w_mps", "w heave (m/s)", 1.0, nan, nan, false},
-      {"theta_rad", "theta pitch (deg)", kDeg, -thmax, thmax, false},
-      {"psi_rad", "psi heading (deg)", kDeg, nan, nan, false},
-      {"r_radps", "r yaw rate (deg/s)", kDeg, -rmax, rmax, false},
-      {"depth_m", "depth (m)", 1.0, dmin, dmax, true},
+      {kStatesCsv["u_mps"], kFlownStatesCsv["u_mps"], "u surge (m/s)", 1.0, -umax, umax, false},
+      {kStatesCsv["v_mps"], kFlownStatesCsv["v_mps"], "v sway (m/s)", 1.0, -vmax, vmax, false},
+      {kStatesCsv["w_mps"], kFlownStatesCsv["w_mps"], "w heave (m/s)", 1.0, nan, nan, false},
+      {kStatesCsv["theta_rad"], kFlownStatesCsv["theta_rad"], "theta pitch (deg)", kDeg, -thmax, thmax, false},
+      {kStatesCsv["psi_rad"], kFlownStatesCsv["psi_rad"], "psi heading (deg)", kDeg, nan, nan, false},
+      {kStatesCsv["r_radps"], kFlownStatesCsv["r_radps"], "r yaw rate (deg/s)", kDeg, -rmax, rmax, false},
+      {kStatesCsv["depth_m"], kFlownStatesCsv["depth_m"], "depth (m)", 1.0, dmin, dmax, true},
   };
   const double ph = 112.0, gap = 46.0, top = 26.0;
   SvgDoc doc("fig-states", 1120, d.states.size() == 0 ? 50 : top + specs.size() * (ph + gap) + 20,
              "planned and flown state histories against the vehicle limits");
   if (d.states.size() == 0) {
-    doc.out() << no_data(d, "states.csv", "planned states (no accepted plan)");
+    doc.out() << no_data(d, kStatesCsv.file, "planned states (no accepted plan)");
     return doc.str();
   }
   // Planned samples by plan, and the acceptance times (a plan is flown until the next one).
   const CsvTable& st = d.states;
-  const int cp = st.col("plan"), ct = st.col("time_s"), ca = st.col("t_s");
+  const int cp = st.col(kStatesCsv["plan"]), ct = st.col(kStatesCsv["time_s"]), ca = st.col(kStatesCsv["t_s"]);
   std::map<int, std::vector<std::size_t>> rows;
   std::map<int, double> accepted;
   for (std::size_t r = 0; r < st.size(); ++r) {
@@ -630,14 +639,15 @@ std::string figure_states(const RunData& d) {
   std::vector<int> order;
   for (const auto& [p, a] : accepted) order.push_back(p);
   const CsvTable& fl = d.flown;
-  const int fct = fl.col("t_s");
+  const int fct = fl.col(kFlownStatesCsv["t_s"]);
   std::vector<double> ft;
   for (std::size_t r = 0; r < fl.size(); ++r) ft.push_back(fl.num(r, fct));
   const double t0 = 0.0, t1 = d.end_s;
 
   for (std::size_t k = 0; k < specs.size(); ++k) {
     const StateSpec& sp = specs[k];
-    const int c = st.col(sp.col), fc = fl.col(sp.col);
+    const int c = st.col(sp.planned), fc = fl.col(sp.flown);
+    const bool heading = sp.planned == kStatesCsv["psi_rad"];
     double lo = 1e30, hi = -1e30;
     auto take = [&](double v) {
       if (std::isfinite(v)) {
@@ -649,13 +659,13 @@ std::string figure_states(const RunData& d) {
     std::vector<double> fv;
     for (std::size_t r = 0; r < fl.size(); ++r) {
       double v = fl.num(r, fc) * sp.scale;
-      if (std::string(sp.col) == "psi_rad" && std::isfinite(v)) v = std::remainder(v, 360.0);
+      if (heading && std::isfinite(v)) v = std::remainder(v, 360.0);
       fv.push_back(v);
       take(v);
     }
     take(sp.lim_lo);
     take(sp.lim_hi);
-    if (std::string(sp.col) == "psi_rad") lo = -180.0, hi = 180.0;
+    if (heading) lo = -180.0, hi = 180.0;
     if (!(hi > lo)) lo -= 1.0, hi += 1.0;
     const double pad = 0.08 * (hi - lo);
     Plot p(doc, 70, top + k * (ph + gap), 1000, ph, t0, t1, lo - pad, hi + pad, false, sp.flip);
@@ -670,15 +680,15 @@ std::string figure_states(const RunData& d) {
       for (std::size_t r : rr) {
         xs.push_back(st.num(r, ct));
         double v = st.num(r, c) * sp.scale;
-        if (std::string(sp.col) == "psi_rad") v = std::remainder(v, 360.0);
+        if (heading) v = std::remainder(v, 360.0);
         ys.push_back(v);
       }
-      if (std::string(sp.col) == "psi_rad") break_wraps(xs, ys);
+      if (heading) break_wraps(xs, ys);
       p.line(xs, ys, "stroke:#e07b00;stroke-width:1.2;stroke-dasharray:5,3", "initial plan (whole horizon)");
     }
     {
       std::vector<double> fx = ft, fy = fv;
-      if (std::string(sp.col) == "psi_rad") break_wraps(fx, fy);
+      if (heading) break_wraps(fx, fy);
       p.line(fx, fy, "stroke:#444;stroke-width:1", "flown (truth)");
     }
     // Each plan over the time it was the one being flown.
@@ -693,10 +703,10 @@ std::string figure_states(const RunData& d) {
         if (tn < a || tp > b) continue;  // keep one sample either side for continuity
         xs.push_back(tt);
         double v = st.num(rr[j], c) * sp.scale;
-        if (std::string(sp.col) == "psi_rad") v = std::remainder(v, 360.0);
+        if (heading) v = std::remainder(v, 360.0);
         ys.push_back(v);
       }
-      if (std::string(sp.col) == "psi_rad") break_wraps(xs, ys);
+      if (heading) break_wraps(xs, ys);
       p.line(xs, ys, "stroke:" + sequence_colour(i, order.size()) + ";stroke-width:2",
              "plan " + std::to_string(order[i]) + ", flown from " + num(a, 1) + " s");
     }
@@ -806,7 +816,7 @@ void message_panel(SvgDoc& doc, const RunData& d, double y, double t0, double t1
   p.begin_clip();
   // Mission states as bands.
   {
-    const int ct = d.follower.col("t_s"), cs = d.follower.col("mission_state");
+    const int ct = d.follower.col(kFollowerCsv["t_s"]), cs = d.follower.col(kFollowerCsv["mission_state"]);
     std::string cur;
     double since = 0.0;
     const double lane_y = p.py(5);
@@ -833,8 +843,9 @@ void message_panel(SvgDoc& doc, const RunData& d, double y, double t0, double t1
   }
   // Frames on the channel: delivered (dot and flight line) or lost (cross).
   const CsvTable& m = d.modem;
-  const int ct = m.col("t_s"), cf = m.col("from"), cfa = m.col("fate"), ca = m.col("arrival_s"), ci = m.col("frame_id"),
-            cr = m.col("range_m"), cpd = m.col("p_delivery"), cl = m.col("length");
+  const int ct = m.col(kModemCsv["t_s"]), cf = m.col(kModemCsv["from"]), cfa = m.col(kModemCsv["fate"]),
+            ca = m.col(kModemCsv["arrival_s"]), ci = m.col(kModemCsv["frame_id"]), cr = m.col(kModemCsv["range_m"]),
+            cpd = m.col(kModemCsv["p_delivery"]), cl = m.col(kModemCsv["length"]);
   for (std::size_t r = 0; r < m.size(); ++r) {
     const int lane = m.str(r, cf) == "leader" ? 1 : 2;
     const double t = m.num(r, ct), ta = m.num(r, ca);
@@ -958,7 +969,8 @@ std::string table_from_csv(const std::string& id, const CsvTable& t, const std::
 std::string table_scheduler(const RunData& d) {
   const CsvTable& t = d.scheduler;
   std::vector<std::vector<std::string>> extra;
-  const int cr = t.col("runs"), cm = t.col("mean_us"), cx = t.col("max_us"), cb = t.col("budget_us");
+  const int cr = t.col(kSchedulerCsv["runs"]), cm = t.col(kSchedulerCsv["mean_us"]),
+            cx = t.col(kSchedulerCsv["max_us"]), cb = t.col(kSchedulerCsv["budget_us"]);
   for (std::size_t r = 0; r < t.size(); ++r) {
     const double cpu = t.num(r, cr) * t.num(r, cm) / (d.end_s * 1e6) * 100.0;
     const double peak = t.num(r, cb) > 0 ? t.num(r, cx) / t.num(r, cb) * 100.0 : 0.0;
@@ -974,13 +986,13 @@ std::string table_messages(const RunData& d) {
   };
   std::vector<Row> rows;
   const CsvTable& m = d.modem;
+  const int ct = m.col(kModemCsv["t_s"]), ci = m.col(kModemCsv["frame_id"]), cf = m.col(kModemCsv["from"]),
+            cto = m.col(kModemCsv["to"]), cfa = m.col(kModemCsv["fate"]), cl = m.col(kModemCsv["length"]),
+            cr = m.col(kModemCsv["range_m"]), cpd = m.col(kModemCsv["p_delivery"]), ca = m.col(kModemCsv["arrival_s"]);
   for (std::size_t r = 0; r < m.size(); ++r)
-    rows.push_back(
-        {m.num(r, m.col("t_s")),
-         "frame " + m.str(r, m.col("frame_id")) + " " + m.str(r, m.col("from")) + " → " + m.str(r, m.col("to")),
-         m.str(r, m.col("fate")) + ", " + m.str(r, m.col("length")) + " B, range " + m.str(r, m.col("range_m")) +
-             " m, p_delivery " + m.str(r, m.col("p_delivery")) +
-             (m.str(r, m.col("fate")) == "delivered" ? ", arrives " + m.str(r, m.col("arrival_s")) + " s" : "")});
+    rows.push_back({m.num(r, ct), "frame " + m.str(r, ci) + " " + m.str(r, cf) + " → " + m.str(r, cto),
+                    m.str(r, cfa) + ", " + m.str(r, cl) + " B, range " + m.str(r, cr) + " m, p_delivery " +
+                        m.str(r, cpd) + (m.str(r, cfa) == "delivered" ? ", arrives " + m.str(r, ca) + " s" : "")});
   for (const json& e : d.events) {
     const std::string type = jstr(e, "type"), src = jstr(e, "source");
     if (type.rfind("replan", 0) == 0 || type == "plan_accepted" || type == "summary" || type == "message_lost")

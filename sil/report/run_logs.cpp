@@ -8,6 +8,7 @@
 #include "firmware/core/fmath.hpp"
 #include "firmware/plan/planner.hpp"
 #include "sil/common/format.hpp"
+#include "sil/report/run_files.hpp"
 
 namespace rdv::sil::report {
 namespace {
@@ -17,7 +18,11 @@ constexpr int kCostDigits = 7;  // significant digits of costs and violations: t
 }  // namespace
 
 struct ReportLogs::Files {
-  std::ofstream convergence, states, plan_summary, currents, flown;
+  CsvWriter<kConvergenceCsv> convergence;
+  CsvWriter<kStatesCsv> states;
+  CsvWriter<kPlanSummaryCsv> plan_summary;
+  CsvWriter<kCurrentsCsv> currents;
+  CsvWriter<kFlownStatesCsv> flown;
   nlohmann::json meta;
   std::uint16_t rows = 0, cols = 0;
   double cell_m = 0.0;
@@ -37,22 +42,15 @@ void ReportLogs::open(const std::string& dir, const run::Scenario& s, const maps
   f_->rows = map.rows;
   f_->cols = map.cols;
   f_->cell_m = map.meta.cell_m > 0.0 ? map.meta.cell_m : map.cell_m;
-  f_->convergence.open(dir + "/convergence.csv");
-  f_->convergence << "t_s,plan,episode,iteration,evaluations,best_cost,best_violation\n";
-  f_->states.open(dir + "/states.csv");
-  f_->states << "t_s,plan,episode,sample,time_s,north_m,east_m,depth_m,u_mps,v_mps,w_mps,theta_rad,psi_rad,r_radps,"
-                "ground_speed_mps\n";
-  f_->plan_summary.open(dir + "/plan_summary.csv");  // min_obstacle_clearance_m empty: no obstacle tracked
-  f_->plan_summary << "t_s,plan,episode,t0_s,tf_s,cost,violation,evaluations,first_feasible_eval,warm_started,"
-                      "records,record_stride,min_coast_clearance_m,min_obstacle_clearance_m,sil_violation\n";
-  f_->currents.open(dir + "/currents.csv");
-  f_->currents << "t_s,north_m,east_m,depth_m,current_north_mps,current_east_mps\n";
-  f_->flown.open(dir + "/flown_states.csv");
-  f_->flown << "t_s,depth_m,u_mps,v_mps,w_mps,theta_rad,psi_rad,r_radps,water_speed_mps\n";
+  f_->convergence.open(dir);
+  f_->states.open(dir);
+  f_->plan_summary.open(dir);
+  f_->currents.open(dir);
+  f_->flown.open(dir);
 
   // The land mask as row runs (row 0 is north; its lower edge is at (rows - 1) * cell).
-  std::ofstream land(dir + "/land.csv");
-  land << "north0_m,east0_m,east1_m\n";
+  CsvWriter<kLandCsv> land;
+  land.open(dir);
   for (int r = 0; r < map.rows; ++r) {
     int c = 0;
     while (c < map.cols) {
@@ -62,8 +60,7 @@ void ReportLogs::open(const std::string& dir, const run::Scenario& s, const maps
       }
       int c1 = c;
       while (c1 < map.cols && map.water[static_cast<std::size_t>(r) * map.cols + c1] == 0) ++c1;
-      land << fixed((map.rows - 1 - r) * f_->cell_m, 1) << ',' << fixed(c * f_->cell_m, 1) << ','
-           << fixed(c1 * f_->cell_m, 1) << '\n';
+      land.row(fixed((map.rows - 1 - r) * f_->cell_m, 1), fixed(c * f_->cell_m, 1), fixed(c1 * f_->cell_m, 1));
       c = c1;
     }
   }
@@ -120,9 +117,9 @@ void ReportLogs::plan_accepted(double t_s, std::size_t plan_index, const app::Ve
   if (records_ok) {
     for (std::uint16_t i = 0; i < opt.records(); ++i) {
       const plan::IterationRecord& r = opt.record(i);
-      f_->convergence << fixed(t_s, 3) << ',' << plan_index << ',' << cur.episode << ',' << i * opt.record_stride()
-                      << ',' << r.evaluations << ',' << general(static_cast<double>(r.best_cost), kCostDigits) << ','
-                      << general(static_cast<double>(r.best_violation), kCostDigits) << '\n';
+      f_->convergence.row(fixed(t_s, 3), plan_index, cur.episode, i * opt.record_stride(), r.evaluations,
+                          general(static_cast<double>(r.best_cost), kCostDigits),
+                          general(static_cast<double>(r.best_violation), kCostDigits));
     }
   } else {
     ++convergence_mismatch_;
@@ -144,28 +141,25 @@ void ReportLogs::plan_accepted(double t_s, std::size_t plan_index, const app::Ve
     sil_violation = b.violation;
     const plan::TrajectoryHistory& h = *history_;
     for (std::uint16_t k = 0; k < h.samples; ++k) {
-      f_->states << fixed(t_s, 3) << ',' << plan_index << ',' << cur.episode << ',' << k << ','
-                 << fixed(static_cast<double>(cur.t0_s + h.t_s[k]), 2) << ','
-                 << fixed(static_cast<double>(h.position_m[k].x()), 2) << ','
-                 << fixed(static_cast<double>(h.position_m[k].y()), 2) << ','
-                 << fixed(static_cast<double>(h.position_m[k].z()), 2) << ','
-                 << fixed(static_cast<double>(h.u_mps[k]), 4) << ',' << fixed(static_cast<double>(h.v_mps[k]), 4) << ','
-                 << fixed(static_cast<double>(h.w_mps[k]), 4) << ',' << fixed(static_cast<double>(h.theta_rad[k]), 5)
-                 << ',' << fixed(static_cast<double>(h.psi_rad[k]), 5) << ','
-                 << fixed(static_cast<double>(h.r_radps[k]), 6) << ','
-                 << fixed(static_cast<double>(h.ground_speed_mps[k]), 4) << '\n';
+      f_->states.row(fixed(t_s, 3), plan_index, cur.episode, k, fixed(static_cast<double>(cur.t0_s + h.t_s[k]), 2),
+                     fixed(static_cast<double>(h.position_m[k].x()), 2),
+                     fixed(static_cast<double>(h.position_m[k].y()), 2),
+                     fixed(static_cast<double>(h.position_m[k].z()), 2), fixed(static_cast<double>(h.u_mps[k]), 4),
+                     fixed(static_cast<double>(h.v_mps[k]), 4), fixed(static_cast<double>(h.w_mps[k]), 4),
+                     fixed(static_cast<double>(h.theta_rad[k]), 5), fixed(static_cast<double>(h.psi_rad[k]), 5),
+                     fixed(static_cast<double>(h.r_radps[k]), 6), fixed(static_cast<double>(h.ground_speed_mps[k]), 4));
     }
   }
   const plan::CostBreakdown& b = cur.breakdown;
-  f_->plan_summary
-      << fixed(t_s, 3) << ',' << plan_index << ',' << cur.episode << ',' << fixed(static_cast<double>(cur.t0_s), 2)
-      << ',' << fixed(static_cast<double>(b.tf_s), 2) << ',' << general(static_cast<double>(b.total), kCostDigits)
-      << ',' << general(static_cast<double>(b.violation), kCostDigits) << ',' << cur.evaluations << ','
-      << (cur.first_feasible_evaluation == 0xffffffffu ? -1 : static_cast<long long>(cur.first_feasible_evaluation))
-      << ',' << (cur.warm_started ? 1 : 0) << ',' << (records_ok ? opt.records() : 0) << ',' << opt.record_stride()
-      << ',' << fixed(static_cast<double>(b.min_coast_clearance_m), 1) << ','
-      << (b.min_obstacle_clearance_m < 1e29f ? fixed(static_cast<double>(b.min_obstacle_clearance_m), 1) : "") << ','
-      << general(static_cast<double>(sil_violation), kCostDigits) << '\n';
+  f_->plan_summary.row(
+      fixed(t_s, 3), plan_index, cur.episode, fixed(static_cast<double>(cur.t0_s), 2),
+      fixed(static_cast<double>(b.tf_s), 2), general(static_cast<double>(b.total), kCostDigits),
+      general(static_cast<double>(b.violation), kCostDigits), cur.evaluations,
+      cur.first_feasible_evaluation == 0xffffffffu ? -1 : static_cast<long long>(cur.first_feasible_evaluation),
+      cur.warm_started ? 1 : 0, records_ok ? opt.records() : 0, opt.record_stride(),
+      fixed(static_cast<double>(b.min_coast_clearance_m), 1),
+      b.min_obstacle_clearance_m < 1e29f ? fixed(static_cast<double>(b.min_obstacle_clearance_m), 1) : "",
+      general(static_cast<double>(sil_violation), kCostDigits));
 }
 
 void ReportLogs::frame(double t_s, std::uint64_t frame, const sim::VehiclePose& pose, const LambVortexField* currents) {
@@ -179,8 +173,8 @@ void ReportLogs::frame(double t_s, std::uint64_t frame, const sim::VehiclePose& 
         const CurrentVelocity c = currents->velocity(n, e, pose.position_m.z());
         // Position and depth to 1 mm: near a vortex core the field changes by ~1e-4 m/s over a few
         // centimetres, and a reader re-sampling it (test_sil_report) needs the point used.
-        f_->currents << fixed(next_snapshot_s_, 1) << ',' << fixed(n, 3) << ',' << fixed(e, 3) << ','
-                     << fixed(pose.position_m.z(), 3) << ',' << fixed(c.u_mps, 4) << ',' << fixed(c.v_mps, 4) << '\n';
+        f_->currents.row(fixed(next_snapshot_s_, 1), fixed(n, 3), fixed(e, 3), fixed(pose.position_m.z(), 3),
+                         fixed(c.u_mps, 4), fixed(c.v_mps, 4));
       }
     next_snapshot_s_ += kCurrentSnapshotPeriodS;
   }
@@ -196,16 +190,15 @@ void ReportLogs::frame(double t_s, std::uint64_t frame, const sim::VehiclePose& 
   const double u = g.x() * cp * ct + g.y() * sp * ct - g.z() * st;
   const double v = -g.x() * sp + g.y() * cp;
   const double w = g.x() * cp * st + g.y() * sp * st + g.z() * ct;
-  f_->flown << fixed(t_s, 2) << ',' << fixed(pose.position_m.z(), 2) << ',' << fixed(u, 4) << ',' << fixed(v, 4) << ','
-            << fixed(w, 4) << ',' << fixed(pose.pitch_rad, 5) << ',' << fixed(pose.heading_rad, 5) << ',' << fixed(r, 6)
-            << ',' << fixed(pose.water_speed_mps, 3) << '\n';
+  f_->flown.row(fixed(t_s, 2), fixed(pose.position_m.z(), 2), fixed(u, 4), fixed(v, 4), fixed(w, 4),
+                fixed(pose.pitch_rad, 5), fixed(pose.heading_rad, 5), fixed(r, 6), fixed(pose.water_speed_mps, 3));
 }
 
 void ReportLogs::close(double end_s) {
   if (!f_) return;
   f_->meta["end_s"] = end_s;
   f_->meta["convergence_unreadable_plans"] = convergence_mismatch_;
-  std::ofstream m(dir_ + "/report_meta.json");
+  std::ofstream m(path_in(dir_, kReportMetaJson));
   m << f_->meta.dump(2) << '\n';
   f_.reset();
 }

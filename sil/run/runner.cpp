@@ -18,6 +18,7 @@
 #include "sil/maps/map_loader.hpp"
 #include "sil/ocean/currents_grid.hpp"
 #include "sil/plot/svg.hpp"
+#include "sil/report/run_files.hpp"
 #include "sil/report/run_logs.hpp"  // report logs (sil/report)
 #include "sil/run/firmware_scope.hpp"
 #include "sil/run/run_log.hpp"
@@ -41,22 +42,6 @@ std::string resolve(const std::string& file, const std::string& scenario_file) {
   if (fs::exists(data)) return data.string();
   return file;
 }
-
-struct CsvFile {
-  std::ofstream f;
-  void open(const std::string& dir, const std::string& name, const std::string& header) {
-    if (dir.empty()) return;
-    f.open(dir + "/" + name);
-    f << header << '\n';
-  }
-  template <typename... T>
-  void row(T... v) {
-    if (!f) return;
-    bool first = true;
-    ((f << (first ? "" : ",") << v, first = false), ...);
-    f << '\n';
-  }
-};
 
 // The whole simulated world of one run. Heap-allocated: the firmware app alone is ~1 MB.
 struct World {
@@ -390,19 +375,23 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
   (void)w->leader_link->configure(leader_cfg);
 
   // --- logs -------------------------------------------------------------------------------------
-  CsvFile f_follower, f_nav, f_setpoint, f_leader, f_obstacles, f_tracks, f_modem, f_plans, f_sched;
-  f_follower.open(opt.out_dir, "follower.csv",
-                  "t_s,north_m,east_m,depth_m,heading_rad,pitch_rad,water_speed_mps,ground_speed_mps,current_north_mps,"
-                  "current_east_mps,current_down_mps,coast_clearance_m,mission_state");
-  f_nav.open(opt.out_dir, "navigation.csv", "t_s,north_m,east_m,depth_m,heading_rad,error_m");
-  f_setpoint.open(opt.out_dir, "setpoint.csv", "t_s,heading_rad,speed_mps,depth_m,cross_track_m");
-  f_leader.open(opt.out_dir, "leader.csv", "t_s,north_m,east_m,depth_m,course_rad");
-  f_obstacles.open(opt.out_dir, "obstacles.csv",
-                   "t_s,id,kind,north_m,east_m,depth_m,radius_m,sigma_m,boundary_m,clearance_m");
-  f_tracks.open(opt.out_dir, "tracks.csv", "t_s,track_id,north_m,east_m,depth_m,boundary_m");
-  f_modem.open(opt.out_dir, "modem.csv",
-               "t_s,frame_id,from,to,length,range_m,p_delivery,fate,reason,arrival_s,bit_flips");
-  f_plans.open(opt.out_dir, "plans.csv", "t_s,plan,episode,point,planned_t_s,north_m,east_m,depth_m");
+  // Columns: sil/report/run_files.hpp, shared with the report that reads them.
+  report::CsvWriter<report::kFollowerCsv> f_follower;
+  report::CsvWriter<report::kNavigationCsv> f_nav;
+  report::CsvWriter<report::kSetpointCsv> f_setpoint;
+  report::CsvWriter<report::kLeaderCsv> f_leader;
+  report::CsvWriter<report::kObstaclesCsv> f_obstacles;
+  report::CsvWriter<report::kTracksCsv> f_tracks;
+  report::CsvWriter<report::kModemCsv> f_modem;
+  report::CsvWriter<report::kPlansCsv> f_plans;
+  f_follower.open(opt.out_dir);
+  f_nav.open(opt.out_dir);
+  f_setpoint.open(opt.out_dir);
+  f_leader.open(opt.out_dir);
+  f_obstacles.open(opt.out_dir);
+  f_tracks.open(opt.out_dir);
+  f_modem.open(opt.out_dir);
+  f_plans.open(opt.out_dir);
   // --- report logs (sil/report/run_logs.hpp): convergence, planned and flown states, current
   // snapshots, land mask, limits. Read-only hooks; no-ops without an output directory. ----------
   report::ReportLogs report_logs;
@@ -758,17 +747,16 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
                         {"min_obstacle_clearance_m", sum.min_obstacle_clearance_m},
                         {"replans", sum.replans}});
   if (!opt.out_dir.empty()) {
-    std::ofstream sj(opt.out_dir + "/summary.json");
+    std::ofstream sj(report::path_in(opt.out_dir, report::kSummaryJson));
     sj << summary_json(sum) << '\n';
-    std::ofstream sc(opt.out_dir + "/scheduler.csv");
-    sc << "task,rate_hz,budget_us,runs,slips,overruns,skips,max_us,mean_us\n";
+    report::CsvWriter<report::kSchedulerCsv> sc;
+    sc.open(opt.out_dir);
     for (std::size_t i = 0; i < w->app->task_count(); ++i) {
       const auto& t = w->app->task(i);
       const auto& st = w->app->task_stats(i);
-      sc << t.name << ',' << t.rate_hz << ',' << t.budget_us << ',' << st.runs << ',' << st.slips << ',' << st.overruns
-         << ',' << st.skips << ',' << st.max_us << ',' << st.mean_us() << '\n';
+      sc.row(t.name, t.rate_hz, t.budget_us, st.runs, st.slips, st.overruns, st.skips, st.max_us, st.mean_us());
     }
-    if (opt.write_svg) write_svg(*w, s, sum, flown, point, opt.out_dir + "/map.svg");
+    if (opt.write_svg) write_svg(*w, s, sum, flown, point, report::path_in(opt.out_dir, report::kMapSvg));
     // GeoJSON in WGS84 (PROJ, from the map's UTM metadata) for QGIS; a map without a UTM
     // georeference (open water) has nothing to export to.
     if (view.utm_zone != 0) {
@@ -795,7 +783,7 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
         std::vector<geo::GeoPoint> points{geo::start_point(s.follower.start[0], s.follower.start[1]),
                                           geo::rendezvous_point(point[0], point[1], tr_abs)};
         const nlohmann::json fc = geo::make_feature_collection(georef, paths, circles, points, gerr);
-        if (!fc.is_null()) (void)geo::write_geojson(opt.out_dir + "/mission.geojson", fc, gerr);
+        if (!fc.is_null()) (void)geo::write_geojson(report::path_in(opt.out_dir, report::kMissionGeojson), fc, gerr);
       }
       if (!gerr.empty()) w->log->event("sil", {{"type", "geojson_failed"}, {"error", gerr}});
     }

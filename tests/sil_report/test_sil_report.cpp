@@ -19,6 +19,7 @@
 #include "sil/ocean/currents_truth.hpp"
 #include "sil/report/csv.hpp"
 #include "sil/report/report.hpp"
+#include "sil/report/run_files.hpp"
 #include "sil/run/runner.hpp"
 #include "sil/run/scenario.hpp"
 
@@ -28,6 +29,7 @@ using rdv::test::SilGroup;
 
 namespace fs = std::filesystem;
 using rdv::sil::report::CsvTable;
+using namespace rdv::sil::report;  // the run files (run_files.hpp)
 
 namespace {
 
@@ -153,33 +155,36 @@ TEST_GROUP_BASE(ReportLogs, SilGroup){};
 // evaluation count, the plan's cost and a zero violation (only feasible plans are accepted).
 TEST(ReportLogs, ConvergenceRecordsEndAtTheAcceptedPlan) {
   const std::string dir = run_dir();
-  const CsvTable conv = csv(dir + "/convergence.csv"), ps = csv(dir + "/plan_summary.csv"),
-                 plans = csv(dir + "/plans.csv");
+  const CsvTable conv = csv(path_in(dir, kConvergenceCsv.file)), ps = csv(path_in(dir, kPlanSummaryCsv.file)),
+                 plans = csv(path_in(dir, kPlansCsv.file));
   std::set<int> plan_ids;
-  for (std::size_t r = 0; r < plans.size(); ++r) plan_ids.insert(static_cast<int>(plans.num(r, plans.col("plan"))));
+  for (std::size_t r = 0; r < plans.size(); ++r)
+    plan_ids.insert(static_cast<int>(plans.num(r, plans.col(kPlansCsv["plan"]))));
   CHECK(plan_ids.size() >= 2);
   LONGS_EQUAL(plan_ids.size(), ps.size());
   std::map<int, std::vector<std::size_t>> rows;
-  for (std::size_t r = 0; r < conv.size(); ++r) rows[static_cast<int>(conv.num(r, conv.col("plan")))].push_back(r);
+  for (std::size_t r = 0; r < conv.size(); ++r)
+    rows[static_cast<int>(conv.num(r, conv.col(kConvergenceCsv["plan"])))].push_back(r);
   LONGS_EQUAL(plan_ids.size(), rows.size());
   for (std::size_t r = 0; r < ps.size(); ++r) {
-    const int p = static_cast<int>(ps.num(r, ps.col("plan")));
+    const int p = static_cast<int>(ps.num(r, ps.col(kPlanSummaryCsv["plan"])));
     CHECK(plan_ids.count(p) == 1);
     const std::vector<std::size_t>& rr = rows[p];
     CHECK(rr.size() >= 2);
     double prev_eval = 0.0;
     for (std::size_t k : rr) {
-      const double e = conv.num(k, conv.col("evaluations"));
+      const double e = conv.num(k, conv.col(kConvergenceCsv["evaluations"]));
       CHECK(e > prev_eval);  // evaluations strictly grow from record to record
       prev_eval = e;
     }
     const std::size_t last = rr.back();
-    DOUBLES_EQUAL(ps.num(r, ps.col("evaluations")), conv.num(last, conv.col("evaluations")), 0.0);
-    DOUBLES_EQUAL(0.0, conv.num(last, conv.col("best_violation")), 0.0);
-    const double cost = ps.num(r, ps.col("cost"));
-    DOUBLES_EQUAL(cost, conv.num(last, conv.col("best_cost")), 1e-5 * std::fabs(cost) + 1e-9);
+    DOUBLES_EQUAL(ps.num(r, ps.col(kPlanSummaryCsv["evaluations"])),
+                  conv.num(last, conv.col(kConvergenceCsv["evaluations"])), 0.0);
+    DOUBLES_EQUAL(0.0, conv.num(last, conv.col(kConvergenceCsv["best_violation"])), 0.0);
+    const double cost = ps.num(r, ps.col(kPlanSummaryCsv["cost"]));
+    DOUBLES_EQUAL(cost, conv.num(last, conv.col(kConvergenceCsv["best_cost"])), 1e-5 * std::fabs(cost) + 1e-9);
     // The budget: the first plan a full one (population x iterations), re-plans their own.
-    CHECK(ps.num(r, ps.col("evaluations")) >= 100.0);
+    CHECK(ps.num(r, ps.col(kPlanSummaryCsv["evaluations"])) >= 100.0);
   }
 }
 
@@ -188,16 +193,19 @@ TEST(ReportLogs, ConvergenceRecordsEndAtTheAcceptedPlan) {
 // (the body frame is a rotation), the SIL re-evaluation finds every accepted plan feasible.
 TEST(ReportLogs, PlannedStatesAgreeWithThePathGeometry) {
   const std::string dir = run_dir();
-  const CsvTable st = csv(dir + "/states.csv"), plans = csv(dir + "/plans.csv"), ps = csv(dir + "/plan_summary.csv");
+  const CsvTable st = csv(path_in(dir, kStatesCsv.file)), plans = csv(path_in(dir, kPlansCsv.file)),
+                 ps = csv(path_in(dir, kPlanSummaryCsv.file));
   LONGS_EQUAL(plans.size(), st.size());
-  const int sn = st.col("north_m"), se = st.col("east_m"), sd = st.col("depth_m"), stt = st.col("time_s");
-  const int su = st.col("u_mps"), sv = st.col("v_mps"), sw = st.col("w_mps"), sg = st.col("ground_speed_mps");
-  const int sp = st.col("plan");
+  const int sn = st.col(kStatesCsv["north_m"]), se = st.col(kStatesCsv["east_m"]), sd = st.col(kStatesCsv["depth_m"]),
+            stt = st.col(kStatesCsv["time_s"]);
+  const int su = st.col(kStatesCsv["u_mps"]), sv = st.col(kStatesCsv["v_mps"]), sw = st.col(kStatesCsv["w_mps"]),
+            sg = st.col(kStatesCsv["ground_speed_mps"]);
+  const int sp = st.col(kStatesCsv["plan"]);
   std::size_t segments = 0;
   for (std::size_t r = 0; r < st.size(); ++r) {
-    DOUBLES_EQUAL(plans.num(r, plans.col("north_m")), st.num(r, sn), 0.011);
-    DOUBLES_EQUAL(plans.num(r, plans.col("east_m")), st.num(r, se), 0.011);
-    DOUBLES_EQUAL(plans.num(r, plans.col("depth_m")), st.num(r, sd), 0.011);
+    DOUBLES_EQUAL(plans.num(r, plans.col(kPlansCsv["north_m"])), st.num(r, sn), 0.011);
+    DOUBLES_EQUAL(plans.num(r, plans.col(kPlansCsv["east_m"])), st.num(r, se), 0.011);
+    DOUBLES_EQUAL(plans.num(r, plans.col(kPlansCsv["depth_m"])), st.num(r, sd), 0.011);
     const double u = st.num(r, su), v = st.num(r, sv), w = st.num(r, sw), g = st.num(r, sg);
     DOUBLES_EQUAL(g, std::sqrt(u * u + v * v + w * w), 2e-3 + 1e-3 * g);
     if (r + 1 < st.size() && st.num(r + 1, sp) == st.num(r, sp)) {
@@ -219,10 +227,11 @@ TEST(ReportLogs, PlannedStatesAgreeWithThePathGeometry) {
   for (std::size_t r = 0; r < st.size(); ++r) last_time[static_cast<int>(st.num(r, sp))] = st.num(r, stt);
   std::size_t feasible = 0;
   for (std::size_t r = 0; r < ps.size(); ++r) {
-    const int p = static_cast<int>(ps.num(r, ps.col("plan")));
-    DOUBLES_EQUAL(ps.num(r, ps.col("tf_s")), last_time[p] - ps.num(r, ps.col("t0_s")), 0.03);
-    CHECK(ps.num(r, ps.col("sil_violation")) >= 0.0);
-    feasible += ps.num(r, ps.col("sil_violation")) == 0.0 ? 1 : 0;
+    const int p = static_cast<int>(ps.num(r, ps.col(kPlanSummaryCsv["plan"])));
+    DOUBLES_EQUAL(ps.num(r, ps.col(kPlanSummaryCsv["tf_s"])), last_time[p] - ps.num(r, ps.col(kPlanSummaryCsv["t0_s"])),
+                  0.03);
+    CHECK(ps.num(r, ps.col(kPlanSummaryCsv["sil_violation"])) >= 0.0);
+    feasible += ps.num(r, ps.col(kPlanSummaryCsv["sil_violation"])) == 0.0 ? 1 : 0;
   }
   CHECK(feasible * 10 >= ps.size() * 9);
 }
@@ -231,15 +240,16 @@ TEST(ReportLogs, PlannedStatesAgreeWithThePathGeometry) {
 // in follower.csv at the same instants.
 TEST(ReportLogs, FlownStatesMatchTheTruthSpeeds) {
   const std::string dir = run_dir();
-  const CsvTable fl = csv(dir + "/flown_states.csv"), fo = csv(dir + "/follower.csv");
+  const CsvTable fl = csv(path_in(dir, kFlownStatesCsv.file)), fo = csv(path_in(dir, kFollowerCsv.file));
   LONGS_EQUAL(fo.size(), fl.size());
   for (std::size_t r = 0; r < fl.size(); ++r) {
     DOUBLES_EQUAL(fo.num(r, 0), fl.num(r, 0), 1e-9);
-    const double u = fl.num(r, fl.col("u_mps")), v = fl.num(r, fl.col("v_mps")), w = fl.num(r, fl.col("w_mps"));
-    const double horiz = fo.num(r, fo.col("ground_speed_mps"));
+    const double u = fl.num(r, fl.col(kFlownStatesCsv["u_mps"])), v = fl.num(r, fl.col(kFlownStatesCsv["v_mps"])),
+                 w = fl.num(r, fl.col(kFlownStatesCsv["w_mps"]));
+    const double horiz = fo.num(r, fo.col(kFollowerCsv["ground_speed_mps"]));
     CHECK(std::sqrt(u * u + v * v + w * w) + 2e-3 >= horiz);  // 3-D norm >= horizontal speed
-    DOUBLES_EQUAL(fo.num(r, fo.col("heading_rad")), fl.num(r, fl.col("psi_rad")), 1e-4);
-    DOUBLES_EQUAL(fo.num(r, fo.col("depth_m")), fl.num(r, fl.col("depth_m")), 0.011);
+    DOUBLES_EQUAL(fo.num(r, fo.col(kFollowerCsv["heading_rad"])), fl.num(r, fl.col(kFlownStatesCsv["psi_rad"])), 1e-4);
+    DOUBLES_EQUAL(fo.num(r, fo.col(kFollowerCsv["depth_m"])), fl.num(r, fl.col(kFlownStatesCsv["depth_m"])), 0.011);
   }
 }
 
@@ -247,7 +257,7 @@ TEST(ReportLogs, FlownStatesMatchTheTruthSpeeds) {
 // parameters (sized to the map, as the runner does) gives the same velocities.
 TEST(ReportLogs, CurrentSnapshotsAreTheTruthField) {
   const std::string dir = run_dir();
-  const CsvTable cur = csv(dir + "/currents.csv");
+  const CsvTable cur = csv(path_in(dir, kCurrentsCsv.file));
   rdv::sil::run::LoadResult loaded =
       rdv::sil::run::load_scenario(std::string(RDV_SOURCE_DIR) + "/scenarios/scenario4.json");
   if (!loaded.scenario) FAIL(loaded.error.c_str());
@@ -280,7 +290,7 @@ TEST(ReportLogs, CurrentSnapshotsAreTheTruthField) {
 // land.csv covers exactly the land cells of the map file.
 TEST(ReportLogs, LandRunsCoverTheMapsLandCells) {
   const std::string dir = run_dir();
-  const CsvTable land = csv(dir + "/land.csv");
+  const CsvTable land = csv(path_in(dir, kLandCsv.file));
   rdv::sil::maps::Loaded<rdv::sil::maps::LoadedMap> map =
       rdv::sil::maps::load_map(std::string(RDV_SOURCE_DIR) + "/sil/data/maps/no_oygarden_skerries.pgm");
   CHECK(map.ok());
@@ -322,7 +332,7 @@ TEST(ReportHtml, SelfContainedPageWithEveryFigure) {
   for (std::size_t i = 0; (i = html.find("<script", i)) != std::string::npos; ++i) ++scripts;
   LONGS_EQUAL(1, scripts);
   // The map shows one polyline per accepted plan plus the flown path, and the time steps.
-  const CsvTable ps = csv(dir + "/plan_summary.csv");
+  const CsvTable ps = csv(path_in(dir, kPlanSummaryCsv.file));
   const std::size_t map0 = html.find("id=\"fig-map\""), map1 = html.find("</svg>", map0);
   const std::string map = html.substr(map0, map1 - map0);
   std::size_t plan_lines = 0;
