@@ -1,5 +1,5 @@
 // sil/report/run_files.hpp — the files of a run directory (`rdv-sim run --out DIR`), declared
-// once for the writers (sil/run/runner.cpp, sil/report/run_logs) and the readers
+// once for the writers (sil/run/run_recorder, sil/report/run_logs) and the readers
 // (sil/report/report, the tests): each CSV stream's file name and column list, and the
 // writer that puts rows under that header. They cannot disagree: a row with more or fewer fields
 // than its stream declares does not compile, and a reader names a column through its stream
@@ -36,7 +36,7 @@ consteval CsvStream<N> csv_stream(std::string_view file, const char* const (&col
   return s;
 }
 
-// --- the runner's streams (sil/run/runner.cpp) --------------------------------------------------
+// --- the runner's streams (sil/run/run_recorder.cpp) -------------------------------------------
 // The follower's truth at 2 Hz (every 10th frame); coast_clearance_m from the truth map.
 inline constexpr auto kFollowerCsv =
     csv_stream("follower.csv", {"t_s", "north_m", "east_m", "depth_m", "heading_rad", "pitch_rad", "water_speed_mps",

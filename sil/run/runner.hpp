@@ -1,7 +1,12 @@
 // sil/run/runner.hpp — one SIL mission in lockstep: each step advances simulated time by one
 // frame (the firmware's 50 ms), moves the truth (currents, obstacles, both vehicles), feeds the
-// simulated sensors and the modem channel, then runs one scheduler frame of the unchanged
-// firmware. Writes the run's logs and returns its summary.
+// simulated sensors and the modem channel, plays the leader's script, then runs one scheduler
+// frame of the unchanged firmware. Writes the run's logs and returns its summary. The parts it
+// drives: world.hpp (built from the scenario), leader_script.hpp, truth_monitor.hpp (verdict),
+// run_recorder.hpp and run_log.hpp (files); runner.cpp holds the loop and the frame's order.
+// Owns: the order of the steps of a frame, hence of every random draw and floating-point
+// operation (scripts/golden.sh). Never: lets a part but the firmware step change the firmware
+// (the others read it), or the wall clock decide anything (wall times go to timing.json only).
 #pragma once
 #include <cstdint>
 #include <string>

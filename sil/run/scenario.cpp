@@ -8,6 +8,7 @@
 #include "firmware/comms/siphash.hpp"
 #include "firmware/core/fmath.hpp"
 #include "firmware/core/rng.hpp"
+#include "sil/common/format.hpp"
 #include "sil/run/json_fields.hpp"
 
 namespace rdv::sil::run {
@@ -305,6 +306,9 @@ LoadResult load_scenario_text(const std::string& text, const std::string& path) 
     if (r.has("point")) s.rendezvous.point = vec3(r, "point", kBig);
     s.rendezvous.status_period_s = r.number("status_period_s", s.rendezvous.status_period_s, 1.0, 86400.0);
     s.rendezvous.new_request_time_s = r.number("new_request_time_s", -1.0, -1.0, 86400.0);
+    if (s.rendezvous.new_request_time_s >= 0.0 && s.rendezvous.new_request_time_s < s.rendezvous.request_time_s)
+      throw ScenarioError(r.path() + ".new_request_time_s",  // the leader moves a rendezvous it has asked for
+                          "must not be before request_time_s (" + fixed(s.rendezvous.request_time_s, 1) + " s)");
     if (r.has("new_point")) s.rendezvous.new_point = vec3(r, "new_point", kBig);
     s.rendezvous.new_tr_s = r.number("new_tr_s", 0.0, -86400.0, 86400.0);
     r.finish();

@@ -2,8 +2,9 @@
 // the world and the firmware, as decorators of the hal/ backends the firmware already reads, so
 // the firmware runs unchanged and cannot tell an injected fault from a real one: frames corrupted,
 // forged or replayed on the follower's modem; HADCP and sonar dropouts; NaN in sensor values; a
-// jump of the navigation estimate. (Channel loss, a silent leader and a halved planner budget are
-// applied by the runner to the channel, the leader and the firmware configuration.)
+// jump of the navigation estimate. (Channel loss and a halved planner budget are applied to the
+// channel and the firmware's configuration by sil/run/world.cpp, a silent leader by the leader's
+// script, sil/run/leader_script.hpp.)
 // Owns: the fault parameters, the attacker's frames and the count of what the firmware accepted.
 // Never: reads the firmware's internals beyond the link counters it is given, draws from any
 // random stream but its own (stream::kFaults), or injects anything when no fault is configured.

@@ -5,6 +5,10 @@ if(RDV_BUILD_SIL)
   target_compile_definitions(test_missions PRIVATE RDV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     RDV_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+  # The leader's script (sil/run/leader_script.hpp) in short open-water missions.
+  rdv_add_cpputest(test_leader_script SOURCES test_leader_script.cpp LIBS rdv_sil_run LABELS sil mission)
+  target_compile_definitions(test_leader_script PRIVATE RDV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    RDV_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
   foreach(_g MissionScenarios MissionDeterminism MissionFaults MissionEvadeHold MissionNoHeap)
     set_tests_properties(test_missions.${_g} PROPERTIES LABELS "sil;mission;slow")
   endforeach()

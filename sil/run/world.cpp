@@ -1,0 +1,220 @@
+#include "sil/run/world.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <filesystem>
+#include <vector>
+
+#include "firmware/core/fmath.hpp"
+#include "sil/run/fp_traps.hpp"
+
+namespace rdv::sil::run {
+namespace {
+
+// A file named by the scenario: as given, else beside the scenario file, else in the source tree.
+std::string resolve(const std::string& file, const std::string& scenario_file) {
+  namespace fs = std::filesystem;
+  if (file.empty() || fs::path(file).is_absolute() || fs::exists(file)) return file;
+  const fs::path beside = fs::path(scenario_file).parent_path() / file;
+  if (fs::exists(beside)) return beside.string();
+  const fs::path data = fs::path(maps::default_data_dir()).parent_path().parent_path() / file;  // source tree
+  if (fs::exists(data)) return data.string();
+  return file;
+}
+
+bool build_map(World& w, const Scenario& s, std::string& error) {
+  if (s.map.open_water) {
+    w.map.rows = static_cast<std::uint16_t>(std::lround(s.map.size_north_m / s.map.cell_m));
+    w.map.cols = static_cast<std::uint16_t>(std::lround(s.map.size_east_m / s.map.cell_m));
+    w.map.cell_m = s.map.cell_m;
+    w.map.meta.cell_m = s.map.cell_m;
+    w.map.meta.rows = w.map.rows;
+    w.map.meta.cols = w.map.cols;
+    w.map.meta.name = "open_water";
+    w.map.water.assign(static_cast<std::size_t>(w.map.rows) * w.map.cols, 255);
+  } else {
+    maps::Loaded<maps::LoadedMap> m = maps::load_map(resolve(s.map.file, s.file));
+    if (!m.ok()) {
+      error = s.file + ": map.file: " + m.error();
+      return false;
+    }
+    w.map = std::move(m.value());
+  }
+  if (w.truth_coast->init(w.map.view()) != Status::Ok) {
+    error = s.file + ": map: the raster was refused by the coast map (size or cell)";
+    return false;
+  }
+  return true;
+}
+
+// The leader's pattern, phased so that the leader is at its first corner at the rendezvous time,
+// and the rendezvous point (given, or where the leader will then be).
+void build_leader(World& w, const Scenario& s) {
+  w.tr_abs_s = s.rendezvous.request_time_s + s.rendezvous.tr_s;
+  sim::LeaderParams lp;
+  lp.corners =
+      sim::LeaderParams::rectangle_corners(Eigen::Vector2d(s.leader.centre_north_m, s.leader.centre_east_m),
+                                           s.leader.length_m, s.leader.width_m, s.leader.course_deg * fm::kPi / 180.0);
+  lp.speed_mps = s.leader.speed_mps;
+  lp.depth_m = s.leader.depth_m;
+  w.leader = std::make_unique<sim::Leader>(lp);
+  const double per = w.leader->perimeter_m();
+  const double travelled = std::fmod(lp.speed_mps * std::max(0.0, w.tr_abs_s), per);
+  lp.start_offset_m = std::fmod(per - travelled, per);
+  w.leader = std::make_unique<sim::Leader>(lp);
+  if (s.rendezvous.point) {
+    w.rendezvous_point = *s.rendezvous.point;
+  } else {
+    const Eigen::Vector3d p = w.leader->state_at(std::max(0.0, w.tr_abs_s)).position_m;
+    w.rendezvous_point = {p.x(), p.y(), p.z()};
+  }
+}
+
+// Currents and their forecast, obstacles, the modem channel (with the channel faults) and the
+// sensors. Their constructors throw std::invalid_argument on bad parameters.
+void build_ocean_and_sensors(World& w, const Scenario& s, double extent_n, double extent_e) {
+  VortexFieldParams cp = s.currents;
+  cp.north_size_m = extent_n;
+  cp.east_size_m = extent_e;
+  if (s.currents_enabled && cp.vortex_count > 0) {
+    w.currents = std::make_unique<LambVortexField>(cp);
+    w.forecast = sample_forecast(*w.currents, default_forecast_grid(cp));
+  } else {
+    w.forecast.spec = default_forecast_grid(cp);
+    const std::size_t n = static_cast<std::size_t>(w.forecast.spec.nx) * w.forecast.spec.ny * w.forecast.spec.nz;
+    w.forecast.u_mps.assign(n, 0.0f);
+    w.forecast.v_mps.assign(n, 0.0f);
+    w.forecast.w_mps.assign(n, 0.0f);
+  }
+  std::vector<ObstacleTruthParams> groups = s.obstacles;
+  for (ObstacleTruthParams& g : groups) {
+    g.start_m = Vec3d(s.follower.start[0], s.follower.start[1], s.follower.start[2]);
+    g.destination_m = Vec3d(w.rendezvous_point[0], w.rendezvous_point[1], w.rendezvous_point[2]);
+    g.north_min_m = 0.0;
+    g.north_max_m = extent_n;
+    g.east_min_m = 0.0;
+    g.east_max_m = extent_e;
+    g.depth_min_m = 0.0;
+    g.depth_max_m = s.depth_max_m;
+  }
+  w.obstacles = std::make_unique<ObstacleTruth>(groups);
+  sim::ModemChannelParams mp = s.modem;
+  if (s.faults.modem_loss > 0.0) mp.extra_loss_probability = std::max(mp.extra_loss_probability, s.faults.modem_loss);
+  if (s.faults.burst_rate > 0.0) {  // bursts that lose every frame, of the given mean length
+    mp.p_good_to_bad = s.faults.burst_rate;
+    mp.p_bad_to_good = 1.0 / s.faults.burst_mean_frames;
+    mp.loss_in_bad = 1.0;
+  }
+  w.channel = std::make_unique<sim::ModemChannel>(mp, s.seed);
+  w.nav = std::make_unique<sim::SilNavigation>(s.navigation, s.seed);
+  w.sonar = std::make_unique<sim::SilSonar>(s.sonar, s.seed);
+  w.hadcp = std::make_unique<sim::SilHadcp>(s.hadcp, s.seed);
+}
+
+// The follower vehicle, both modems on the channel, the fault decorators the firmware reads
+// through, the mission data (map, forecast) and the log.
+void build_follower_side(World& w, const Scenario& s, const RunOptions& opt) {
+  sim::FollowerState fs;
+  fs.position_m = Eigen::Vector3d(s.follower.start[0], s.follower.start[1], s.follower.start[2]);
+  fs.heading_rad = s.follower.heading_deg * fm::kPi / 180.0;
+  fs.water_speed_mps = s.firmware.planner.limits.speed_mps;
+  sim::FollowerParams fp = s.follower.dynamics;
+  fp.depth_max_m = s.depth_max_m;
+  w.follower = std::make_unique<sim::Follower>(fp, fs);
+  w.hold_setpoint =
+      hal::AutopilotSetpoint{0, static_cast<float>(fs.heading_rad), static_cast<float>(fs.water_speed_mps),
+                             static_cast<float>(s.follower.start[2])};
+  w.follower_modem = std::make_unique<sim::SilModem>(*w.channel, sim::Endpoint::Follower, w.clock);
+  w.leader_modem = std::make_unique<sim::SilModem>(*w.channel, sim::Endpoint::Leader, w.clock);
+  w.faults = std::make_unique<sim::FaultContext>(s.faults, s.seed);
+  w.faulty_nav = std::make_unique<sim::FaultyNavigation>(*w.nav, *w.faults);
+  w.faulty_sonar = std::make_unique<sim::FaultySonar>(*w.sonar, *w.faults);
+  w.faulty_hadcp = std::make_unique<sim::FaultyHadcp>(*w.hadcp, *w.faults);
+  w.faulty_modem = std::make_unique<sim::FaultyModem>(*w.follower_modem, *w.faults, kLeaderId, kFollowerId);
+  w.data.set_map(w.map.view());
+  w.data.set_forecast(w.forecast.view());
+  w.log = std::make_unique<RunLog>(w.clock, opt.out_dir, opt.quiet);
+}
+
+// The firmware's configuration: the scenario's, fitted to the operating volume, the vehicles'
+// ids, the sonar's range and a busier CPU (fault).
+app::AppConfig firmware_config(const Scenario& s, double extent_n, double extent_e) {
+  app::AppConfig cfg = s.firmware;
+  cfg.leader_id = kLeaderId;
+  cfg.link.own_id = kFollowerId;
+  cfg.planner.limits.depth_min_m = 0.0f;
+  cfg.planner.limits.depth_max_m = static_cast<float>(s.depth_max_m);
+  cfg.mission.volume_min_m = Vec3f(0.0f, 0.0f, 0.0f);
+  cfg.mission.volume_max_m =
+      Vec3f(static_cast<float>(extent_n), static_cast<float>(extent_e), static_cast<float>(s.depth_max_m));
+  cfg.mission.loiter_centre_m = Vec3f(static_cast<float>(s.follower.start[0]), static_cast<float>(s.follower.start[1]),
+                                      static_cast<float>(s.follower.start[2]));
+  cfg.mission.loiter_radius_m = static_cast<float>(s.follower.loiter_radius_m);
+  cfg.mission.evade_distance_m = static_cast<float>(s.follower.evade_distance_m);
+  cfg.guidance.speed_mps = s.firmware.planner.limits.speed_mps;
+  cfg.tracker.max_range_m = static_cast<float>(s.sonar.max_range_m + 100.0);
+  if (s.faults.planner_budget_scale != 1.0)  // a busier CPU: fewer cost evaluations per slice
+    cfg.planner.evaluations_per_slice = std::max<std::uint32_t>(
+        1u, static_cast<std::uint32_t>(std::lround(cfg.planner.evaluations_per_slice * s.faults.planner_budget_scale)));
+  return cfg;
+}
+
+// The link keys, the firmware app and its init, and the leader's end of the link.
+bool build_firmware(World& w, const Scenario& s, const RunOptions& opt, std::string& error) {
+  if (!s.link_key_hex.empty()) {
+    if (w.follower_auth.set_key_hex(s.link_key_hex.c_str(), s.link_key_hex.size()) != Status::Ok ||
+        w.leader_auth.set_key_hex(s.link_key_hex.c_str(), s.link_key_hex.size()) != Status::Ok) {
+      error = s.file + ": modem.link_key: refused (all-zero or malformed key)";
+      return false;
+    }
+    w.config.link.authenticator = &w.follower_auth;
+  }
+  w.app = std::make_unique<app::VehicleApp>(app::VehicleHal{w.clock, *w.faulty_nav, *w.faulty_sonar, *w.faulty_hadcp,
+                                                            *w.faulty_modem, w.autopilot, *w.log, w.data});
+  Status init_status;
+  {
+    set_fp_trap_context("the firmware's init", 0);
+    const FpTrapScope traps(opt.fp_traps);  // the firmware's code only (sil/run/fp_traps.hpp)
+    init_status = w.app->init(w.config);
+  }
+  if (init_status != Status::Ok) {
+    error = s.file + ": firmware init refused the scenario: " + to_string(init_status) + " (see log.txt)";
+    return false;
+  }
+  w.faulty_modem->watch(&w.app->link());
+  w.leader_link = std::make_unique<comms::Link>(*w.leader_modem);
+  comms::LinkConfig leader_cfg = s.firmware.link;
+  leader_cfg.own_id = kLeaderId;
+  leader_cfg.store = nullptr;
+  if (!s.link_key_hex.empty()) leader_cfg.authenticator = &w.leader_auth;
+  (void)w.leader_link->configure(leader_cfg);
+  return true;
+}
+
+}  // namespace
+
+Eigen::Vector3d World::current_at(double north_m, double east_m, double depth_m) const {
+  if (!currents) return Eigen::Vector3d::Zero();
+  const CurrentVelocity c = currents->velocity(north_m, east_m, depth_m);
+  return Eigen::Vector3d(c.u_mps, c.v_mps, c.w_mps);
+}
+
+std::unique_ptr<World> build_world(const Scenario& s, const RunOptions& opt, std::string& error) {
+  auto w = std::make_unique<World>();
+  if (!build_map(*w, s, error)) return nullptr;
+  const double extent_n = w->map.rows * w->map.meta.cell_m, extent_e = w->map.cols * w->map.meta.cell_m;
+  build_leader(*w, s);
+  try {
+    build_ocean_and_sensors(*w, s, extent_n, extent_e);
+  } catch (const std::exception& e) {
+    error = s.file + ": " + e.what();
+    return nullptr;
+  }
+  build_follower_side(*w, s, opt);
+  w->config = firmware_config(s, extent_n, extent_e);
+  if (!build_firmware(*w, s, opt, error)) return nullptr;
+  return w;
+}
+
+}  // namespace rdv::sil::run
