@@ -58,174 +58,194 @@ XSet finished_population(const bench::InstanceSet& set, const bench::Instance& i
   return out;
 }
 
+struct BenchOptions {
+  int n_inst = 10, n_random = 200, passes = 15;
+  int only_samples = 0, only_kind = -1;  // 0 / -1: every S, both kinds (0 random, 1 near-feasible)
+  std::string dump_path;
+  bool require_witness = true;
+};
+
+BenchOptions parse_options(int argc, char** argv) {
+  BenchOptions o;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--instances") && i + 1 < argc)
+      o.n_inst = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--random") && i + 1 < argc)
+      o.n_random = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--passes") && i + 1 < argc)
+      o.passes = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--samples") && i + 1 < argc)
+      o.only_samples = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--kind") && i + 1 < argc)
+      o.only_kind = std::strcmp(argv[++i], "random") ? 1 : 0;
+    else if (!std::strcmp(argv[i], "--dump") && i + 1 < argc)
+      o.dump_path = argv[++i];
+  }
+  for (int i = 1; i < argc; ++i)
+    if (!std::strcmp(argv[i], "--no-witness")) o.require_witness = false;
+  return o;
+}
+
+// Per instance: random x, the near-feasible population and the current field it was planned in.
+struct Inputs {
+  std::vector<XSet> random_x, near_x;
+  std::vector<std::unique_ptr<world::CurrentField>> fields;  // one per instance, kept (host heap)
+};
+
+bool make_inputs(const bench::InstanceSet& set, const BenchOptions& o, Inputs& in) {
+  in.random_x.resize(static_cast<std::size_t>(o.n_inst));
+  in.near_x.resize(static_cast<std::size_t>(o.n_inst));
+  for (int i = 0; i < o.n_inst; ++i) {
+    const bench::Instance& inst = set.instances()[static_cast<std::size_t>(i)];
+    Pcg32 rng = derive_rng(inst.seed, 77u);
+    for (int r = 0; r < o.n_random * 15; ++r) in.random_x[static_cast<std::size_t>(i)].x.push_back(rng.uniform01f());
+    if (!set.load_current(inst, 0.0, g_current)) return false;
+    in.near_x[static_cast<std::size_t>(i)] = finished_population(set, inst);
+    in.fields.push_back(std::make_unique<world::CurrentField>(g_current));
+  }
+  return true;
+}
+
+bool configure(const bench::InstanceSet& set, const Inputs& in, int i, const plan::WorldView* view = nullptr) {
+  const bench::Instance& inst = set.instances()[static_cast<std::size_t>(i)];
+  const plan::WorldView w = view != nullptr ? *view : set.view(inst, in.fields[static_cast<std::size_t>(i)].get());
+  return g_cost.configure(g_basis, inst.problem, plan::VehicleLimits{}, plan::CostWeights{}, w) == Status::Ok;
+}
+
+// --dump: every (total, violation, breakdown) of the evaluated x at both S, one line each.
+int write_dump(const bench::InstanceSet& set, const Inputs& in, const BenchOptions& o) {
+  FILE* f = std::fopen(o.dump_path.c_str(), "w");
+  if (f == nullptr) return 1;
+  for (std::uint16_t samples : {std::uint16_t{64}, std::uint16_t{128}}) {
+    if (g_basis.init(7, 3, samples) != Status::Ok) return 1;
+    for (int i = 0; i < o.n_inst; ++i) {
+      if (!configure(set, in, i)) return 1;
+      for (const XSet* xs : {&in.random_x[static_cast<std::size_t>(i)], &in.near_x[static_cast<std::size_t>(i)]}) {
+        for (std::size_t r = 0; r < xs->rows(); ++r) {
+          float viol = 0.0f;
+          const float total = g_cost.evaluate(&xs->x[r * 15], 15, viol);
+          const plan::CostBreakdown b = g_cost.evaluate_detailed(&xs->x[r * 15]);
+          std::fprintf(f, "%u %d %zu %a %a | %a %a %d %a %a %a %a %a %a %a %a %u %a\n", samples, i, r, total, viol,
+                       b.total, b.violation, b.feasible ? 1 : 0, b.tf_s, b.length_m, b.collision, b.surge, b.sway,
+                       b.pitch, b.yaw_rate, b.min_coast_clearance_m, b.unflyable_segments, b.min_obstacle_clearance_m);
+        }
+      }
+    }
+  }
+  std::fclose(f);
+  std::printf("bench_cost: wrote %s\n", o.dump_path.c_str());
+  return 0;
+}
+
+// CPU and wall ns per evaluation at S = samples over every instance, per pass; prints the line.
+bool time_evaluations(const bench::InstanceSet& set, const Inputs& in, const BenchOptions& o, std::uint16_t samples,
+                      int kind) {
+  const std::vector<XSet>& xs = kind == 0 ? in.random_x : in.near_x;
+  std::vector<double> ns, cpu;  // per pass: ns per evaluation over all instances (wall, CPU)
+  long calls = 0, feasible = 0;
+  for (int pass = 0; pass < o.passes; ++pass) {
+    double pass_ns = 0.0, pass_cpu = 0.0;
+    long pass_calls = 0;
+    for (int i = 0; i < o.n_inst; ++i) {
+      if (!configure(set, in, i)) return false;
+      const XSet& x = xs[static_cast<std::size_t>(i)];
+      const std::size_t rows = x.rows();
+      float acc = 0.0f;
+      long feas = 0;
+      CALLGRIND_TOGGLE_COLLECT;
+      const bench::Stopwatch sw;
+      for (std::size_t r = 0; r < rows; ++r) {
+        float viol = 0.0f;
+        acc += g_cost.evaluate(&x.x[r * 15], 15, viol);
+        feas += viol == 0.0f;
+      }
+      const double w = sw.wall_ns(), c = sw.cpu_ns();
+      CALLGRIND_TOGGLE_COLLECT;
+      g_sink = acc;
+      pass_ns += w;
+      pass_cpu += c;
+      pass_calls += static_cast<long>(rows);
+      if (pass == 0) feasible += feas;
+    }
+    ns.push_back(pass_ns / static_cast<double>(pass_calls));
+    cpu.push_back(pass_cpu / static_cast<double>(pass_calls));
+    calls += pass_calls;
+  }
+  const double med = bench::median(cpu);
+  std::printf(
+      "S=%3u %-13s: CPU median %7.1f ns/eval (q25 %.1f, q75 %.1f, min %.1f) = %.0f evals/s; wall median %.1f "
+      "(min %.1f)  [%ld evals/pass, %.0f %% zero-violation]\n",
+      samples, kind == 0 ? "random x" : "near-feasible", med, bench::quantile(cpu, 0.25), bench::quantile(cpu, 0.75),
+      bench::quantile(cpu, 0.0), 1e9 / med, bench::median(ns), bench::quantile(ns, 0.0), calls / o.passes,
+      100.0 * static_cast<double>(feasible) / static_cast<double>(calls / o.passes));
+  return true;
+}
+
+// Where the time goes (S = 64): the same x with parts of the world removed, interleaved in every
+// pass so that the machine's load hits all variants alike.
+bool time_breakdown(const bench::InstanceSet& set, const Inputs& in, const BenchOptions& o, int kind) {
+  const char* names[] = {"full world", "no current", "no obstacles", "no coast", "nothing (still open water)"};
+  const std::vector<XSet>& xs = kind == 0 ? in.random_x : in.near_x;
+  std::vector<double> ns[5];
+  for (int pass = 0; pass < o.passes; ++pass) {
+    for (int v = 0; v < 5; ++v) {
+      double pass_ns = 0.0;
+      long pass_calls = 0;
+      for (int i = 0; i < o.n_inst; ++i) {
+        plan::WorldView w =
+            set.view(set.instances()[static_cast<std::size_t>(i)], in.fields[static_cast<std::size_t>(i)].get());
+        if (v == 1 || v == 4) w.current = nullptr;
+        if (v == 2 || v == 4) w.obstacles = nullptr, w.obstacle_count = 0;
+        if (v == 3 || v == 4) w.coast = nullptr;
+        if (!configure(set, in, i, &w)) return false;
+        const XSet& x = xs[static_cast<std::size_t>(i)];
+        float acc = 0.0f;
+        const bench::Stopwatch sw;
+        for (std::size_t r = 0; r < x.rows(); ++r) {
+          float viol = 0.0f;
+          acc += g_cost.evaluate(&x.x[r * 15], 15, viol);
+        }
+        pass_ns += sw.cpu_ns();
+        pass_calls += static_cast<long>(x.rows());
+        g_sink = acc;
+      }
+      ns[v].push_back(pass_ns / static_cast<double>(pass_calls));
+    }
+  }
+  std::printf("breakdown S=64 %s (CPU median ns/eval over %d passes):\n", kind == 0 ? "random x" : "near-feasible",
+              o.passes);
+  for (int v = 0; v < 5; ++v) std::printf("  %-28s %8.1f\n", names[v], bench::median(ns[v]));
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  int n_inst = 10, n_random = 200, passes = 15;
-  int only_samples = 0, only_kind = -1;
-  std::string dump_path;
-  for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--instances") && i + 1 < argc)
-      n_inst = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--random") && i + 1 < argc)
-      n_random = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--passes") && i + 1 < argc)
-      passes = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--samples") && i + 1 < argc)
-      only_samples = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--kind") && i + 1 < argc)
-      only_kind = std::strcmp(argv[++i], "random") ? 1 : 0;
-    else if (!std::strcmp(argv[i], "--dump") && i + 1 < argc)
-      dump_path = argv[++i];
-  }
+  const BenchOptions o = parse_options(argc, argv);
   bench::InstanceSpec spec;
-  spec.count = n_inst;
-  for (int i = 1; i < argc; ++i)
-    if (!std::strcmp(argv[i], "--no-witness")) spec.require_witness = false;
+  spec.count = o.n_inst;
+  spec.require_witness = o.require_witness;
   bench::InstanceSet set;
   std::string err;
   if (!set.init(spec, err)) {
     std::fprintf(stderr, "bench_cost: %s\n", err.c_str());
     return 1;
   }
+  Inputs in;
+  if (!make_inputs(set, o, in)) return 1;
+  if (!o.dump_path.empty()) return write_dump(set, in, o);
 
-  // Per instance: the current field, random x and the near-feasible population.
-  std::vector<XSet> random_x(static_cast<std::size_t>(n_inst)), near_x(static_cast<std::size_t>(n_inst));
-  std::vector<std::unique_ptr<world::CurrentField>> fields;  // one per instance, kept (host heap)
-  int near_feasible_rows = 0, near_rows = 0;
-  for (int i = 0; i < n_inst; ++i) {
-    const bench::Instance& inst = set.instances()[static_cast<std::size_t>(i)];
-    Pcg32 rng = derive_rng(inst.seed, 77u);
-    for (int r = 0; r < n_random * 15; ++r) random_x[static_cast<std::size_t>(i)].x.push_back(rng.uniform01f());
-    if (!set.load_current(inst, 0.0, g_current)) return 1;
-    near_x[static_cast<std::size_t>(i)] = finished_population(set, inst);
-    fields.push_back(std::make_unique<world::CurrentField>(g_current));
-  }
-
-  if (!dump_path.empty()) {
-    FILE* f = std::fopen(dump_path.c_str(), "w");
-    if (f == nullptr) return 1;
-    for (std::uint16_t samples : {std::uint16_t{64}, std::uint16_t{128}}) {
-      if (g_basis.init(7, 3, samples) != Status::Ok) return 1;
-      for (int i = 0; i < n_inst; ++i) {
-        const bench::Instance& inst = set.instances()[static_cast<std::size_t>(i)];
-        if (g_cost.configure(g_basis, inst.problem, plan::VehicleLimits{}, plan::CostWeights{},
-                             set.view(inst, fields[static_cast<std::size_t>(i)].get())) != Status::Ok)
-          return 1;
-        for (const XSet* xs : {&random_x[static_cast<std::size_t>(i)], &near_x[static_cast<std::size_t>(i)]}) {
-          for (std::size_t r = 0; r < xs->rows(); ++r) {
-            float viol = 0.0f;
-            const float total = g_cost.evaluate(&xs->x[r * 15], 15, viol);
-            const plan::CostBreakdown b = g_cost.evaluate_detailed(&xs->x[r * 15]);
-            std::fprintf(f, "%u %d %zu %a %a | %a %a %d %a %a %a %a %a %a %a %a %u %a\n", samples, i, r, total, viol,
-                         b.total, b.violation, b.feasible ? 1 : 0, b.tf_s, b.length_m, b.collision, b.surge, b.sway,
-                         b.pitch, b.yaw_rate, b.min_coast_clearance_m, b.unflyable_segments,
-                         b.min_obstacle_clearance_m);
-          }
-        }
-      }
-    }
-    std::fclose(f);
-    std::printf("bench_cost: wrote %s\n", dump_path.c_str());
-    return 0;
-  }
-
-  std::printf("bench_cost: %d instances (20 obstacles each, currents, default map), %d passes\n", n_inst, passes);
+  std::printf("bench_cost: %d instances (20 obstacles each, currents, default map), %d passes\n", o.n_inst, o.passes);
   for (std::uint16_t samples : {std::uint16_t{64}, std::uint16_t{128}}) {
-    if (only_samples != 0 && only_samples != samples) continue;
+    if (o.only_samples != 0 && o.only_samples != samples) continue;
     if (g_basis.init(7, 3, samples) != Status::Ok) return 1;
-    for (int kind = 0; kind < 2; ++kind) {
-      if (only_kind >= 0 && only_kind != kind) continue;
-      const std::vector<XSet>& xs = kind == 0 ? random_x : near_x;
-      std::vector<double> ns, cpu;  // per pass: ns per evaluation over all instances (wall, CPU)
-      long calls = 0, feasible = 0;
-      double total_ns = 0.0;
-      for (int pass = 0; pass < passes; ++pass) {
-        double pass_ns = 0.0, pass_cpu = 0.0;
-        long pass_calls = 0;
-        for (int i = 0; i < n_inst; ++i) {
-          const bench::Instance& inst = set.instances()[static_cast<std::size_t>(i)];
-          if (g_cost.configure(g_basis, inst.problem, plan::VehicleLimits{}, plan::CostWeights{},
-                               set.view(inst, fields[static_cast<std::size_t>(i)].get())) != Status::Ok)
-            return 1;
-          const XSet& x = xs[static_cast<std::size_t>(i)];
-          const std::size_t rows = x.rows();
-          float acc = 0.0f;
-          long feas = 0;
-          CALLGRIND_TOGGLE_COLLECT;
-          const bench::Stopwatch sw;
-          for (std::size_t r = 0; r < rows; ++r) {
-            float viol = 0.0f;
-            acc += g_cost.evaluate(&x.x[r * 15], 15, viol);
-            feas += viol == 0.0f;
-          }
-          const double w = sw.wall_ns(), c = sw.cpu_ns();
-          CALLGRIND_TOGGLE_COLLECT;
-          g_sink = acc;
-          pass_ns += w;
-          pass_cpu += c;
-          pass_calls += static_cast<long>(rows);
-          if (pass == 0) feasible += feas;
-        }
-        ns.push_back(pass_ns / static_cast<double>(pass_calls));
-        cpu.push_back(pass_cpu / static_cast<double>(pass_calls));
-        calls += pass_calls;
-        total_ns += pass_ns;
-      }
-      const double med = bench::median(cpu);
-      std::printf(
-          "S=%3u %-13s: CPU median %7.1f ns/eval (q25 %.1f, q75 %.1f, min %.1f) = %.0f evals/s; wall median %.1f "
-          "(min %.1f)  [%ld evals/pass, %.0f %% zero-violation]\n",
-          samples, kind == 0 ? "random x" : "near-feasible", med, bench::quantile(cpu, 0.25),
-          bench::quantile(cpu, 0.75), bench::quantile(cpu, 0.0), 1e9 / med, bench::median(ns), bench::quantile(ns, 0.0),
-          calls / passes, 100.0 * static_cast<double>(feasible) / static_cast<double>(calls / passes));
-      if (kind == 1) {
-        near_feasible_rows += static_cast<int>(feasible);
-        near_rows += static_cast<int>(calls / passes);
-      }
-    }
+    for (int kind = 0; kind < 2; ++kind)
+      if ((o.only_kind < 0 || o.only_kind == kind) && !time_evaluations(set, in, o, samples, kind)) return 1;
   }
-  (void)near_feasible_rows;
-  (void)near_rows;
-  // Where the time goes (S = 64): the same x with parts of the world removed, interleaved in
-  // every pass so that the machine's load hits all variants alike.
-  if (only_samples == 0 || only_samples == 64) {
+  if (o.only_samples == 0 || o.only_samples == 64) {
     if (g_basis.init(7, 3, 64) != Status::Ok) return 1;
-    const char* names[] = {"full world", "no current", "no obstacles", "no coast", "nothing (still open water)"};
-    for (int kind = 0; kind < 2; ++kind) {
-      if (only_kind >= 0 && only_kind != kind) continue;
-      const std::vector<XSet>& xs = kind == 0 ? random_x : near_x;
-      std::vector<double> ns[5];
-      for (int pass = 0; pass < passes; ++pass) {
-        for (int v = 0; v < 5; ++v) {
-          double pass_ns = 0.0;
-          long pass_calls = 0;
-          for (int i = 0; i < n_inst; ++i) {
-            const bench::Instance& inst = set.instances()[static_cast<std::size_t>(i)];
-            plan::WorldView w = set.view(inst, fields[static_cast<std::size_t>(i)].get());
-            if (v == 1 || v == 4) w.current = nullptr;
-            if (v == 2 || v == 4) w.obstacles = nullptr, w.obstacle_count = 0;
-            if (v == 3 || v == 4) w.coast = nullptr;
-            if (g_cost.configure(g_basis, inst.problem, plan::VehicleLimits{}, plan::CostWeights{}, w) != Status::Ok)
-              return 1;
-            const XSet& x = xs[static_cast<std::size_t>(i)];
-            float acc = 0.0f;
-            const bench::Stopwatch sw;
-            for (std::size_t r = 0; r < x.rows(); ++r) {
-              float viol = 0.0f;
-              acc += g_cost.evaluate(&x.x[r * 15], 15, viol);
-            }
-            pass_ns += sw.cpu_ns();
-            pass_calls += static_cast<long>(x.rows());
-            g_sink = acc;
-          }
-          ns[v].push_back(pass_ns / static_cast<double>(pass_calls));
-        }
-      }
-      std::printf("breakdown S=64 %s (CPU median ns/eval over %d passes):\n", kind == 0 ? "random x" : "near-feasible",
-                  passes);
-      for (int v = 0; v < 5; ++v) std::printf("  %-28s %8.1f\n", names[v], bench::median(ns[v]));
-    }
+    for (int kind = 0; kind < 2; ++kind)
+      if ((o.only_kind < 0 || o.only_kind == kind) && !time_breakdown(set, in, o, kind)) return 1;
   }
   return 0;
 }

@@ -422,8 +422,11 @@ bool read_text(const std::string& path, std::string& out) {
   return true;
 }
 
-int run_campaign(const CampaignOptions& o) {
-  // --- the campaign's definition --------------------------------------------------------------
+namespace {
+
+// The campaign's definition from the options: every scenario loaded and keyed, the algorithms
+// checked. Returns 0, or the exit code after a message (2: bad arguments).
+int define_campaign(const CampaignOptions& o, CampaignSpec& spec, std::vector<run::Scenario>& loaded) {
   if (o.out.empty()) {
     std::fprintf(stderr, "rdv-sim campaign: --out is required\n");
     return 2;
@@ -432,10 +435,8 @@ int run_campaign(const CampaignOptions& o) {
     std::fprintf(stderr, "rdv-sim campaign: nothing to run (no scenarios, algorithms or runs)\n");
     return 2;
   }
-  CampaignSpec spec;
   spec.runs = o.runs;
   spec.base_seed = o.base_seed;
-  std::vector<run::Scenario> loaded;
   for (const std::string& item : o.scenarios) {
     const std::string file = resolve_scenario(item, o.scenario_dir);
     run::LoadResult lr = run::load_scenario(file);
@@ -474,8 +475,12 @@ int run_campaign(const CampaignOptions& o) {
     }
   }
   spec.algos = o.algos;
+  return 0;
+}
 
-  Shard shard;
+// This process's share (--shard, else the Slurm array, else 1/1) and its worker count (--jobs,
+// else SLURM_CPUS_PER_TASK, else the hardware threads). Returns 0 or the exit code.
+int choose_share(const CampaignOptions& o, Shard& shard, unsigned& jobs) {
   std::string err;
   if (!o.shard.empty()) {
     if (!parse_shard(o.shard, shard, err)) {
@@ -487,7 +492,7 @@ int run_campaign(const CampaignOptions& o) {
     std::fprintf(stderr, "rdv-sim campaign: %s\n", err.c_str());
     return 2;
   }
-  unsigned jobs = o.jobs;
+  jobs = o.jobs;
   if (jobs == 0) {
     long long cpus = 0;
     if (parse_i64(std::getenv("SLURM_CPUS_PER_TASK"), cpus) && cpus > 0)
@@ -495,8 +500,11 @@ int run_campaign(const CampaignOptions& o) {
     else
       jobs = std::max(1u, std::thread::hardware_concurrency());
   }
+  return 0;
+}
 
-  // --- the directory: manifest (same campaign or refuse), runs/, shards/ ----------------------
+// The directory: runs/, shards/ and the manifest (written, or the same campaign's: else refused).
+int prepare_directory(const CampaignOptions& o, const CampaignSpec& spec) {
   std::error_code ec;
   fs::create_directories(o.out + "/runs", ec);
   fs::create_directories(o.out + "/shards", ec);
@@ -504,6 +512,7 @@ int run_campaign(const CampaignOptions& o) {
     std::fprintf(stderr, "rdv-sim campaign: cannot create %s: %s\n", o.out.c_str(), ec.message().c_str());
     return 1;
   }
+  std::string err;
   const std::string manifest_path = o.out + "/manifest.json";
   if (fs::exists(manifest_path)) {
     CampaignSpec existing;
@@ -522,21 +531,201 @@ int run_campaign(const CampaignOptions& o) {
     std::fprintf(stderr, "rdv-sim campaign: %s\n", err.c_str());
     return 1;
   }
+  return 0;
+}
 
-  // --- this shard's runs ------------------------------------------------------------------------
-  std::vector<std::uint64_t> todo, recorded;
+std::uint64_t seed_of(const CampaignSpec& spec, const RunId& id) {
+  return run_seed(spec.base_seed, seed_identity(spec.scenarios[id.scenario]), id.index);
+}
+
+// This shard's global indices: to run, or already recorded (--resume: a summary with the right
+// seed and the timing beside it).
+void plan_runs(const CampaignOptions& o, const CampaignSpec& spec, const Shard& shard, std::vector<std::uint64_t>& todo,
+               std::vector<std::uint64_t>& recorded) {
   for (std::uint64_t g = shard.index - 1; g < spec.total(); g += shard.count) {
     if (o.resume) {
       const RunId id = run_at(spec, g);
       const SummaryCheck c = read_summary_check(run_dir(o.out, spec, id));
-      if (c.present && c.seed == run_seed(spec.base_seed, seed_identity(spec.scenarios[id.scenario]), id.index) &&
-          fs::exists(run_dir(o.out, spec, id) + "/timing.json")) {
+      if (c.present && c.seed == seed_of(spec, id) && fs::exists(run_dir(o.out, spec, id) + "/timing.json")) {
         recorded.push_back(g);
         continue;
       }
     }
     todo.push_back(g);
   }
+}
+
+// The shard's forked workers: at most `jobs` runs at a time, a watchdog that kills a run past
+// --run-timeout (recorded as a hang), SIGINT/SIGTERM passed on to the workers.
+class WorkerPool {
+ public:
+  WorkerPool(const CampaignOptions& o, const CampaignSpec& spec, const std::vector<run::Scenario>& loaded,
+             unsigned jobs, const std::vector<std::uint64_t>& todo, std::vector<std::uint64_t>& recorded)
+      : o_(o),
+        spec_(spec),
+        loaded_(loaded),
+        jobs_(jobs),
+        todo_(todo),
+        recorded_(recorded),
+        progress_(todo.size(), o.progress) {}
+  // Every run of `todo`, or until a signal; returns when every worker has been reaped.
+  void run();
+  std::uint64_t done() const { return done_; }
+  std::uint64_t not_met() const { return not_met_; }
+  std::uint64_t errors() const { return errors_; }
+  const std::vector<std::uint64_t>& failed() const { return failed_; }
+
+ private:
+  void start_workers();
+  void watchdog();
+  void settle(pid_t pid, int status);  // a worker ended
+
+  const CampaignOptions& o_;
+  const CampaignSpec& spec_;
+  const std::vector<run::Scenario>& loaded_;
+  unsigned jobs_;
+  const std::vector<std::uint64_t>& todo_;
+  std::vector<std::uint64_t>& recorded_;
+  Progress progress_;
+  struct sigaction old_int_ {
+  }, old_term_{};
+  std::map<pid_t, std::uint64_t> running_;
+  std::map<pid_t, std::chrono::steady_clock::time_point> started_;
+  std::set<pid_t> hung_;  // killed by the watchdog
+  std::size_t next_ = 0;
+  std::uint64_t done_ = 0, not_met_ = 0, errors_ = 0;
+  std::vector<std::uint64_t> failed_;
+};
+
+void WorkerPool::run() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, &old_int_);
+  sigaction(SIGTERM, &sa, &old_term_);
+  while ((next_ < todo_.size() && g_stop == 0) || !running_.empty()) {
+    if (g_stop != 0 && !running_.empty()) {
+      for (const auto& [pid, g] : running_) kill(pid, SIGTERM);
+    }
+    start_workers();
+    watchdog();
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, WNOHANG);
+    if (pid > 0) {
+      settle(pid, status);
+      continue;
+    }
+    if (pid < 0 && errno == ECHILD) running_.clear();
+    progress_.update(done_, not_met_, errors_);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  sigaction(SIGINT, &old_int_, nullptr);
+  sigaction(SIGTERM, &old_term_, nullptr);
+  if (todo_.empty()) progress_.update(0, 0, 0, true);
+}
+
+void WorkerPool::start_workers() {
+  while (g_stop == 0 && running_.size() < jobs_ && next_ < todo_.size()) {
+    const std::uint64_t g = todo_[next_++];
+    const RunId id = run_at(spec_, g);
+    const std::uint64_t seed = seed_of(spec_, id);
+    const std::string dir = run_dir(o_.out, spec_, id);
+    std::fflush(nullptr);
+    const pid_t pid = fork();
+    if (pid < 0) {
+      progress_.note("rdv-sim campaign: fork failed: " + std::string(std::strerror(errno)));
+      --next_;
+      break;
+    }
+    if (pid == 0) {
+      sigaction(SIGINT, &old_int_, nullptr);
+      sigaction(SIGTERM, &old_term_, nullptr);
+      if (std::freopen("/dev/null", "w", stdout) == nullptr) _exit(4);
+      const int code = run_child(loaded_[id.scenario], spec_.algos[id.algo], seed, dir, o_.keep_logs);
+      std::fflush(nullptr);
+      _exit(code);
+    }
+    running_[pid] = g;
+    started_[pid] = std::chrono::steady_clock::now();
+  }
+}
+
+void WorkerPool::watchdog() {
+  for (const auto& [rp, t0] : started_) {
+    if (!hung_.count(rp) &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > o_.run_timeout_s) {
+      kill(rp, SIGKILL);
+      hung_.insert(rp);
+    }
+  }
+}
+
+void WorkerPool::settle(pid_t pid, int status) {
+  const auto it = running_.find(pid);
+  if (it == running_.end()) return;
+  const std::uint64_t g = it->second;
+  running_.erase(it);
+  started_.erase(pid);
+  const RunId id = run_at(spec_, g);
+  ++done_;
+  if (hung_.erase(pid) > 0) {  // recorded as a result: the run did not finish in time
+    char timeout_text[32];
+    std::snprintf(timeout_text, sizeof timeout_text, "%g", o_.run_timeout_s);
+    const std::uint64_t seed = seed_of(spec_, id);
+    std::string err;
+    if (write_hang_summary(run_dir(o_.out, spec_, id), spec_.scenarios[id.scenario].name, spec_.algos[id.algo], seed,
+                           o_.run_timeout_s, err)) {
+      recorded_.push_back(g);
+      ++not_met_;
+      progress_.note("rdv-sim campaign: run " + run_name(spec_, id) + " (seed " + std::to_string(seed) +
+                     ") still running after " + timeout_text + " s: killed, recorded as a hang");
+    } else {
+      ++errors_;
+      failed_.push_back(g);
+      progress_.note("rdv-sim campaign: " + err);
+    }
+  } else if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+    recorded_.push_back(g);
+    if (!read_summary_check(run_dir(o_.out, spec_, id)).success) ++not_met_;
+  } else {
+    ++errors_;
+    failed_.push_back(g);
+    const std::string why = WIFEXITED(status) ? "exit code " + std::to_string(WEXITSTATUS(status))
+                                              : "killed by signal " + std::to_string(WTERMSIG(status));
+    progress_.note("rdv-sim campaign: run " + run_name(spec_, id) + " (global index " + std::to_string(g) + ", seed " +
+                   std::to_string(seed_of(spec_, id)) + ") failed: " + why);
+  }
+  progress_.update(done_, not_met_, errors_, done_ == todo_.size());
+}
+
+// DIR/shards/shard-i-of-N.json: which runs this shard wrote (merge checks "exactly once").
+bool write_shard_record(const CampaignOptions& o, const Shard& shard, std::vector<std::uint64_t> recorded,
+                        const WorkerPool& pool, std::string& err) {
+  std::sort(recorded.begin(), recorded.end());
+  nlohmann::ordered_json rec;
+  rec["shard"] = shard.index;
+  rec["count"] = shard.count;
+  rec["runs"] = recorded;
+  rec["failed"] = pool.failed();
+  rec["complete"] = g_stop == 0 && pool.errors() == 0;
+  const std::string rec_path =
+      o.out + "/shards/shard-" + std::to_string(shard.index) + "-of-" + std::to_string(shard.count) + ".json";
+  return write_file_atomic(rec_path, rec.dump(1) + "\n", err);
+}
+
+}  // namespace
+
+int run_campaign(const CampaignOptions& o) {
+  CampaignSpec spec;
+  std::vector<run::Scenario> loaded;
+  Shard shard;
+  unsigned jobs = 0;
+  if (const int code = define_campaign(o, spec, loaded); code != 0) return code;
+  if (const int code = choose_share(o, shard, jobs); code != 0) return code;
+  if (const int code = prepare_directory(o, spec); code != 0) return code;
+
+  std::vector<std::uint64_t> todo, recorded;
+  plan_runs(o, spec, shard, todo, recorded);
   std::printf(
       "rdv-sim campaign: %zu scenario(s) x %zu algorithm(s) x %u runs = %llu runs, base seed %llu; shard %u/%u: %zu "
       "to run%s, %u job(s); output %s/\n",
@@ -545,126 +734,22 @@ int run_campaign(const CampaignOptions& o) {
       recorded.empty() ? "" : (" (" + std::to_string(recorded.size()) + " already done)").c_str(), jobs, o.out.c_str());
   std::fflush(stdout);
 
-  struct sigaction sa {};
-  sa.sa_handler = on_stop_signal;
-  sigemptyset(&sa.sa_mask);
-  struct sigaction old_int {
-  }, old_term{};
-  sigaction(SIGINT, &sa, &old_int);
-  sigaction(SIGTERM, &sa, &old_term);
-
-  Progress progress(todo.size(), o.progress);
-  std::map<pid_t, std::uint64_t> running;
-  std::map<pid_t, std::chrono::steady_clock::time_point> started;
-  std::set<pid_t> hung;  // killed by the watchdog
-  std::size_t next = 0;
-  std::uint64_t done = 0, not_met = 0, errors = 0;
-  std::vector<std::uint64_t> failed;
-  while ((next < todo.size() && g_stop == 0) || !running.empty()) {
-    if (g_stop != 0 && !running.empty()) {
-      for (const auto& [pid, g] : running) kill(pid, SIGTERM);
-    }
-    while (g_stop == 0 && running.size() < jobs && next < todo.size()) {
-      const std::uint64_t g = todo[next++];
-      const RunId id = run_at(spec, g);
-      const std::uint64_t seed = run_seed(spec.base_seed, seed_identity(spec.scenarios[id.scenario]), id.index);
-      const std::string dir = run_dir(o.out, spec, id);
-      std::fflush(nullptr);
-      const pid_t pid = fork();
-      if (pid < 0) {
-        progress.note("rdv-sim campaign: fork failed: " + std::string(std::strerror(errno)));
-        --next;
-        break;
-      }
-      if (pid == 0) {
-        sigaction(SIGINT, &old_int, nullptr);
-        sigaction(SIGTERM, &old_term, nullptr);
-        if (std::freopen("/dev/null", "w", stdout) == nullptr) _exit(4);
-        const int code = run_child(loaded[id.scenario], spec.algos[id.algo], seed, dir, o.keep_logs);
-        std::fflush(nullptr);
-        _exit(code);
-      }
-      running[pid] = g;
-      started[pid] = std::chrono::steady_clock::now();
-    }
-    for (const auto& [rp, t0] : started) {  // the watchdog
-      if (!hung.count(rp) &&
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > o.run_timeout_s) {
-        kill(rp, SIGKILL);
-        hung.insert(rp);
-      }
-    }
-    int status = 0;
-    const pid_t pid = waitpid(-1, &status, WNOHANG);
-    if (pid > 0) {
-      const auto it = running.find(pid);
-      if (it == running.end()) continue;
-      const std::uint64_t g = it->second;
-      running.erase(it);
-      started.erase(pid);
-      const RunId id = run_at(spec, g);
-      ++done;
-      if (hung.erase(pid) > 0) {  // recorded as a result: the run did not finish in time
-        char timeout_text[32];
-        std::snprintf(timeout_text, sizeof timeout_text, "%g", o.run_timeout_s);
-        const std::uint64_t seed = run_seed(spec.base_seed, seed_identity(spec.scenarios[id.scenario]), id.index);
-        if (write_hang_summary(run_dir(o.out, spec, id), spec.scenarios[id.scenario].name, spec.algos[id.algo], seed,
-                               o.run_timeout_s, err)) {
-          recorded.push_back(g);
-          ++not_met;
-          progress.note("rdv-sim campaign: run " + run_name(spec, id) + " (seed " + std::to_string(seed) +
-                        ") still running after " + timeout_text + " s: killed, recorded as a hang");
-        } else {
-          ++errors;
-          failed.push_back(g);
-          progress.note("rdv-sim campaign: " + err);
-        }
-      } else if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
-        recorded.push_back(g);
-        if (!read_summary_check(run_dir(o.out, spec, id)).success) ++not_met;
-      } else {
-        ++errors;
-        failed.push_back(g);
-        const std::string why = WIFEXITED(status) ? "exit code " + std::to_string(WEXITSTATUS(status))
-                                                  : "killed by signal " + std::to_string(WTERMSIG(status));
-        progress.note("rdv-sim campaign: run " + run_name(spec, id) + " (global index " + std::to_string(g) +
-                      ", seed " +
-                      std::to_string(run_seed(spec.base_seed, seed_identity(spec.scenarios[id.scenario]), id.index)) +
-                      ") failed: " + why);
-      }
-      progress.update(done, not_met, errors, done == todo.size());
-      continue;
-    }
-    if (pid < 0 && errno == ECHILD) running.clear();
-    progress.update(done, not_met, errors);
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  sigaction(SIGINT, &old_int, nullptr);
-  sigaction(SIGTERM, &old_term, nullptr);
-  if (todo.empty()) progress.update(0, 0, 0, true);
-
-  // --- the shard record: which runs this shard wrote (merge checks "exactly once") -------------
-  std::sort(recorded.begin(), recorded.end());
-  nlohmann::ordered_json rec;
-  rec["shard"] = shard.index;
-  rec["count"] = shard.count;
-  rec["runs"] = recorded;
-  rec["failed"] = failed;
-  rec["complete"] = g_stop == 0 && errors == 0;
-  const std::string rec_path =
-      o.out + "/shards/shard-" + std::to_string(shard.index) + "-of-" + std::to_string(shard.count) + ".json";
-  if (!write_file_atomic(rec_path, rec.dump(1) + "\n", err)) {
+  WorkerPool pool(o, spec, loaded, jobs, todo, recorded);
+  pool.run();
+  std::string err;
+  if (!write_shard_record(o, shard, recorded, pool, err)) {
     std::fprintf(stderr, "rdv-sim campaign: %s\n", err.c_str());
     return 1;
   }
   if (g_stop != 0) {
     std::fprintf(stderr, "rdv-sim campaign: stopped by a signal after %llu of %zu runs\n",
-                 static_cast<unsigned long long>(done), todo.size());
+                 static_cast<unsigned long long>(pool.done()), todo.size());
     return 1;
   }
   std::printf("rdv-sim campaign: shard %u/%u: %zu runs written, %llu not met, %llu errors\n", shard.index, shard.count,
-              recorded.size(), static_cast<unsigned long long>(not_met), static_cast<unsigned long long>(errors));
-  if (errors > 0) return 1;
+              recorded.size(), static_cast<unsigned long long>(pool.not_met()),
+              static_cast<unsigned long long>(pool.errors()));
+  if (pool.errors() > 0) return 1;
   if (shard.count == 1 && o.merge) {
     MergeOptions m;
     m.dir = o.out;
