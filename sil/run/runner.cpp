@@ -224,4 +224,5 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
   sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return sum;
 }
+
 }  // namespace rdv::sil::run
