@@ -7,7 +7,7 @@
 
 namespace rdv {
 
-enum class Status : std::uint8_t {
+enum class [[nodiscard]] Status : std::uint8_t {
   Ok = 0,
   Full,             // a fixed-capacity container or table has no room
   Empty,            // nothing to pop or read

@@ -48,8 +48,8 @@ XSet finished_population(const bench::InstanceSet& set, const bench::Instance& i
   cfg.optimizer.algorithm = plan::Algorithm::De;
   cfg.optimizer.seed = inst.seed;
   cfg.evaluations_per_slice = 10000;
-  g_planner.configure(cfg);
-  g_planner.begin(inst.problem, set.view(inst, &g_current), false);
+  bench::require_ok(g_planner.configure(cfg), "planner configure");
+  bench::require_ok(g_planner.begin(inst.problem, set.view(inst, &g_current), false), "planner begin");
   while (g_planner.planning()) g_planner.slice();
   XSet out;
   const plan::Optimizer& opt = g_planner.optimizer();

@@ -92,7 +92,7 @@ RunResult run_ours(plan::Algorithm a, plan::CostFunction& cost, std::uint64_t se
   s.dims = 15;
   s.seed = seed;
   const bench::Stopwatch sw;
-  g_opt.start(s, cost);
+  bench::require_ok(g_opt.start(s, cost), "optimizer start");
   while (!g_opt.finished()) g_opt.step(10000);
   RunResult r;
   r.ms = sw.cpu_ns() * 1e-6;

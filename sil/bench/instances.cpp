@@ -283,4 +283,10 @@ plan::WorldView InstanceSet::view(const Instance& inst, const world::CurrentFiel
   return w;
 }
 
+void require_ok(Status s, const char* what) {
+  if (s == Status::Ok) return;
+  std::fprintf(stderr, "benchmark: %s failed: %s\n", what, to_string(s));
+  std::exit(2);
+}
+
 }  // namespace rdv::sil::bench

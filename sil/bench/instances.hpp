@@ -110,4 +110,7 @@ class Stopwatch {
 double median(std::vector<double> v);
 double quantile(std::vector<double> v, double q);  // linear interpolation, q in [0,1]
 
+// A benchmark measures nothing once a call it times has failed: print what failed and why, exit 2.
+void require_ok(Status s, const char* what);
+
 }  // namespace rdv::sil::bench

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "firmware/mission/event_names.hpp"
+
 namespace rdv::sil::run {
 
 TruthMonitor::TruthMonitor(const World& w, const Scenario& s, RunLog& log)
@@ -69,8 +71,9 @@ void TruthMonitor::verdict(RunSummary& sum, mission::MissionState final_state) c
   if (transit_s_ > 0.0) sum.along_track_current_mps = along_integral_m_ / transit_s_;
   sum.met_time_s = met_time_s_;
   for (const auto& e : log_.events()) {
-    if (e.value("source", "") == "follower" && e.value("type", "") == "cancel_sent" && sum.cancel_reason.empty())
-      sum.cancel_reason = e.value("reason", "");
+    if (e.value("source", "") == "follower" &&
+        e.value("type", "") == mission::to_string(mission::MissionEventType::CancelSent) && sum.cancel_reason.empty())
+      sum.cancel_reason = e.value(mission::CancelCauseKeys::kReason.name, "");
   }
   sum.tr_abs_s = tr_abs_s_;
   sum.eps_s = eps_s_;
