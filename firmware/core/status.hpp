@@ -7,18 +7,18 @@
 
 namespace rdv {
 
-enum class [[nodiscard]] Status : std::uint8_t {
-  Ok = 0,
-  Full,             // a fixed-capacity container or table has no room
-  Empty,            // nothing to pop or read
-  OutOfRange,       // an index or coordinate outside the valid domain
-  InvalidArgument,  // a parameter that breaks a documented precondition
-  NotFinite,        // NaN or infinity where a finite number was required
-  Corrupt,          // bytes that fail a length, version or integrity check
-  Stale,            // old or duplicate data
-  Infeasible,       // no admissible answer exists (e.g. no feasible path)
-  NotReady,         // a component used before its init succeeded
-  Unsupported,      // a format or version this build does not handle
+enum class [[nodiscard]] Status : std::uint8_t{
+    Ok = 0,
+    Full,             // a fixed-capacity container or table has no room
+    Empty,            // nothing to pop or read
+    OutOfRange,       // an index or coordinate outside the valid domain
+    InvalidArgument,  // a parameter that breaks a documented precondition
+    NotFinite,        // NaN or infinity where a finite number was required
+    Corrupt,          // bytes that fail a length, version or integrity check
+    Stale,            // old or duplicate data
+    Infeasible,       // no admissible answer exists (e.g. no feasible path)
+    NotReady,         // a component used before its init succeeded
+    Unsupported,      // a format or version this build does not handle
 };
 
 constexpr const char* to_string(Status s) {
