@@ -21,9 +21,11 @@
 
 #include "firmware/core/rng.hpp"
 #include "sil/campaign/merge.hpp"
+#include "sil/common/exit_codes.hpp"
 #include "sil/maps/map_loader.hpp"
 #include "sil/run/runner.hpp"
 #include "sil/run/scenario.hpp"
+#include "sil/run/scenario_check.hpp"
 
 namespace rdv::sil::campaign {
 namespace fs = std::filesystem;
@@ -429,20 +431,21 @@ namespace {
 int define_campaign(const CampaignOptions& o, CampaignSpec& spec, std::vector<run::Scenario>& loaded) {
   if (o.out.empty()) {
     std::fprintf(stderr, "rdv-sim campaign: --out is required\n");
-    return 2;
+    return cli::kExitInput;
   }
   if (o.runs == 0 || o.scenarios.empty() || o.algos.empty()) {
     std::fprintf(stderr, "rdv-sim campaign: nothing to run (no scenarios, algorithms or runs)\n");
-    return 2;
+    return cli::kExitInput;
   }
   spec.runs = o.runs;
   spec.base_seed = o.base_seed;
   for (const std::string& item : o.scenarios) {
     const std::string file = resolve_scenario(item, o.scenario_dir);
-    run::LoadResult lr = run::load_scenario(file);
+    run::LoadResult lr = run::load_scenario(file);  // checked against its world (sil/run/scenario_check.hpp)
+    for (const std::string& w : lr.warnings) std::fprintf(stderr, "rdv-sim campaign: warning: %s\n", w.c_str());
     if (!lr.scenario) {
       std::fprintf(stderr, "rdv-sim campaign: bad scenario '%s': %s\n", item.c_str(), lr.error.c_str());
-      return 2;
+      return cli::kExitInput;
     }
     ScenarioEntry e;
     e.key = fs::path(file).stem().string();
@@ -458,8 +461,16 @@ int define_campaign(const CampaignOptions& o, CampaignSpec& spec, std::vector<ru
     for (const ScenarioEntry& prev : spec.scenarios)
       if (prev.key == e.key) {
         std::fprintf(stderr, "rdv-sim campaign: scenario '%s' is listed twice\n", e.key.c_str());
-        return 2;
+        return cli::kExitInput;
       }
+    // The obstacles are drawn from the run's seed: every run seed of the campaign places them
+    // here, before the first run starts (not only the shard's: all shards refuse alike).
+    std::vector<std::uint64_t> seeds(spec.runs);
+    for (std::uint32_t i = 0; i < spec.runs; ++i) seeds[i] = run_seed(spec.base_seed, seed_identity(e), i);
+    if (std::string err; !run::check_obstacle_seeds(*lr.scenario, seeds, err)) {
+      std::fprintf(stderr, "rdv-sim campaign: bad scenario '%s': %s\n", item.c_str(), err.c_str());
+      return cli::kExitInput;
+    }
     spec.scenarios.push_back(e);
     loaded.push_back(std::move(*lr.scenario));
   }
@@ -467,11 +478,11 @@ int define_campaign(const CampaignOptions& o, CampaignSpec& spec, std::vector<ru
     run::Scenario probe = loaded.front();
     if (!run::set_algorithm(probe, a)) {
       std::fprintf(stderr, "rdv-sim campaign: unknown algorithm '%s' (pso, bbo, de, fa)\n", a.c_str());
-      return 2;
+      return cli::kExitInput;
     }
     if (std::count(o.algos.begin(), o.algos.end(), a) > 1) {
       std::fprintf(stderr, "rdv-sim campaign: algorithm '%s' is listed twice\n", a.c_str());
-      return 2;
+      return cli::kExitInput;
     }
   }
   spec.algos = o.algos;
@@ -485,12 +496,12 @@ int choose_share(const CampaignOptions& o, Shard& shard, unsigned& jobs) {
   if (!o.shard.empty()) {
     if (!parse_shard(o.shard, shard, err)) {
       std::fprintf(stderr, "rdv-sim campaign: %s\n", err.c_str());
-      return 2;
+      return cli::kExitInput;
     }
   } else if (!shard_from_slurm([](const char* n) -> const char* { return std::getenv(n); }, shard, err) &&
              !err.empty()) {
     std::fprintf(stderr, "rdv-sim campaign: %s\n", err.c_str());
-    return 2;
+    return cli::kExitInput;
   }
   jobs = o.jobs;
   if (jobs == 0) {
@@ -510,7 +521,7 @@ int prepare_directory(const CampaignOptions& o, const CampaignSpec& spec) {
   fs::create_directories(o.out + "/shards", ec);
   if (ec) {
     std::fprintf(stderr, "rdv-sim campaign: cannot create %s: %s\n", o.out.c_str(), ec.message().c_str());
-    return 1;
+    return cli::kExitInternal;
   }
   std::string err;
   const std::string manifest_path = o.out + "/manifest.json";
@@ -518,18 +529,18 @@ int prepare_directory(const CampaignOptions& o, const CampaignSpec& spec) {
     CampaignSpec existing;
     if (!read_manifest(manifest_path, existing, err)) {
       std::fprintf(stderr, "rdv-sim campaign: %s\n", err.c_str());
-      return 1;
+      return cli::kExitInternal;
     }
     if (!same_campaign(existing, spec)) {
       std::fprintf(stderr,
                    "rdv-sim campaign: %s holds another campaign (scenarios, scenario files, algorithms, runs or base "
                    "seed differ): use a new --out\n",
                    o.out.c_str());
-      return 2;
+      return cli::kExitInput;
     }
   } else if (!write_file_atomic(manifest_path, manifest_json(spec), err)) {
     std::fprintf(stderr, "rdv-sim campaign: %s\n", err.c_str());
-    return 1;
+    return cli::kExitInternal;
   }
   return 0;
 }
@@ -739,23 +750,28 @@ int run_campaign(const CampaignOptions& o) {
   std::string err;
   if (!write_shard_record(o, shard, recorded, pool, err)) {
     std::fprintf(stderr, "rdv-sim campaign: %s\n", err.c_str());
-    return 1;
+    return cli::kExitInternal;
   }
   if (g_stop != 0) {
     std::fprintf(stderr, "rdv-sim campaign: stopped by a signal after %llu of %zu runs\n",
                  static_cast<unsigned long long>(pool.done()), todo.size());
-    return 1;
+    return cli::kExitInternal;
   }
   std::printf("rdv-sim campaign: shard %u/%u: %zu runs written, %llu not met, %llu errors\n", shard.index, shard.count,
               recorded.size(), static_cast<unsigned long long>(pool.not_met()),
               static_cast<unsigned long long>(pool.errors()));
-  if (pool.errors() > 0) return 1;
+  if (pool.errors() > 0) return cli::kExitInternal;
   if (shard.count == 1 && o.merge) {
     MergeOptions m;
     m.dir = o.out;
-    return run_merge(m);
+    if (run_merge(m) != cli::kExitOk) return cli::kExitInternal;  // its own runs: not an input error
   }
-  return 0;
+  if (o.fail_on_unmet && pool.not_met() > 0) {
+    std::fprintf(stderr, "rdv-sim campaign: %llu run(s) not met: exit %d (--fail-on-unmet)\n",
+                 static_cast<unsigned long long>(pool.not_met()), cli::kExitUnmet);
+    return cli::kExitUnmet;
+  }
+  return cli::kExitOk;
 }
 
 }  // namespace rdv::sil::campaign

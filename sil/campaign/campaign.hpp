@@ -89,10 +89,14 @@ struct CampaignOptions {
   // Watchdog: a run still going after this many wall seconds is killed and recorded as outcome
   // "hang" (a firmware frame that never returns must not stall the campaign, and it is a result).
   double run_timeout_s = 1800.0;
+  bool fail_on_unmet = false;  // exit 1 when a run of the share did not meet its mission
 };
 
-// Runs the campaign's share; returns the process exit code (0 all runs written, 1 run errors or
-// I/O errors, 2 bad arguments).
+// Runs the campaign's share; returns the process exit code (sil/common/exit_codes.hpp): 0 every
+// run written, whatever its outcome; 1 with fail_on_unmet, a run written but not met; 2 bad
+// arguments or a scenario refused (each is checked, at every run seed of the campaign, before
+// the first run starts); 3 a run that failed (crash, I/O), an I/O error, a failed merge of its
+// own runs, or a stop by a signal.
 int run_campaign(const CampaignOptions& options);
 
 }  // namespace rdv::sil::campaign

@@ -2,6 +2,8 @@
 
 #include <sstream>
 
+#include "sil/common/cli.hpp"
+
 namespace rdv::sil::campaign {
 namespace {
 std::vector<std::string> split_list(const std::string& s) {
@@ -30,8 +32,8 @@ void CampaignCommands::add(CLI::App& app) {
       ->capture_default_str();
   c->add_option("--jobs,-j", campaign_.jobs, "worker processes (default: SLURM_CPUS_PER_TASK, else the CPU count)");
   c->add_option("--out", campaign_.out, "campaign directory (manifest.json, runs/, shards/, aggregate.*)")->required();
-  c->add_option("--base-seed", campaign_.base_seed, "base seed; run seeds derive from (base seed, scenario, run index)")
-      ->capture_default_str();
+  cli::add_seed_option(c, "--base-seed", campaign_.base_seed,
+                       "base seed, 0..2^64-1 (default 1); run seeds derive from (base seed, scenario, run index)");
   c->add_option("--shard", campaign_.shard,
                 "run only share i of N (1-based): global indices g with g % N == i-1 (default: from "
                 "SLURM_ARRAY_TASK_ID/COUNT/MIN when set, else 1/1)");
@@ -46,6 +48,8 @@ void CampaignCommands::add(CLI::App& app) {
       ->capture_default_str();
   c->add_flag("--no-merge", no_merge_, "do not merge at the end (unsharded campaigns merge by default)");
   c->add_flag("--no-progress", no_progress_, "no progress output on stderr");
+  c->add_flag("--fail-on-unmet", campaign_.fail_on_unmet,
+              "exit 1 when a run was written but did not meet its mission (default: 0 for any outcomes)");
 
   CLI::App* m =
       app.add_subcommand("merge", "check a campaign directory (every run exactly once) and write its aggregate");

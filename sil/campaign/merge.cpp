@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sil/common/exit_codes.hpp"
 #include "sil/common/format.hpp"
 #include "sil/plot/svg.hpp"
 
@@ -739,7 +740,7 @@ int run_merge(const MergeOptions& o) {
   const std::string manifest = o.manifest.empty() ? o.dir + "/manifest.json" : o.manifest;
   if (!read_manifest(manifest, spec, err)) {
     std::fprintf(stderr, "rdv-sim merge: %s\n", err.c_str());
-    return 2;
+    return cli::kExitInput;
   }
   std::vector<RunRecord> records;
   std::vector<std::string> errors;
@@ -749,7 +750,7 @@ int run_merge(const MergeOptions& o) {
     if (errors.size() > shown) std::fprintf(stderr, "rdv-sim merge: ... and %zu more\n", errors.size() - shown);
     std::fprintf(stderr, "rdv-sim merge: %s: %zu problem(s); %zu of %llu runs usable: no aggregate written\n",
                  o.dir.c_str(), errors.size(), records.size(), static_cast<unsigned long long>(spec.total()));
-    return 1;
+    return cli::kExitInput;  // the directory given is not a complete campaign
   }
   const std::vector<Cell> cells = aggregate(spec, records);
   const std::string md = aggregate_md(spec, cells);
@@ -761,7 +762,7 @@ int run_merge(const MergeOptions& o) {
                                                         {"aggregate.html", aggregate_html(spec, cells)}}) {
     if (!write_file_atomic(o.dir + "/" + name, content, err)) {
       std::fprintf(stderr, "rdv-sim merge: %s\n", err.c_str());
-      return 1;
+      return cli::kExitInternal;
     }
   }
   if (!o.quiet) std::printf("%s", md.c_str());
@@ -769,7 +770,7 @@ int run_merge(const MergeOptions& o) {
       "rdv-sim merge: %llu runs checked (each exactly once); wrote %s/aggregate.{csv,md,html}, safety.csv and "
       "timing.csv\n",
       static_cast<unsigned long long>(spec.total()), o.dir.c_str());
-  return 0;
+  return cli::kExitOk;
 }
 
 }  // namespace rdv::sil::campaign

@@ -5,6 +5,9 @@
 //   rdv-maptool info --map X.pgm
 //   rdv-maptool import --input coast.gpkg --centre LON,LAT --size-m 3500 --cell-m 10 --out X.pgm
 //   rdv-maptool scenario --map X.pgm --start LON,LAT --point LON,LAT --out site.json
+// Exit codes (README.md, "Exit codes"; sil/common/exit_codes.hpp): 0 done, 1 compare below
+// --min-agreement, 2 a usage or input error (a refused import, position or file: nothing
+// written), 3 an internal error (a file that cannot be written).
 #include <CLI/CLI.hpp>
 
 #include <cmath>
@@ -18,6 +21,7 @@
 #include <vector>
 
 #include "firmware/world/coast_map.hpp"
+#include "sil/common/cli.hpp"
 #include "sil/maps/kmeans.hpp"
 #include "sil/maps/map_import.hpp"
 #include "sil/maps/map_loader.hpp"
@@ -26,6 +30,7 @@
 #include "sil/maps/site_scenario.hpp"
 
 namespace maps = rdv::sil::maps;
+namespace cli = rdv::sil::cli;
 
 namespace {
 
@@ -43,22 +48,22 @@ int run_kmeans(const std::string& image_path, int k, std::uint64_t seed, int max
   opt.max_iterations = max_iter;
   if (!maps::parse_water_rule(rule_name, opt.rule)) {
     std::fprintf(stderr, "rdv-maptool: unknown rule '%s' (blue-over-red or bluest)\n", rule_name.c_str());
-    return 2;
+    return cli::kExitInput;
   }
   auto img = maps::read_png(image_path);
   if (!img.ok()) {
     std::fprintf(stderr, "rdv-maptool: %s\n", img.error().c_str());
-    return 1;
+    return cli::kExitInput;
   }
   const auto& im = img.value();
   if (im.width > 65535 || im.height > 65535) {
     std::fprintf(stderr, "rdv-maptool: %s: image too large for a mask\n", image_path.c_str());
-    return 1;
+    return cli::kExitInput;
   }
   maps::KmeansResult res;
   if (std::string e = maps::kmeans_segment(im, opt, res); !e.empty()) {
     std::fprintf(stderr, "rdv-maptool: %s\n", e.c_str());
-    return 2;
+    return cli::kExitInput;
   }
   maps::GreyRaster mask;
   mask.cols = static_cast<std::uint16_t>(im.width);
@@ -74,7 +79,7 @@ int run_kmeans(const std::string& image_path, int k, std::uint64_t seed, int max
                               "), 255=water 0=land";
   if (std::string e = maps::write_pgm(out_path, mask, comment); !e.empty()) {
     std::fprintf(stderr, "rdv-maptool: %s\n", e.c_str());
-    return 1;
+    return cli::kExitInternal;
   }
   maps::MapMetadata meta;
   const std::string base =
@@ -99,7 +104,7 @@ int run_kmeans(const std::string& image_path, int k, std::uint64_t seed, int max
   const std::string txt = maps::metadata_path_for(out_path);
   if (std::string e = maps::write_metadata(txt, meta); !e.empty()) {
     std::fprintf(stderr, "rdv-maptool: %s\n", e.c_str());
-    return 1;
+    return cli::kExitInternal;
   }
   std::printf("k-means: %ux%u pixels, k=%d, seed=%llu, %d iterations%s, objective %.6g\n", im.width, im.height, k,
               static_cast<unsigned long long>(seed), res.iterations, res.converged ? " (converged)" : " (cap)",
@@ -117,12 +122,12 @@ int run_compare(const std::string& a, const std::string& b, double min_agreement
   auto rb = maps::read_pgm(b);
   if (!ra.ok() || !rb.ok()) {
     std::fprintf(stderr, "rdv-maptool: %s\n", (!ra.ok() ? ra.error() : rb.error()).c_str());
-    return 1;
+    return cli::kExitInput;
   }
   if (ra.value().rows != rb.value().rows || ra.value().cols != rb.value().cols) {
     std::fprintf(stderr, "rdv-maptool: %s is %ux%u but %s is %ux%u\n", a.c_str(), ra.value().cols, ra.value().rows,
                  b.c_str(), rb.value().cols, rb.value().rows);
-    return 1;
+    return cli::kExitInput;
   }
   const auto& pa = ra.value().pixels;
   const auto& pb = rb.value().pixels;
@@ -137,7 +142,7 @@ int run_compare(const std::string& a, const std::string& b, double min_agreement
               agree, pa.size(), ww, wl, lw, ll);
   if (min_agreement > 0.0 && f < min_agreement) {
     std::fprintf(stderr, "rdv-maptool: agreement %.4f below the required %.4f\n", f, min_agreement);
-    return 3;
+    return cli::kExitUnmet;
   }
   return 0;
 }
@@ -157,28 +162,28 @@ bool load_into_map(const std::string& path) {
 }
 
 int run_render(const std::string& map_path, const std::string& out, const maps::RenderOptions& opt) {
-  if (!load_into_map(map_path)) return 1;
+  if (!load_into_map(map_path)) return cli::kExitInput;
   if (ends_with(out, ".png")) {
     const maps::RgbImage img = maps::render_image(g_map, opt);
     if (std::string e = maps::write_png(out, img); !e.empty()) {
       std::fprintf(stderr, "rdv-maptool: %s\n", e.c_str());
-      return 1;
+      return cli::kExitInternal;
     }
   } else if (ends_with(out, ".svg")) {
     std::string svg;
     if (std::string e = maps::render_svg(g_map, opt, svg); !e.empty()) {
       std::fprintf(stderr, "rdv-maptool: %s: %s\n", out.c_str(), e.c_str());
-      return 1;
+      return cli::kExitInput;
     }
     std::ofstream f(out);
     f << svg;
     if (!f) {
       std::fprintf(stderr, "rdv-maptool: %s: write error\n", out.c_str());
-      return 1;
+      return cli::kExitInternal;
     }
   } else {
     std::fprintf(stderr, "rdv-maptool: %s: output must end in .svg or .png\n", out.c_str());
-    return 2;
+    return cli::kExitInput;
   }
   std::printf("wrote %s\n", out.c_str());
   return 0;
@@ -188,14 +193,14 @@ int run_info(const std::string& map_path) {
   auto m = maps::load_map(map_path);
   if (!m.ok()) {
     std::fprintf(stderr, "rdv-maptool: %s\n", m.error().c_str());
-    return 1;
+    return cli::kExitInput;
   }
   const auto& lm = m.value();
   std::printf(
       "%s: %u x %u cells (cols x rows) of %g m, EPSG %d (zone %d), E %.1f .. %.1f, N %.1f .. %.1f, water %.4f\n",
       map_path.c_str(), lm.cols, lm.rows, lm.cell_m, lm.meta.epsg, lm.meta.utm_zone, lm.meta.e_min_m, lm.meta.e_max_m,
       lm.meta.n_min_m, lm.meta.n_max_m, lm.water_fraction());
-  if (!load_into_map(map_path)) return 1;
+  if (!load_into_map(map_path)) return cli::kExitInput;
   float lo = 0.0f, hi = 0.0f;
   for (std::uint16_t r = 0; r < g_map.rows(); ++r)
     for (std::uint16_t c = 0; c < g_map.cols(); ++c) {
@@ -272,20 +277,20 @@ int run_import(ImportCli& c) {
   maps::ImportOptions& o = c.opt;
   std::vector<double> v;
   if (!c.centre.empty()) {
-    if (!parse_numbers(c.centre, "--centre", 2, v)) return 2;
+    if (!parse_numbers(c.centre, "--centre", 2, v)) return cli::kExitInput;
     o.window.has_centre = true;
     o.window.centre_lon_deg = v[0];
     o.window.centre_lat_deg = v[1];
     if (c.size.empty()) {
       std::fprintf(stderr, "rdv-maptool: --centre needs --size-m (the window's size in metres)\n");
-      return 2;
+      return cli::kExitInput;
     }
-    if (!parse_numbers(c.size, "--size-m", 2, v, 1)) return 2;
+    if (!parse_numbers(c.size, "--size-m", 2, v, 1)) return cli::kExitInput;
     o.window.width_m = v[0];
     o.window.height_m = v.size() == 2 ? v[1] : v[0];
   }
   if (!c.bounds.empty()) {
-    if (!parse_numbers(c.bounds, "--utm-bounds", 4, v)) return 2;
+    if (!parse_numbers(c.bounds, "--utm-bounds", 4, v)) return cli::kExitInput;
     o.window.has_bounds = true;
     o.window.e_min_m = v[0];
     o.window.n_min_m = v[1];
@@ -294,23 +299,25 @@ int run_import(ImportCli& c) {
   }
   if (c.water != "ocean" && c.water != "lakes") {
     std::fprintf(stderr, "rdv-maptool: --water '%s': expected ocean or lakes\n", c.water.c_str());
-    return 2;
+    return cli::kExitInput;
   }
   o.water = c.water == "lakes" ? maps::GshhgWater::OceanAndLakes : maps::GshhgWater::Ocean;
-  if (!c.raster_water.empty() && !parse_numbers(c.raster_water, "--raster-water", 0, o.raster_water_values)) return 2;
-  if (!c.raster_land.empty() && !parse_numbers(c.raster_land, "--raster-land", 0, o.raster_land_values)) return 2;
+  if (!c.raster_water.empty() && !parse_numbers(c.raster_water, "--raster-water", 0, o.raster_water_values))
+    return cli::kExitInput;
+  if (!c.raster_land.empty() && !parse_numbers(c.raster_land, "--raster-land", 0, o.raster_land_values))
+    return cli::kExitInput;
   if (o.name.empty()) o.name = stem_of(c.out);
   auto m = maps::import_map(o);
   if (!m.ok()) {
     std::fprintf(stderr, "rdv-maptool import: %s\n", m.error().c_str());
-    return 1;
+    return cli::kExitInput;
   }
   if (std::string e = maps::write_imported_map(c.out, m.value()); !e.empty()) {
     std::fprintf(stderr, "rdv-maptool import: %s\n", e.c_str());
-    return 1;
+    return cli::kExitInternal;
   }
   // What we wrote must be what the map loader and the firmware's coast map take.
-  if (!load_into_map(c.out)) return 1;
+  if (!load_into_map(c.out)) return cli::kExitInput;
   const auto& mm = m.value();
   std::printf("import: %u x %u cells of %g m, EPSG %d, E %.1f .. %.1f, N %.1f .. %.1f, water %.4f; wrote %s and %s\n",
               mm.meta.cols, mm.meta.rows, mm.meta.cell_m, mm.meta.epsg, mm.meta.e_min_m, mm.meta.e_max_m,
@@ -335,7 +342,7 @@ void add_scenario_command(CLI::App& app, CLI::App*& cmd, ScenarioCli& c) {
   cmd->add_option("--map-file", o.map_file, "what to write as map.file (default: relative to --out's folder)");
   cmd->add_option("--name", o.name, "scenario name (default: the output's stem)");
   cmd->add_option("--description", o.description, "scenario description");
-  cmd->add_option("--seed", o.seed, "base seed")->capture_default_str();
+  cli::add_seed_option(cmd, "--seed", o.seed, "base seed, 0..2^64-1 (default 1)");
   cmd->add_option("--depth-m", o.depth_m, "depth of the start, the rendezvous and the leader")->capture_default_str();
   cmd->add_option("--request-time-s", o.request_time_s, "the leader's first broadcast")->capture_default_str();
   cmd->add_option("--tr-s", o.tr_s, "rendezvous time Tr after the first broadcast")->capture_default_str();
@@ -368,9 +375,9 @@ std::string random_key_hex() {
 int run_scenario(ScenarioCli& c) {
   maps::SiteScenarioOptions& o = c.opt;
   std::vector<double> v;
-  if (!parse_numbers(c.start, "--start", 2, v)) return 2;
+  if (!parse_numbers(c.start, "--start", 2, v)) return cli::kExitInput;
   o.start = {v[0], v[1]};
-  if (!parse_numbers(c.point, "--point", 2, v)) return 2;
+  if (!parse_numbers(c.point, "--point", 2, v)) return cli::kExitInput;
   o.point = {v[0], v[1]};
   o.currents = !c.no_currents;
   o.obstacles = !c.no_obstacles;
@@ -386,23 +393,23 @@ int run_scenario(ScenarioCli& c) {
   auto m = maps::load_map(c.map);
   if (!m.ok()) {
     std::fprintf(stderr, "rdv-maptool scenario: %s\n", m.error().c_str());
-    return 1;
+    return cli::kExitInput;
   }
   if (g_map.init(m.value().view()) != rdv::Status::Ok) {
     std::fprintf(stderr, "rdv-maptool scenario: %s: CoastMap::init refused the map\n", c.map.c_str());
-    return 1;
+    return cli::kExitInput;
   }
   auto s = maps::make_site_scenario(m.value(), g_map, o);
   if (!s.ok()) {
     std::fprintf(stderr, "rdv-maptool scenario: %s\n", s.error().c_str());
-    return 1;
+    return cli::kExitInput;
   }
   std::ofstream f(c.out);
   f << s.value().json.dump(2) << '\n';
   f.close();
   if (!f) {
     std::fprintf(stderr, "rdv-maptool scenario: %s: write error\n", c.out.c_str());
-    return 1;
+    return cli::kExitInternal;
   }
   const auto& sc = s.value();
   std::printf(
@@ -428,7 +435,7 @@ int main(int argc, char** argv) {
   double cell_m = 10.0, e0 = 0.0, n0 = 0.0;
   km->add_option("--image", image, "input PNG")->required();
   km->add_option("--k", k, "number of clusters")->capture_default_str();
-  km->add_option("--seed", seed, "PCG32 seed of the k-means++ initialisation")->capture_default_str();
+  cli::add_seed_option(km, "--seed", seed, "PCG32 seed of the k-means++ initialisation, 0..2^64-1 (default 1)");
   km->add_option("--max-iterations", max_iter, "Lloyd iteration cap")->capture_default_str();
   km->add_option("--rule", rule, "water rule: blue-over-red (clusters with mean B > mean R) or bluest")
       ->capture_default_str();
@@ -453,7 +460,7 @@ int main(int argc, char** argv) {
   double min_agreement = 0.0;
   cmp->add_option("--a", a, "first mask .pgm")->required();
   cmp->add_option("--b", b, "second (reference) mask .pgm")->required();
-  cmp->add_option("--min-agreement", min_agreement, "exit 3 if the agreement is below this fraction");
+  cmp->add_option("--min-agreement", min_agreement, "exit 1 if the agreement is below this fraction");
 
   auto* info = app.add_subcommand("info", "load a map, print its metadata and field range");
   std::string info_map;
@@ -466,12 +473,12 @@ int main(int argc, char** argv) {
   CLI::App* sc = nullptr;
   add_scenario_command(app, sc, scenario_cli);
 
-  CLI11_PARSE(app, argc, argv);
+  if (const int code = cli::parse(app, argc, argv); code >= 0) return code;
   if (im->parsed()) return run_import(import_cli);
   if (sc->parsed()) return run_scenario(scenario_cli);
   if (km->parsed()) return run_kmeans(image, k, seed, max_iter, rule, out, cell_m, epsg, e0, n0);
   if (rd->parsed()) return run_render(map_path, render_out, ropt);
   if (cmp->parsed()) return run_compare(a, b, min_agreement);
   if (info->parsed()) return run_info(info_map);
-  return 2;
+  return cli::kExitInput;
 }

@@ -18,8 +18,14 @@ const nlohmann::json& Fields::empty_object() {
   return e;
 }
 
-Fields::Fields(const nlohmann::json& j, std::string path) : j_(&j), path_(std::move(path)) {
+Fields::Fields(const nlohmann::json& j, std::string path, nlohmann::json* resolved)
+    : j_(&j), path_(std::move(path)), resolved_(resolved) {
   if (!j.is_object()) throw ScenarioError(path_.empty() ? "(top level)" : path_, "must be a JSON object");
+  if (resolved_ != nullptr && !resolved_->is_object()) *resolved_ = nlohmann::json::object();
+}
+
+void Fields::record(const std::string& key, const nlohmann::json& value) {
+  if (resolved_ != nullptr) (*resolved_)[key] = value;
 }
 
 bool Fields::has(const std::string& key) const { return j_->contains(key); }
@@ -35,13 +41,13 @@ const nlohmann::json* Fields::raw(const std::string& key) {
 }
 
 double Fields::number(const std::string& key, double def, double lo, double hi) {
-  if (!has(key)) return def;
+  if (!has(key)) return keep(key, def);
   const nlohmann::json& v = at(key);
   if (!v.is_number()) throw ScenarioError(where(key), "must be a number");
   const double d = v.get<double>();
   if (!std::isfinite(d)) throw ScenarioError(where(key), "must be finite");
   if (d < lo || d > hi) throw ScenarioError(where(key), "must be in [" + fmt(lo) + ", " + fmt(hi) + "], got " + fmt(d));
-  return d;
+  return keep(key, d);
 }
 
 double Fields::number_required(const std::string& key, double lo, double hi) {
@@ -50,36 +56,36 @@ double Fields::number_required(const std::string& key, double lo, double hi) {
 }
 
 int Fields::integer(const std::string& key, int def, int lo, int hi) {
-  if (!has(key)) return def;
+  if (!has(key)) return keep(key, def);
   const nlohmann::json& v = at(key);
   if (!v.is_number_integer()) throw ScenarioError(where(key), "must be an integer");
   const long long d = v.get<long long>();
   if (d < lo || d > hi)
     throw ScenarioError(
         where(key), "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(d));
-  return static_cast<int>(d);
+  return keep(key, static_cast<int>(d));
 }
 
 std::uint64_t Fields::seed(const std::string& key, std::uint64_t def) {
-  if (!has(key)) return def;
+  if (!has(key)) return keep(key, def);
   const nlohmann::json& v = at(key);
   if (!v.is_number_unsigned() && !(v.is_number_integer() && v.get<long long>() >= 0))
     throw ScenarioError(where(key), "must be a non-negative integer");
-  return v.get<std::uint64_t>();
+  return keep(key, v.get<std::uint64_t>());
 }
 
 bool Fields::boolean(const std::string& key, bool def) {
-  if (!has(key)) return def;
+  if (!has(key)) return keep(key, def);
   const nlohmann::json& v = at(key);
   if (!v.is_boolean()) throw ScenarioError(where(key), "must be true or false");
-  return v.get<bool>();
+  return keep(key, v.get<bool>());
 }
 
 std::string Fields::text(const std::string& key, const std::string& def) {
-  if (!has(key)) return def;
+  if (!has(key)) return keep(key, def);
   const nlohmann::json& v = at(key);
   if (!v.is_string()) throw ScenarioError(where(key), "must be a string");
-  return v.get<std::string>();
+  return keep(key, v.get<std::string>());
 }
 
 std::string Fields::choice(const std::string& key, const std::string& def, const std::vector<std::string>& allowed) {
@@ -106,27 +112,38 @@ std::vector<double> Fields::numbers(const std::string& key, std::size_t count, d
                           "must be in [" + fmt(lo) + ", " + fmt(hi) + "], got " + fmt(d));
     out.push_back(d);
   }
-  return out;
+  return keep(key, out);
 }
 
 std::vector<double> Fields::numbers_or(const std::string& key, const std::vector<double>& def, double lo, double hi) {
-  if (!has(key)) return def;
+  if (!has(key)) return keep(key, def);
   return numbers(key, def.size(), lo, hi);
 }
 
 Fields Fields::object(const std::string& key) {
-  if (!has(key)) return Fields(empty_object(), where(key));
+  nlohmann::json* child = resolved_ != nullptr ? &(*resolved_)[key] : nullptr;
+  if (!has(key)) return Fields(empty_object(), where(key), child);
   const nlohmann::json& v = at(key);
   if (!v.is_object()) throw ScenarioError(where(key), "must be a JSON object");
-  return Fields(v, where(key));
+  return Fields(v, where(key), child);
 }
 
 std::vector<Fields> Fields::objects(const std::string& key) {
   std::vector<Fields> out;
-  if (!has(key)) return out;
+  if (!has(key)) {
+    record(key, nlohmann::json::array());
+    return out;
+  }
   const nlohmann::json& v = at(key);
   if (!v.is_array()) throw ScenarioError(where(key), "must be an array of objects");
-  for (std::size_t i = 0; i < v.size(); ++i) out.emplace_back(v[i], where(key) + "[" + std::to_string(i) + "]");
+  nlohmann::json* list = nullptr;
+  if (resolved_ != nullptr) {  // sized first: the elements' addresses stay put while they are read
+    list = &(*resolved_)[key];
+    *list = nlohmann::json::array();
+    for (std::size_t i = 0; i < v.size(); ++i) list->push_back(nlohmann::json::object());
+  }
+  for (std::size_t i = 0; i < v.size(); ++i)
+    out.emplace_back(v[i], where(key) + "[" + std::to_string(i) + "]", list != nullptr ? &(*list)[i] : nullptr);
   return out;
 }
 

@@ -20,10 +20,12 @@ struct ScenarioError : std::runtime_error {
   std::string why;
 };
 
-// A view of one JSON object with its path, that remembers which keys were read.
+// A view of one JSON object with its path, that remembers which keys were read. With `resolved`
+// it also writes every value it returns there, given or default, under the same keys: the
+// resolved scenario (`rdv-sim check`), complete and in step with the reader by construction.
 class Fields {
  public:
-  Fields(const nlohmann::json& j, std::string path);
+  Fields(const nlohmann::json& j, std::string path, nlohmann::json* resolved = nullptr);
   ~Fields() = default;
   const std::string& path() const { return path_; }
   bool has(const std::string& key) const;
@@ -39,14 +41,22 @@ class Fields {
   Fields object(const std::string& key);                // {} when absent
   std::vector<Fields> objects(const std::string& key);  // [] when absent
   const nlohmann::json* raw(const std::string& key);
+  // Writes `value` as the resolved value of `key` (for fields read without an accessor).
+  void record(const std::string& key, const nlohmann::json& value);
   // Throws for any key present in the object that no accessor asked for.
   void finish() const;
 
  private:
   const nlohmann::json& at(const std::string& key);
   std::string where(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  template <typename T>
+  T keep(const std::string& key, T value) {
+    record(key, value);
+    return value;
+  }
   const nlohmann::json* j_;
   std::string path_;
+  nlohmann::json* resolved_;  // null: nothing is recorded
   std::set<std::string> used_;
   static const nlohmann::json& empty_object();
 };

@@ -2,8 +2,10 @@
 
 #include <cstdio>
 
+#include "sil/common/cli.hpp"
 #include "sil/report/report.hpp"
 #include "sil/run/runner.hpp"
+#include "sil/run/scenario_check.hpp"
 
 namespace rdv::sil::run {
 
@@ -12,14 +14,11 @@ void add_run_command(CLI::App& app, RunCli& cli, CLI::App*& cmd) {
   cmd->add_option("--scenario", cli.scenario, "scenario JSON file")->required();
   cmd->add_option("--algo", cli.algo, "optimizer: pso, bbo, de or fa (default: the scenario's)")
       ->check(CLI::IsMember({"pso", "bbo", "de", "fa"}));
-  // Any 64-bit seed, so a campaign run (its summary.json "seed") can be re-run as it was.
-  cmd->add_option_function<std::uint64_t>(
-      "--seed",
-      [&cli](const std::uint64_t& v) {
-        cli.seed = v;
-        cli.seed_given = true;
-      },
-      "base seed, 0..2^64-1: re-derives every component seed (default: the scenario's)");
+  // Any 64-bit seed, so a campaign run (its summary.json "seed") can be re-run as it was; a
+  // negative or non-numeric one is refused (exit 2), never wrapped.
+  cli::add_seed_option(cmd, "--seed", cli.seed,
+                       "base seed, 0..2^64-1: re-derives every component seed (default: the scenario's)",
+                       &cli.seed_given);
   cmd->add_option("--out", cli.out, "output directory for logs (CSV, JSON lines, summary, SVG)");
   cmd->add_flag("--quiet", cli.quiet, "no event lines, only the summary");
   cmd->add_flag("--report", cli.report, "also write the mission report OUT/report.html");
@@ -30,20 +29,54 @@ void add_run_command(CLI::App& app, RunCli& cli, CLI::App*& cmd) {
   cmd->add_option("--fault", cli.faults,
                   "inject a fault, KEY=VALUE, repeatable: the fields of the scenario's \"faults\" object, e.g. "
                   "modem_loss=0.6, sonar_dropout=[600,120], forged_period_s=30 (docs/reliability.md)");
+  cmd->add_flag("--fail-on-unmet", cli.fail_on_unmet,
+                "exit 1 when the mission was not met (summary.json \"success\" false); default: 0 for any outcome");
+}
+
+void add_check_command(CLI::App& app, CheckCli& cli, CLI::App*& cmd) {
+  cmd = app.add_subcommand("check",
+                           "check scenario files against their world without running them; print each resolved "
+                           "(base chain merged, every default written out) as JSON");
+  cmd->add_option("--scenario", cli.scenarios, "scenario JSON file(s)")->required();
+  cmd->add_flag("--quiet", cli.quiet, "print only the verdicts (stderr), not the resolved scenarios");
+}
+
+int check_command(const CheckCli& cli) {
+  int code = cli::kExitOk;
+  for (const std::string& file : cli.scenarios) {
+    const LoadResult r = load_scenario(file);
+    for (const std::string& w : r.warnings) std::fprintf(stderr, "rdv-sim check: warning: %s\n", w.c_str());
+    if (!r.scenario) {
+      std::fprintf(stderr, "rdv-sim check: refused: %s\n", r.error.c_str());
+      code = cli::kExitInput;
+      continue;
+    }
+    if (!cli.quiet) std::fputs(r.resolved_json.c_str(), stdout);
+    std::fprintf(stderr, "rdv-sim check: %s: ok (%s)\n", file.c_str(), r.scenario->name.c_str());
+  }
+  return code;
 }
 
 int run_command(const RunCli& cli) {
   LoadResult loaded = load_scenario(cli.scenario);
+  for (const std::string& w : loaded.warnings) std::fprintf(stderr, "rdv-sim: warning: %s\n", w.c_str());
   if (!loaded.scenario) {
     std::fprintf(stderr, "rdv-sim: bad scenario: %s\n", loaded.error.c_str());
-    return 2;
+    return cli::kExitInput;
   }
   Scenario s = *loaded.scenario;
-  if (cli.seed_given) reseed(s, cli.seed);
+  if (cli.seed_given) {
+    reseed(s, cli.seed);
+    // The obstacles are drawn from the seed: placed again at this one before anything runs.
+    if (std::string seed_error; !check_obstacle_seeds(s, {cli.seed}, seed_error)) {
+      std::fprintf(stderr, "rdv-sim: bad scenario: %s\n", seed_error.c_str());
+      return cli::kExitInput;
+    }
+  }
   if (!cli.algo.empty()) set_algorithm(s, cli.algo);
   if (std::string fault_error; !apply_fault_options(s, cli.faults, fault_error)) {
     std::fprintf(stderr, "rdv-sim: bad fault option: %s\n", fault_error.c_str());
-    return 2;
+    return cli::kExitInput;
   }
   RunOptions opt;
   opt.out_dir = cli.out;
@@ -53,9 +86,9 @@ int run_command(const RunCli& cli) {
               s.algorithm.c_str(), static_cast<unsigned long long>(s.seed), cli.out.c_str());
   std::string error;
   const RunSummary r = run_mission(s, opt, error);
-  if (r.outcome == "init_failed") {
+  if (r.outcome == "init_failed") {  // the world refused the scenario (map, parameters, firmware init)
     std::fprintf(stderr, "rdv-sim: %s\n", error.c_str());
-    return 2;
+    return cli::kExitInput;
   }
   std::printf("\nsummary: %s\n", r.outcome.c_str());
   std::printf("  rendezvous: Tr %.0f s (mission time %.0f s) +- %.0f s; ", s.rendezvous.tr_s, r.tr_abs_s, r.eps_s);
@@ -93,13 +126,18 @@ int run_command(const RunCli& cli) {
   std::printf("  logs: %s/ (summary.json, events.jsonl, *.csv, map.svg, log.txt)\n", cli.out.c_str());
   if (cli.report) {  // the mission report (sil/report)
     std::string report_error;
-    if (!report::write_report(cli.out, report_error)) {
+    if (!report::write_report(cli.out, report_error)) {  // of the files this run has just written
       std::fprintf(stderr, "rdv-sim: report: %s\n", report_error.c_str());
-      return 2;
+      return cli::kExitInternal;
     }
     std::printf("  report: %s/report.html\n", cli.out.c_str());
   }
-  return 0;
+  if (cli.fail_on_unmet && !r.success) {
+    std::fprintf(stderr, "rdv-sim: the mission was not met (outcome %s): exit %d (--fail-on-unmet)\n",
+                 r.outcome.c_str(), cli::kExitUnmet);
+    return cli::kExitUnmet;
+  }
+  return cli::kExitOk;
 }
 
 }  // namespace rdv::sil::run

@@ -1,4 +1,6 @@
-// sil/run/run_main.hpp — `rdv-sim run`: one mission from a scenario file.
+// sil/run/run_main.hpp — `rdv-sim run`: one mission from a scenario file; `rdv-sim check`: the
+// scenario files checked (sil/run/scenario_check.hpp) and printed resolved, nothing flown.
+// Exit codes: sil/common/cli.hpp (README.md, "Exit codes").
 #pragma once
 #include <cstdint>
 #include <string>
@@ -20,9 +22,18 @@ struct RunCli {
   bool report = false;                 // also write DIR/report.html (sil/report)
   bool fp_traps = fp_traps_default();  // --fp-traps / --no-fp-traps; default on in Debug builds
   std::vector<std::string> faults;     // --fault KEY=VALUE items (issue 7)
+  bool fail_on_unmet = false;          // exit 1 when the mission was not met (summary.json "success")
 };
 
 void add_run_command(CLI::App& app, RunCli& cli, CLI::App*& cmd);
 int run_command(const RunCli& cli);
+
+struct CheckCli {
+  std::vector<std::string> scenarios;
+  bool quiet = false;  // the verdicts only, not the resolved scenarios
+};
+
+void add_check_command(CLI::App& app, CheckCli& cli, CLI::App*& cmd);
+int check_command(const CheckCli& cli);
 
 }  // namespace rdv::sil::run

@@ -10,6 +10,7 @@
 #include "firmware/core/rng.hpp"
 #include "sil/common/format.hpp"
 #include "sil/run/json_fields.hpp"
+#include "sil/run/scenario_check.hpp"
 
 namespace rdv::sil::run {
 namespace {
@@ -262,7 +263,8 @@ LoadResult load_scenario_text(const std::string& text, const std::string& path) 
   try {
     Scenario s;
     s.file = path;
-    Fields top(j, "");
+    nlohmann::json resolved = nlohmann::json::object();
+    Fields top(j, "", &resolved);
     s.name = top.text("name", std::filesystem::path(path).stem().string());
     s.description = top.text("description", "");
     s.instance_key = top.text("instance_key", "");
@@ -284,6 +286,7 @@ LoadResult load_scenario_text(const std::string& text, const std::string& path) 
 
     Fields fo = top.object("follower");
     s.follower.start = fo.has("start") ? vec3(fo, "start", kBig) : s.follower.start;
+    fo.record("start", s.follower.start);
     s.follower.heading_deg = fo.number("heading_deg", 0.0, -360.0, 360.0);
     s.follower.loiter_radius_m = fo.number("loiter_radius_m", s.follower.loiter_radius_m, 5.0, 5000.0);
     s.follower.evade_distance_m = fo.number("evade_distance_m", s.follower.evade_distance_m, -1.0, 5000.0);
@@ -310,6 +313,7 @@ LoadResult load_scenario_text(const std::string& text, const std::string& path) 
       throw ScenarioError(r.path() + ".new_request_time_s",  // the leader moves a rendezvous it has asked for
                           "must not be before request_time_s (" + fixed(s.rendezvous.request_time_s, 1) + " s)");
     if (r.has("new_point")) s.rendezvous.new_point = vec3(r, "new_point", kBig);
+    r.record("new_point", s.rendezvous.new_point);
     s.rendezvous.new_tr_s = r.number("new_tr_s", 0.0, -86400.0, 86400.0);
     r.finish();
 
@@ -365,6 +369,9 @@ LoadResult load_scenario_text(const std::string& text, const std::string& path) 
     top.finish();
 
     if (!set_algorithm(s, s.algorithm)) throw ScenarioError("planner.algorithm", "unknown");
+    // The world's rules (sil/run/scenario_check.hpp): a scenario that cannot be flown is refused here.
+    resolved["rendezvous"]["point"] = check_world(s, out.warnings);
+    out.resolved_json = resolved.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
     out.scenario = std::move(s);
   } catch (const ScenarioError& e) {
     out.error = path + ": " + e.field_path + ": " + e.why;

@@ -1,6 +1,8 @@
 // sil/run/scenario.hpp — one SIL scenario, read from a JSON file with every parameter and seed
 // (docs/scenarios.md). Strict: an unknown field, a wrong type or a value out of range is an
-// error naming the file, the field and the reason (the CLI exits with code 2).
+// error naming the file, the field and the reason (the CLI exits with code 2); so is a scenario
+// that cannot be flown in the world it describes (sil/run/scenario_check.hpp). The defaults
+// alone make a mission that flies on the default map (scenario 4's geometry).
 #pragma once
 #include <array>
 #include <cstdint>
@@ -35,14 +37,16 @@ struct RendezvousSpec {
   double new_tr_s = 0.0;
 };
 
+// The defaults of the leader and the follower are scenario 4's (scenarios/scenario4.json), so
+// that {"name": "x"} flies on the default map: a start in open water and a pattern clear of land.
 struct LeaderSpec {
-  double centre_north_m = 2500.0, centre_east_m = 2500.0;
-  double length_m = 600.0, width_m = 300.0, course_deg = 0.0;
+  double centre_north_m = 3000.0, centre_east_m = 900.0;
+  double length_m = 400.0, width_m = 200.0, course_deg = 90.0;
   double speed_mps = 1.5, depth_m = 30.0;
 };
 
 struct FollowerSpec {
-  std::array<double, 3> start{500.0, 500.0, 30.0};
+  std::array<double, 3> start{1000.0, 2450.0, 30.0};
   double heading_deg = 0.0;
   double loiter_radius_m = 150.0;
   double evade_distance_m = 60.0;  // firmware MissionConfig::evade_distance_m (docs/mission.md)
@@ -78,9 +82,16 @@ struct Scenario {
 
 struct LoadResult {
   std::optional<Scenario> scenario;
-  std::string error;  // "<file>: <field>: <reason>"
+  std::string error;                  // "<file>: <field>: <reason>"
+  std::vector<std::string> warnings;  // "<file>: <field>: <what>": runs, but the firmware must refuse it
+  // The scenario as read (`rdv-sim check`): its base chain merged and every field written out,
+  // given or default (component seeds derived, the default rendezvous point computed); loaded
+  // again it is the same scenario. JSON, indented.
+  std::string resolved_json;
 };
 
+// Reads the file with the strict reader, then checks it against its world (check_world in
+// sil/run/scenario_check.hpp): one of `scenario` or `error`.
 LoadResult load_scenario(const std::string& path);
 // The same from the file's text; `path` names it in errors and resolves relative map files.
 LoadResult load_scenario_text(const std::string& text, const std::string& path);

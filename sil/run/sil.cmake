@@ -1,8 +1,8 @@
-# sil/run: scenarios (strict JSON) and one mission run: the world built from a scenario, the
-# leader's script, the truth monitor, the run's log and recorder, and the lockstep loop that
+# sil/run: scenarios (strict JSON, checked against their world: scenario_check.cpp) and one
+# mission run: the world built from a scenario, the leader's script, the truth monitor, the run's log and recorder, and the lockstep loop that
 # drives them (runner.cpp); wired into rdv-sim as `run`.
 find_package(nlohmann_json CONFIG REQUIRED)
-add_library(rdv_sil_run STATIC run/json_fields.cpp run/scenario.cpp run/run_log.cpp run/fp_traps.cpp run/world.cpp
+add_library(rdv_sil_run STATIC run/json_fields.cpp run/scenario.cpp run/scenario_check.cpp run/run_log.cpp run/fp_traps.cpp run/world.cpp
   run/leader_script.cpp run/truth_monitor.cpp run/run_recorder.cpp run/runner.cpp)
 target_include_directories(rdv_sil_run PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rdv_sil_run PUBLIC rdv_sil_sim rdv_sil_maps rdv_sil_ocean_currents rdv_sil_ocean_obstacles rdv_sil_geo

@@ -4,10 +4,13 @@
 #include <cmath>
 #include <exception>
 #include <filesystem>
+#include <stdexcept>
 #include <vector>
 
 #include "firmware/core/fmath.hpp"
+#include "sil/common/format.hpp"
 #include "sil/run/fp_traps.hpp"
+#include "sil/run/json_fields.hpp"
 
 namespace rdv::sil::run {
 namespace {
@@ -24,51 +27,18 @@ std::string resolve(const std::string& file, const std::string& scenario_file) {
 }
 
 bool build_map(World& w, const Scenario& s, std::string& error) {
-  if (s.map.open_water) {
-    w.map.rows = static_cast<std::uint16_t>(std::lround(s.map.size_north_m / s.map.cell_m));
-    w.map.cols = static_cast<std::uint16_t>(std::lround(s.map.size_east_m / s.map.cell_m));
-    w.map.cell_m = s.map.cell_m;
-    w.map.meta.cell_m = s.map.cell_m;
-    w.map.meta.rows = w.map.rows;
-    w.map.meta.cols = w.map.cols;
-    w.map.meta.name = "open_water";
-    w.map.water.assign(static_cast<std::size_t>(w.map.rows) * w.map.cols, 255);
-  } else {
-    maps::Loaded<maps::LoadedMap> m = maps::load_map(resolve(s.map.file, s.file));
-    if (!m.ok()) {
-      error = s.file + ": map.file: " + m.error();
-      return false;
-    }
-    w.map = std::move(m.value());
-  }
-  if (w.truth_coast->init(w.map.view()) != Status::Ok) {
-    error = s.file + ": map: the raster was refused by the coast map (size or cell)";
-    return false;
-  }
-  return true;
+  std::string field, reason;
+  if (load_world_map(s, w.map, *w.truth_coast, field, reason)) return true;
+  error = s.file + ": " + field + ": " + reason;
+  return false;
 }
 
 // The leader's pattern, phased so that the leader is at its first corner at the rendezvous time,
 // and the rendezvous point (given, or where the leader will then be).
 void build_leader(World& w, const Scenario& s) {
   w.tr_abs_s = s.rendezvous.request_time_s + s.rendezvous.tr_s;
-  sim::LeaderParams lp;
-  lp.corners =
-      sim::LeaderParams::rectangle_corners(Eigen::Vector2d(s.leader.centre_north_m, s.leader.centre_east_m),
-                                           s.leader.length_m, s.leader.width_m, s.leader.course_deg * fm::kPi / 180.0);
-  lp.speed_mps = s.leader.speed_mps;
-  lp.depth_m = s.leader.depth_m;
-  w.leader = std::make_unique<sim::Leader>(lp);
-  const double per = w.leader->perimeter_m();
-  const double travelled = std::fmod(lp.speed_mps * std::max(0.0, w.tr_abs_s), per);
-  lp.start_offset_m = std::fmod(per - travelled, per);
-  w.leader = std::make_unique<sim::Leader>(lp);
-  if (s.rendezvous.point) {
-    w.rendezvous_point = *s.rendezvous.point;
-  } else {
-    const Eigen::Vector3d p = w.leader->state_at(std::max(0.0, w.tr_abs_s)).position_m;
-    w.rendezvous_point = {p.x(), p.y(), p.z()};
-  }
+  w.leader = std::make_unique<sim::Leader>(phased_leader(s, w.tr_abs_s));
+  w.rendezvous_point = first_rendezvous_point(s, *w.leader, w.tr_abs_s);
 }
 
 // Currents and their forecast, obstacles, the modem channel (with the channel faults) and the
@@ -87,18 +57,7 @@ void build_ocean_and_sensors(World& w, const Scenario& s, double extent_n, doubl
     w.forecast.v_mps.assign(n, 0.0f);
     w.forecast.w_mps.assign(n, 0.0f);
   }
-  std::vector<ObstacleTruthParams> groups = s.obstacles;
-  for (ObstacleTruthParams& g : groups) {
-    g.start_m = Vec3d(s.follower.start[0], s.follower.start[1], s.follower.start[2]);
-    g.destination_m = Vec3d(w.rendezvous_point[0], w.rendezvous_point[1], w.rendezvous_point[2]);
-    g.north_min_m = 0.0;
-    g.north_max_m = extent_n;
-    g.east_min_m = 0.0;
-    g.east_max_m = extent_e;
-    g.depth_min_m = 0.0;
-    g.depth_max_m = s.depth_max_m;
-  }
-  w.obstacles = std::make_unique<ObstacleTruth>(groups);
+  w.obstacles = place_obstacles(obstacle_groups(s, w.rendezvous_point, extent_n, extent_e));
   sim::ModemChannelParams mp = s.modem;
   if (s.faults.modem_loss > 0.0) mp.extra_loss_probability = std::max(mp.extra_loss_probability, s.faults.modem_loss);
   if (s.faults.burst_rate > 0.0) {  // bursts that lose every frame, of the given mean length
@@ -193,6 +152,86 @@ bool build_firmware(World& w, const Scenario& s, const RunOptions& opt, std::str
 }
 
 }  // namespace
+
+bool load_world_map(const Scenario& s, maps::LoadedMap& map, world::CoastMap& coast, std::string& field,
+                    std::string& reason) {
+  if (s.map.open_water) {
+    map.rows = static_cast<std::uint16_t>(std::lround(s.map.size_north_m / s.map.cell_m));
+    map.cols = static_cast<std::uint16_t>(std::lround(s.map.size_east_m / s.map.cell_m));
+    map.cell_m = s.map.cell_m;
+    map.meta.cell_m = s.map.cell_m;
+    map.meta.rows = map.rows;
+    map.meta.cols = map.cols;
+    map.meta.name = "open_water";
+    map.water.assign(static_cast<std::size_t>(map.rows) * map.cols, 255);
+  } else {
+    maps::Loaded<maps::LoadedMap> m = maps::load_map(resolve(s.map.file, s.file));
+    if (!m.ok()) {
+      field = "map.file";
+      reason = m.error();
+      return false;
+    }
+    map = std::move(m.value());
+  }
+  if (coast.init(map.view()) != Status::Ok) {
+    field = "map";
+    reason = "the raster was refused by the coast map (size or cell)";
+    return false;
+  }
+  return true;
+}
+
+sim::LeaderParams phased_leader(const Scenario& s, double tr_abs_s) {
+  sim::LeaderParams lp;
+  lp.corners =
+      sim::LeaderParams::rectangle_corners(Eigen::Vector2d(s.leader.centre_north_m, s.leader.centre_east_m),
+                                           s.leader.length_m, s.leader.width_m, s.leader.course_deg * fm::kPi / 180.0);
+  lp.speed_mps = s.leader.speed_mps;
+  lp.depth_m = s.leader.depth_m;
+  const double per = sim::Leader(lp).perimeter_m();
+  const double travelled = std::fmod(lp.speed_mps * std::max(0.0, tr_abs_s), per);
+  lp.start_offset_m = std::fmod(per - travelled, per);
+  return lp;
+}
+
+std::array<double, 3> first_rendezvous_point(const Scenario& s, const sim::Leader& leader, double tr_abs_s) {
+  if (s.rendezvous.point) return *s.rendezvous.point;
+  const Eigen::Vector3d p = leader.state_at(std::max(0.0, tr_abs_s)).position_m;
+  return {p.x(), p.y(), p.z()};
+}
+
+std::vector<ObstacleTruthParams> obstacle_groups(const Scenario& s, const std::array<double, 3>& point, double extent_n,
+                                                 double extent_e) {
+  std::vector<ObstacleTruthParams> groups = s.obstacles;
+  for (ObstacleTruthParams& g : groups) {
+    g.start_m = Vec3d(s.follower.start[0], s.follower.start[1], s.follower.start[2]);
+    g.destination_m = Vec3d(point[0], point[1], point[2]);
+    g.north_min_m = 0.0;
+    g.north_max_m = extent_n;
+    g.east_min_m = 0.0;
+    g.east_max_m = extent_e;
+    g.depth_min_m = 0.0;
+    g.depth_max_m = s.depth_max_m;
+  }
+  return groups;
+}
+
+std::unique_ptr<ObstacleTruth> place_obstacles(const std::vector<ObstacleTruthParams>& groups) {
+  auto truth = std::make_unique<ObstacleTruth>();
+  for (std::size_t i = 0; i < groups.size(); ++i) {
+    try {
+      truth->add(groups[i]);  // as ObstacleTruth(groups) does, one group at a time: the same draws
+    } catch (const std::invalid_argument& e) {
+      const ObstacleTruthParams& g = groups[i];
+      throw ScenarioError(
+          "obstacles[" + std::to_string(i) + "]",
+          std::string(e.what()) + " (start-point distance " + general((g.destination_m - g.start_m).norm(), 6) +
+              " m; each obstacle keeps its radius + 2 sigma0 + keep_clear_m = up to " +
+              general(g.radius_max_m + 2.0 * g.sigma0_max_m + g.keep_clear_m, 6) + " m from both, inside the volume)");
+    }
+  }
+  return truth;
+}
 
 Eigen::Vector3d World::current_at(double north_m, double east_m, double depth_m) const {
   if (!currents) return Eigen::Vector3d::Zero();

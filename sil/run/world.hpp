@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -81,5 +82,22 @@ struct World {
 // Builds the world of `s`: logs go to opt.out_dir (quiet: not on stdout), the firmware's init runs
 // under opt.fp_traps. On a setup error: nullptr and `error` ("<scenario file>: <what>").
 std::unique_ptr<World> build_world(const Scenario& s, const RunOptions& opt, std::string& error);
+
+// The parts of the world that the scenario's load-time check (sil/run/scenario_check.hpp) needs
+// as well, made by the same code for the run and for the check: what is checked is what flies.
+// The map file (or the open-water raster) and its truth coast field. On failure: false with
+// `field` ("map.file" or "map") and `reason`.
+bool load_world_map(const Scenario& s, maps::LoadedMap& map, world::CoastMap& coast, std::string& field,
+                    std::string& reason);
+// The leader's pattern, phased so that the leader is at its first corner at mission time tr_abs_s.
+sim::LeaderParams phased_leader(const Scenario& s, double tr_abs_s);
+// The first request's point: the scenario's, or where `leader` is at tr_abs_s.
+std::array<double, 3> first_rendezvous_point(const Scenario& s, const sim::Leader& leader, double tr_abs_s);
+// The scenario's obstacle groups, placed between the start and `point` in the volume (the map's
+// extent, depth 0 .. depth_max_m).
+std::vector<ObstacleTruthParams> obstacle_groups(const Scenario& s, const std::array<double, 3>& point, double extent_n,
+                                                 double extent_e);
+// Draws the groups in order; a group that cannot be placed throws ScenarioError("obstacles[i]", why).
+std::unique_ptr<ObstacleTruth> place_obstacles(const std::vector<ObstacleTruthParams>& groups);
 
 }  // namespace rdv::sil::run

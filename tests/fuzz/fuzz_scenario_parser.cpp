@@ -2,8 +2,10 @@
 // (sil/run/scenario.hpp). Each input is parsed in memory by load_scenario_text, the parser that
 // load_scenario calls once it has read the file (so no temporary file per input).
 // Properties (FUZZ_CHECK): load_scenario_text never throws or crashes; it returns exactly one of a
-// scenario or an error, and the error names the file ("<file>: ..."); an accepted scenario
-// survives reseed and set_algorithm with its own algorithm.
+// scenario or an error, and the error names the file ("<file>: ..."); warnings name it too; an
+// accepted scenario (strict reader and world check, sil/run/scenario_check.hpp) has a resolved
+// form that loads again to the same resolved form, and survives reseed and set_algorithm with
+// its own algorithm.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -21,6 +23,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     FUZZ_CHECK(r.error.rfind(path + ": ", 0) == 0);
     return 0;
   }
+  for (const std::string& w : r.warnings) FUZZ_CHECK(w.rfind(path + ": ", 0) == 0);
+  const LoadResult again = load_scenario_text(r.resolved_json, path);
+  FUZZ_CHECK(again.scenario.has_value() && again.resolved_json == r.resolved_json);
   Scenario& s = *r.scenario;
   FUZZ_CHECK(s.file == path);
   const std::string algorithm = s.algorithm;

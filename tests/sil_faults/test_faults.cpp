@@ -285,8 +285,9 @@ TEST(FaultySensors, NavigationJumpAppliesInItsWindow) {
 TEST_GROUP_BASE(FaultScenario, rdv::test::SilGroup){};
 
 TEST(FaultScenario, BaseFileAndFaultsObjectAreRead) {
-  const std::string base = write_temp("fault_base.json", R"({"name": "b", "seed": 5, "duration_s": 100,
-      "map": {"open_water": true, "size_north_m": 1000, "size_east_m": 1000}, "rendezvous": {"tr_s": 600}})");
+  const std::string base = write_temp("fault_base.json", R"({"name": "b", "seed": 5, "duration_s": 1000,
+      "map": {"open_water": true, "size_north_m": 1000, "size_east_m": 1000}, "rendezvous": {"tr_s": 600},
+      "follower": {"start": [200, 200, 30]}, "leader": {"centre_north_m": 700, "centre_east_m": 700}})");
   const std::string child = write_temp("fault_child.json", R"({"base": "fault_base.json", "name": "c",
       "rendezvous": {"eps_s": 120}, "faults": {"modem_loss": 0.6, "sonar_dropout": [600, 120], "nav_jump_m": [30, -30]}})");
   (void)base;

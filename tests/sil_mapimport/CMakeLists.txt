@@ -16,15 +16,15 @@ if(RDV_BUILD_SIL)
   set(_data ${PROJECT_SOURCE_DIR}/sil/data)
   set(_maptool $<TARGET_FILE:rdv-maptool>)
   # End to end through the CLI: the shipped GSHHG extract imported at the Reevesby window must
-  # agree with the shipped mask of that window on >= 99 % of cells (`compare` exits 3 if not).
+  # agree with the shipped mask of that window on >= 99 % of cells (`compare` exits 1 if not).
   set(_reev ${_tmp}/cli_reevesby.pgm)
   add_test(NAME sil_mapimport.cli_import_agrees_with_shipped_mask
     COMMAND sh -c "mkdir -p ${_tmp} && ${_maptool} import --input ${_data}/coast/sa_sjb_reevesby_gshhg_f.gpkg --centre 136.272,-34.535 --size-m 3500 --cell-m 10 --out ${_reev} && ${_maptool} compare --a ${_reev} --b ${_data}/maps/sa_sjb_reevesby.pgm --min-agreement 0.99")
   set_tests_properties(sil_mapimport.cli_import_agrees_with_shipped_mask PROPERTIES LABELS "sil;map;mapimport")
 
-  # A bad window gets a nonzero exit and a message naming the problem.
+  # A bad window is an input error: exit 2 (README.md, "Exit codes") and a message naming the problem.
   add_test(NAME sil_mapimport.cli_refuses_window_above_capacity
-    COMMAND sh -c "mkdir -p ${_tmp}; if ${_maptool} import --input ${_data}/coast/sa_sjb_reevesby_gshhg_f.gpkg --centre 136.272,-34.535 --size-m 4000 --cell-m 10 --out ${_tmp}/too_big.pgm 2> ${_tmp}/too_big.err; then exit 1; fi; cat ${_tmp}/too_big.err; grep -q 'rdv-maptool import: window: 400 x 400 = 160000 cells of 10 m is larger than the map capacity' ${_tmp}/too_big.err")
+    COMMAND sh -c "mkdir -p ${_tmp}; ${_maptool} import --input ${_data}/coast/sa_sjb_reevesby_gshhg_f.gpkg --centre 136.272,-34.535 --size-m 4000 --cell-m 10 --out ${_tmp}/too_big.pgm 2> ${_tmp}/too_big.err; rc=$?; cat ${_tmp}/too_big.err; echo exit code $rc; test $rc -eq 2 && grep -q 'rdv-maptool import: window: 400 x 400 = 160000 cells of 10 m is larger than the map capacity' ${_tmp}/too_big.err")
   set_tests_properties(sil_mapimport.cli_refuses_window_above_capacity PROPERTIES LABELS "sil;map;mapimport")
 
   # A site scenario, written from lon/lat positions on the imported map, loads with the strict

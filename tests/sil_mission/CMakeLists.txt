@@ -7,6 +7,15 @@ if(RDV_BUILD_SIL)
   target_compile_definitions(test_missions PRIVATE RDV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     RDV_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+  # The scenario's load-time check against its world (sil/run/scenario_check.hpp): loading only,
+  # fast; MinimalScenarioFlies flies the one minimal mission (about 2 s).
+  rdv_add_cpputest(test_scenario_check SOURCES test_scenario_check.cpp LIBS rdv_sil_run LABELS sil mission)
+  target_compile_definitions(test_scenario_check PRIVATE RDV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # rdv-sim's exit codes (README.md, "Exit codes") and `rdv-sim check`, through the CLI.
+  add_test(NAME sil_mission.cli_exit_codes
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_exit_codes.sh $<TARGET_FILE:rdv-sim> ${PROJECT_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/tmp/cli)
+  set_tests_properties(sil_mission.cli_exit_codes PROPERTIES LABELS "sil;mission" TIMEOUT 120)
   # The leader's script (sil/run/leader_script.hpp) in short open-water missions.
   rdv_add_cpputest(test_leader_script SOURCES test_leader_script.cpp LIBS rdv_sil_run LABELS sil mission)
   target_compile_definitions(test_leader_script PRIVATE RDV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

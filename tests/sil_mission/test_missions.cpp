@@ -141,8 +141,15 @@ TEST(MissionFaults, RequestOnLandIsCancelledWithTheReason) {
         std::string::npos);  // the leader received the cancel with its reason
 }
 
+// The reader refuses a scenario whose Tr is at or before its request (request_in_past.json is
+// among the refused files below), but the firmware must still cancel such a request: the
+// scenario is made in code, past the reader (scenario 4, the request at 200 s for Tr = -150 s).
 TEST(MissionFaults, RequestInThePastIsCancelledWithTheReason) {
-  const RunSummary r = run_sil(must_load(src("tests/sil_mission/data/request_in_past.json")), "");
+  Scenario s = must_load(src("scenarios/scenario4.json"));
+  s.duration_s = 600.0;
+  s.rendezvous.request_time_s = 200.0;
+  s.rendezvous.tr_s = -150.0;
+  const RunSummary r = run_sil(s, "");
   CHECK_EQUAL(std::string("cancelled"), r.outcome);
   CHECK_EQUAL(std::string("rendezvous_time_past"), r.cancel_reason);
   CHECK_EQUAL(0, r.collisions);
@@ -160,6 +167,7 @@ TEST(ScenarioFiles, BadFilesAreRefusedNamingFileFieldAndReason) {
       {"bad_typo.json", "rendezvous.epsilon_s: unknown field"},
       {"bad_range.json", "currents.peak_speed_mps: must be in [0, 5], got -1"},
       {"bad_syntax.json", "not valid JSON"},
+      {"request_in_past.json", "rendezvous.tr_s: must be > 0 s"},  // flown past the reader above
       {"does_not_exist.json", "cannot open the file"},
   };
   for (const Case& c : cases) {
