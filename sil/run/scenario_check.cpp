@@ -87,7 +87,10 @@ void check_start(const Scenario& s, const CheckedWorld& w) {
 
 // Whether the segment a-b touches land, by CoastMap's Lipschitz contract: the clearance along
 // a-b stays >= (c(a) + c(b) - |b - a|_1) / 2, so a segment with c(a) + c(b) >= |b - a|_1 is in
-// water; otherwise it is halved (to a few millimetres on a kilometre leg). `where`: a point on land.
+// water; otherwise it is halved, at most kLandDepth times (to 1 mm on a kilometre leg; at most
+// 2^kLandDepth lookups, for a leg that runs along the coast at almost no clearance). A piece
+// still not certified then counts as touching land. `where`: a point on land.
+constexpr int kLandDepth = 20;
 bool touches_land(const world::CoastMap& m, const Eigen::Vector2d& a, const Eigen::Vector2d& b, double ca, double cb,
                   int depth, Eigen::Vector2d& where) {
   if (ca <= 0.0 || cb <= 0.0) {
@@ -126,7 +129,7 @@ void check_leader(const Scenario& s, const CheckedWorld& w) {
     const Eigen::Vector2d& a = corners[i];
     const Eigen::Vector2d& b = corners[(i + 1) % corners.size()];
     Eigen::Vector2d where;
-    if (touches_land(m, a, b, clearance(a), clearance(b), 24, where))
+    if (touches_land(m, a, b, clearance(a), clearance(b), kLandDepth, where))
       throw ScenarioError("leader",
                           pattern + " crosses land near " + at(where.x(), where.y()) + " (" + w.coast_name() + ")");
   }
