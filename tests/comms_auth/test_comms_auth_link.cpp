@@ -224,6 +224,20 @@ TEST(AuthLink, ForgedTagRejectedCountedNeverDelivered) {
   check_reasons(4, 0, 0);
 }
 
+// The whole 64-bit tag is compared: a forger who got the low half right (a 32-bit guess, or a
+// tag truncated on the way) is still refused, and so is one with only the low half wrong.
+TEST(AuthLink, TagWrongInEitherHalfIsAForgery) {
+  for (const std::uint64_t flip : {0x0000000100000000ull, 0x8000000000000000ull, 0x0000000000000001ull}) {
+    hal::ModemFrame f = sealed(Message::of(a_request()), 30);
+    write_tag(f, tag_bytes_of(f) ^ flip);  // valid CRC
+    deliver(f);
+  }
+  LONGS_EQUAL(0, delivered(link));
+  check_reasons(3, 0, 0);
+  deliver(sealed(Message::of(a_request()), 30));  // the genuine frame still gets in
+  LONGS_EQUAL(1, delivered(link));
+}
+
 TEST(AuthLink, ReplayedCounterRejectedCountedNeverDelivered) {
   const hal::ModemFrame genuine = sealed(Message::of(a_request()), 20);
   deliver(genuine);

@@ -116,6 +116,16 @@ TEST(Scheduler, TaskWhoseBudgetExceedsTimeLeftIsSkippedAndStaysDue) {
   LONGS_EQUAL(1, s.stats(1).skips);
 }
 
+TEST(Scheduler, TaskWhoseBudgetFitsTheTimeLeftExactlyRuns) {
+  // fast takes 7 ms: exactly medium's 3 ms budget is left, so medium runs; slow (4 ms) does not.
+  ctx.cost_us[0] = 7000;
+  Scheduler<Ctx, 3> s(kTable, kLoopHz, clock, log, ctx);
+  run_frames(s, clock, 1);
+  LONGS_EQUAL(1, s.stats(1).runs);
+  LONGS_EQUAL(0, s.stats(1).skips);
+  LONGS_EQUAL(1, s.stats(2).skips);
+}
+
 TEST(Scheduler, SlipCountedWhenATaskRunsAWholePeriodLate) {
   // medium (every 2 frames) is starved for 3 frames, so it runs >= one period after falling due.
   ctx.cost_us[0] = 8000;

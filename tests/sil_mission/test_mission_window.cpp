@@ -3,8 +3,14 @@
 // while one at the point by Tr + eps meets the leader even if the tick that says so comes later.
 // And Transit's sub-state lives in Transit: a re-plan still in flight when a transit ended is not
 // taken up by the next one.
-// The real Mission, planner and guidance in open water (no map, current or tracks); the vehicle is
-// placed by the navigation estimate the test gives each tick.
+// The request rules (MissionRequests): a refused request, or one no feasible path serves, is
+// answered with a cancel naming the reason; a repeat of the request being served changes nothing.
+// The safety rules of the transit (MissionSafety): an obstacle the sonar tracks on the flown path
+// is a predicted violation, re-planned at once; a late but collision-free candidate replaces the
+// colliding path (avoidance), and with none, the vehicle holds clear (evade hold).
+// The real Mission, planner and guidance in open water (no map or current; obstacles only where a
+// test feeds the tracker sonar scans); the vehicle is placed by the navigation estimate the test
+// gives each tick. Each rule here is one of tests/mutations.txt (scripts/mutation-probe.sh).
 #include <cstdint>
 #include <vector>
 
@@ -14,6 +20,7 @@
 #include "firmware/world/coast_map.hpp"
 #include "firmware/world/current_field.hpp"
 #include "firmware/world/obstacle_tracker.hpp"
+#include "tests/world_obstacles/obstacle_scene.hpp"
 
 #include <CppUTest/TestHarness.h>
 
@@ -43,21 +50,22 @@ hal::NavEstimate at(const Vec3f& p) {
   return n;
 }
 
-comms::RendezvousRequest request(std::uint16_t id, const Vec3f& point, float tr_s) {
+comms::RendezvousRequest request(std::uint16_t id, const Vec3f& point, float tr_s, float eps_s = kEps) {
   comms::RendezvousRequest r;
   r.request_id = id;
   r.north_m = point.x();
   r.east_m = point.y();
   r.depth_m = point.z();
   r.rendezvous_time_s = tr_s;
-  r.tolerance_s = kEps;
+  r.tolerance_s = eps_s;
   return r;
 }
 
 struct Window {
   Mission mission{g_planner, g_guidance, g_coast, g_current, g_tracker};
 
-  Window() {
+  explicit Window(std::uint16_t replan_iterations = MissionConfig{}.replan_iterations) {
+    g_tracker = world::ObstacleTracker{};  // no tracks, not ready: only MissionSafety feeds it
     plan::PlannerConfig pc;
     pc.optimizer.algorithm = plan::Algorithm::De;
     pc.optimizer.population = 30;
@@ -69,6 +77,7 @@ struct Window {
     MissionConfig mc;
     mc.volume_max_m = Vec3f(1500.0f, 1500.0f, 200.0f);
     mc.plan_iterations = 40;
+    mc.replan_iterations = replan_iterations;
     CHECK(mission.configure(mc) == Status::Ok);
   }
 
@@ -104,9 +113,13 @@ struct Window {
   template <class P>
   void remember(const P&) {}
   void remember(const WindowTime& w) { t_minus_tr.push_back(w.t_minus_tr_s); }
+  void remember(const ReplanTrigger& r) { replan_reasons.push_back(r.reason); }
+  void remember(const CancelCause& c) { rejected_reasons.push_back(c.reason); }
 
   std::vector<comms::Message> sent;
   std::vector<float> t_minus_tr;
+  std::vector<plan::ReplanReason> replan_reasons;
+  std::vector<comms::CancelReason> rejected_reasons;  // request_rejected and cancel_sent events
 };
 
 bool has(const std::vector<MissionEventType>& v, MissionEventType t) {
@@ -188,4 +201,133 @@ TEST(MissionWindow, ANewTransitDoesNotTakeUpTheLastOnesReplan) {
   CHECK_FALSE(has(ev, MissionEventType::ReplanAccepted));
   CHECK_FALSE(has(ev, MissionEventType::ReplanRejected));
   LONGS_EQUAL(0, w.sent.size());  // no second proceed
+}
+
+// ---------------------------------------------------------------------------------------------
+TEST_GROUP(MissionRequests){};
+
+TEST(MissionRequests, ARefusedRequestIsAnsweredWithACancelNamingTheReason) {
+  Window w;
+  // A point outside the operating volume (north 1500 m at most).
+  w.mission.on_request(request(1, Vec3f(2000.0f, 500.0f, 50.0f), kTr), 0.0f);
+  w.mission.tick(at(kStart), 0.0f);
+  CHECK(w.mission.state() == MissionState::Loiter);
+  CHECK_TRUE(has(w.drain(), MissionEventType::RequestRejected));
+  LONGS_EQUAL(1, w.sent.size());
+  CHECK(w.sent[0].type == comms::MessageType::Cancel);
+  CHECK(w.sent[0].cancel.reason == comms::CancelReason::PointOutsideVolume);
+  LONGS_EQUAL(1, w.sent[0].cancel.request_id);
+  // A rendezvous time already past.
+  w.sent.clear();
+  w.mission.on_request(request(2, kPoint, 50.0f), 100.0f);
+  w.mission.tick(at(kStart), 100.0f);
+  CHECK(w.mission.state() == MissionState::Loiter);
+  w.drain();
+  LONGS_EQUAL(1, w.sent.size());
+  CHECK(w.sent[0].cancel.reason == comms::CancelReason::RendezvousTimePast);
+  LONGS_EQUAL(2, w.sent[0].cancel.request_id);
+}
+
+TEST(MissionRequests, ARequestNoFeasiblePathServesIsCancelledNotFlownLate) {
+  Window w;
+  // 900 m at 2.5 m/s is 360 s; the window closes at 120 s.
+  w.mission.on_request(request(1, Vec3f(1400.0f, 500.0f, 50.0f), 100.0f, 20.0f), 0.0f);
+  w.mission.tick(at(kStart), 0.0f);
+  CHECK(w.mission.state() == MissionState::Planning);
+  while (g_planner.planning()) (void)g_planner.slice();
+  w.mission.tick(at(kStart), 1.0f);
+  const std::vector<MissionEventType> ev = w.drain();
+  CHECK_TRUE(has(ev, MissionEventType::PlanFailed));
+  CHECK_FALSE(has(ev, MissionEventType::PlanAccepted));
+  CHECK(w.mission.state() == MissionState::Loiter);
+  LONGS_EQUAL(1, w.sent.size());  // no proceed: only the cancel
+  CHECK(w.sent[0].type == comms::MessageType::Cancel);
+  CHECK(w.sent[0].cancel.reason == comms::CancelReason::NoFeasiblePath);
+}
+
+TEST(MissionRequests, TheLeadersRepeatOfTheRequestBeingServedChangesNothing) {
+  Window w;
+  w.start_transit();
+  w.mission.on_request(request(1, kPoint, kTr), 10.0f);  // the same request, sent again
+  w.mission.tick(at(kStart), 10.0f);
+  const std::vector<MissionEventType> ev = w.drain();
+  CHECK_FALSE(has(ev, MissionEventType::ReplanStarted));
+  CHECK_FALSE(has(ev, MissionEventType::RequestReceived));
+  CHECK(w.mission.state() == MissionState::Transit);
+  CHECK(w.mission.transit_mode() == TransitMode::Follow);
+  LONGS_EQUAL(0, w.sent.size());
+}
+
+// ---------------------------------------------------------------------------------------------
+namespace {
+
+// The sonar sees a static obstacle of radius `radius_m` at `o` from 100 m south of it, in
+// `scans` pings one second apart ending at `t_end_s`: a confirmed track (confirm_hits = 3).
+void track_obstacle(const Vec3f& o, float radius_m, float t_end_s, int scans = 4) {
+  world::OperatingVolume v;
+  v.north_max_m = v.east_max_m = 1500.0f;
+  v.depth_max_m = 200.0f;
+  CHECK(g_tracker.init(world::ObstacleTrackerConfig{}, v) == Status::Ok);
+  const Vec3d target(o.x(), o.y(), o.z());
+  for (int k = 0; k < scans; ++k) {
+    const double t = static_cast<double>(t_end_s) - (scans - 1 - k);
+    const hal::NavEstimate nav = test::nav_at(o.x() - 100.0, o.y(), o.z(), 0.0f, 0.0f, test::us(t));
+    hal::SonarScan scan;
+    scan.time_us = nav.time_us;
+    scan.contacts[scan.count++] = test::contact_for(target, nav, radius_m);
+    CHECK(g_tracker.update(scan, nav) == Status::Ok);
+  }
+  LONGS_EQUAL(1, g_tracker.confirmed_count());
+}
+
+}  // namespace
+
+TEST_GROUP(MissionSafety){};
+
+// A late but collision-free path beats a punctual collision (Planner::accept_candidate_for_safety):
+// an obstacle appears on the middle of the flown path when every path is already late (the vehicle
+// is still at the start, 500 m = 200 s away, 160 s before Tr with eps 30 s).
+TEST(MissionSafety, AnObstacleOnTheFlownPathIsAvoidedByALateCollisionFreePath) {
+  Window w(200);  // a wider warm search than the default 30 iterations finds the clear path
+  w.start_transit(request(1, kPoint, 210.0f, 30.0f));
+  plan::TrajectoryHistory h;
+  CHECK_TRUE(g_planner.sample_current(plan::WorldView{}, h).ok());
+  track_obstacle(h.position_m[h.samples / 2], 10.0f, 49.0f);
+  w.mission.tick(at(kStart), 50.0f);
+  CHECK_TRUE(has(w.drain(), MissionEventType::ReplanStarted));
+  LONGS_EQUAL(1, w.replan_reasons.size());
+  CHECK_TEXT(w.replan_reasons[0] == plan::ReplanReason::PredictedViolation, plan::to_string(w.replan_reasons[0]));
+  CHECK(w.mission.transit_mode() == TransitMode::Replan);
+  while (g_planner.planning()) (void)g_planner.slice();
+  w.mission.tick(at(kStart), 51.0f);
+  const std::vector<MissionEventType> ev = w.drain();
+  CHECK_TRUE(has(ev, MissionEventType::ReplanRejected));     // late: not feasible ...
+  CHECK_TRUE(has(ev, MissionEventType::AvoidanceAccepted));  // ... but flown, as it is clear
+  CHECK_FALSE(has(ev, MissionEventType::EvadeHold));
+  CHECK(w.mission.transit_mode() == TransitMode::Follow);
+  DOUBLES_EQUAL(0.0, g_planner.current().breakdown.collision, 0.0);
+  CHECK(g_planner.current().breakdown.time_window > 0.0f);
+}
+
+// No path avoids an obstacle sitting on the rendezvous point: the re-plan is refused, its best
+// candidate collides too, and the vehicle, 45 m short of the point, stops following the path
+// and holds clear of the obstacle instead of flying into it.
+TEST(MissionSafety, WhenNoPathAvoidsTheObstacleAheadTheVehicleHoldsClearOfIt) {
+  Window w;
+  w.start_transit(request(1, kPoint, 205.0f, 20.0f));  // 500 m in 185..225 s: nearly straight
+  track_obstacle(kPoint, 15.0f, 9.0f);
+  const Vec3f near(kPoint.x() - 45.0f, kPoint.y(), kPoint.z());
+  (void)g_guidance.update(at(near), nullptr);  // guidance's place on the path (along_m)
+  w.mission.tick(at(near), 10.0f);
+  CHECK_TRUE(has(w.drain(), MissionEventType::ReplanStarted));
+  CHECK(w.mission.state() == MissionState::Transit);
+  while (g_planner.planning()) (void)g_planner.slice();
+  w.mission.tick(at(near), 11.0f);
+  const std::vector<MissionEventType> ev = w.drain();
+  CHECK_TRUE(has(ev, MissionEventType::ReplanRejected));
+  CHECK_FALSE(has(ev, MissionEventType::AvoidanceAccepted));
+  CHECK_TRUE(has(ev, MissionEventType::EvadeHold));
+  // Holding clear; re-planning goes on from the hold (EvadeReplan: a cold re-plan has started).
+  CHECK(w.mission.transit_mode() == TransitMode::Evade || w.mission.transit_mode() == TransitMode::EvadeReplan);
+  CHECK(g_guidance.mode() == GuidanceMode::Hold);
 }

@@ -275,6 +275,26 @@ TEST(CurrentFieldHadcp, PullsEstimateTowardTruthNearVehicleOnly) {
   UNSIGNED_LONGS_EQUAL(0, g_field.stats().cells_rejected);
 }
 
+TEST(CurrentFieldHadcp, ACellNudgesOnlyTheNodesWithinThreeSigma) {
+  // One cell exactly on node (10, 10) (1000 m, 1000 m): the 3-sigma cut is a circle of 3 nodes,
+  // so (12, 12) (distance^2 8) and (13, 10) (9) move, while (13, 11) (10) and (12, 13) (13),
+  // inside the square the spreading visits, do not.
+  const auto nav = nav_at(992.0, 1000.0, 1000000u);
+  rdv::hal::HadcpProfile p;
+  p.time_us = nav.time_us;
+  p.beam_heading_rad = 0.0f;  // north
+  p.depth_m = 100.0f;         // on layer 1
+  p.count = 1;
+  p.cells[0] = rdv::hal::HadcpCell{8.0f, 1.0f, 0.0f, 0.9f};
+  CHECK(g_field.assimilate(p, nav) == Status::Ok);
+  CHECK(g_field.node(10, 10, 1).x() > 0.0f);
+  CHECK(g_field.node(12, 12, 1).x() > 0.0f);
+  CHECK(g_field.node(13, 10, 1).x() > 0.0f);
+  CHECK(g_field.node(13, 11, 1).isZero());
+  CHECK(g_field.node(12, 13, 1).isZero());
+  CHECK(g_field.node(7, 9, 1).isZero());
+}
+
 TEST(CurrentFieldHadcp, CorrectionNeverExceedsGainTimesInnovation) {
   // Constant innovation d everywhere: every node moves by at most gain * d, in d's direction.
   const auto nav = nav_at(1500.0, 1500.0, 1000000u);

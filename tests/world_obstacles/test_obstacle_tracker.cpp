@@ -449,6 +449,28 @@ TEST(ObstacleBadInput, BadScansAndNavigationAreRefused) {
   LONGS_EQUAL(1, g_tracker.stats().contacts_used);
 }
 
+TEST(ObstacleBadInput, AScanPlacedByALostNavigatorIsRefused) {
+  // Every contact is placed from the vehicle's pose: a navigator that claims more than
+  // kMaxNavSigmaM of position sigma (lost), or a heading or pitch of more than two turns, places
+  // nothing.
+  auto nav = nav_at(1000, 1000, 100, 0.0f, 0.0f, us(10), ObstacleTracker::kMaxNavSigmaM * 1.01f);
+  const auto c = contact_for(Vec3d(1100, 1000, 100), nav, 3.0);
+  LONGS_EQUAL(static_cast<int>(Status::InvalidArgument), static_cast<int>(g_tracker.update(scan_of({c}, us(10)), nav)));
+  nav.position_sigma_m = 0.0f;
+  nav.heading_rad = ObstacleTracker::kMaxAngleRad * 1.01f;
+  LONGS_EQUAL(static_cast<int>(Status::InvalidArgument), static_cast<int>(g_tracker.update(scan_of({c}, us(10)), nav)));
+  nav.heading_rad = 0.0f;
+  nav.pitch_rad = -ObstacleTracker::kMaxAngleRad * 1.01f;
+  LONGS_EQUAL(static_cast<int>(Status::InvalidArgument), static_cast<int>(g_tracker.update(scan_of({c}, us(10)), nav)));
+  LONGS_EQUAL(3, g_tracker.stats().scans_rejected);
+  LONGS_EQUAL(0, g_tracker.track_count());
+  // At the limit the navigator is trusted (its sigma widens the contact instead).
+  nav.pitch_rad = 0.0f;
+  nav.position_sigma_m = ObstacleTracker::kMaxNavSigmaM;
+  update_ok(scan_of({c}, us(10)), nav);
+  LONGS_EQUAL(1, g_tracker.track_count());
+}
+
 TEST(ObstacleBadInput, InitRefusesBadConfiguration) {
   static ObstacleTracker t;
   LONGS_EQUAL(static_cast<int>(Status::NotReady), static_cast<int>(t.update(SonarScan{}, nav_at(0, 0, 0, 0, 0, 0))));
