@@ -241,9 +241,10 @@ class Probe:
 
     def ctest(self, regex: str, log: Path) -> tuple[int, list[str]]:
         cmd = ["ctest", "--test-dir", str(self.bdir), "-R", regex, "-LE", "slow", "-j", str(self.args.jobs),
-               "--timeout", str(self.args.timeout)]
+               "--timeout", str(self.args.timeout), "--output-on-failure"]  # the log shows the failed check
         rc = self.run(cmd, log)
-        failed = re.findall(r"^\s*\d+ - (\S+) \(", log.read_text(errors="replace"), re.M)
+        tail = log.read_text(errors="replace").rpartition("The following tests FAILED:")[2]
+        failed = re.findall(r"^\s*\d+ - (\S+) \(", tail, re.M)
         return rc, failed
 
 
@@ -368,6 +369,10 @@ def main() -> int:
     print(f"mutation-probe: {len(muts)} mutations: {counts['caught']} caught, {counts['survived']} survived, "
           f"{counts['stale']} stale, {counts['broken']} broken; {elapsed:.0f} s "
           f"(baseline {t_base:.0f} s); logs in {probe.logs}")
+    for v in ("survived", "stale", "broken"):
+        names = [m.name for m in muts if m.verdict == v]
+        if names:
+            print(f"mutation-probe: {v}: {' '.join(names)}")
     return 0 if counts["caught"] == len(muts) else 1
 
 

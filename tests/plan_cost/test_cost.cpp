@@ -161,6 +161,19 @@ TEST(CostKinematics, NonFiniteInputGivesTheLargestCostNotACrash) {
   CHECK(f.cost.evaluate(x, 3, viol) >= 1e29f);  // wrong dimension
 }
 
+TEST(CostKinematics, FiniteControlsThatOverflowGiveTheLargestCostNotANaN) {
+  // Finite inputs pass the entry checks, but 3e38 m squared overflows: the sums become inf and
+  // NaN, and the assembled cost must still be the largest finite one, never feasible.
+  f.setup(64, WorldView{});
+  f.ctrl[3] = Vec3f(3e38f, -3e38f, 50.0f);
+  const CostBreakdown b = f.cost.evaluate_controls(f.ctrl);
+  CHECK(std::isfinite(b.total));
+  CHECK(b.total >= 1e29f);
+  CHECK(std::isfinite(b.violation));
+  CHECK(b.violation >= 1e29f);
+  CHECK_FALSE(b.feasible);
+}
+
 TEST(CostKinematics, NormaliseInvertsControlPoints) {
   f.setup(64, WorldView{});
   float x[cap::kMaxDims];
