@@ -204,10 +204,15 @@ class Probe:
             return subprocess.run(cmd, cwd=cwd, env=self.env, stdout=out, stderr=subprocess.STDOUT).returncode
 
     def configure(self) -> None:
-        if (self.bdir / "CMakeCache.txt").exists():
-            return
         log = self.logs / "configure.log"
-        if self.run(["cmake", "--preset", self.args.preset], log, cwd=self.scratch) != 0:
+        if not (self.bdir / "CMakeCache.txt").exists():
+            cmd, cwd = ["cmake", "--preset", self.args.preset], self.scratch
+        elif (self.bdir / "build.ninja").exists():
+            # Re-runs CMake only when a synced CMake file changed, so the test list is current.
+            cmd, cwd = ["ninja", "-C", str(self.bdir), "build.ninja"], None
+        else:
+            cmd, cwd = ["cmake", str(self.bdir)], None
+        if self.run(cmd, log, cwd=cwd) != 0:
             die(f"configure of the scratch copy failed: {log}")
 
     def fast_tests(self, regex: str) -> list[str]:

@@ -11,3 +11,6 @@ if(RDV_BUILD_SIL)
             -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/scratch -P ${CMAKE_CURRENT_SOURCE_DIR}/check_fires.cmake)
   set_tests_properties(app.doc_matches_code app.doc_check_fires PROPERTIES LABELS app)
 endif()
+
+# The app's navigation sanity check on minimal HAL fakes (every preset: firmware only, fast).
+rdv_add_cpputest(test_app_navigation SOURCES test_app_navigation.cpp LIBS rdv_fw_app LABELS app)

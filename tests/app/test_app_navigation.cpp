@@ -1,0 +1,142 @@
+// The app's navigation sanity check (VehicleApp::task_navigation): an estimate with a NaN or
+// infinite position or heading is never stored, the last good one stays, and each refusal is
+// counted (sensor_rejections). The real VehicleApp on minimal HAL fakes in open water, a few
+// frames; one of the rules of tests/mutations.txt (scripts/mutation-probe.sh).
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "firmware/app/vehicle_app.hpp"
+
+#include <CppUTest/TestHarness.h>
+
+namespace {
+
+using namespace rdv;
+
+constexpr std::uint16_t kSide = 100;  // 1 km x 1 km of water at 10 m cells
+
+struct Clock final : hal::Clock {
+  hal::TimeUs t = 0;
+  hal::TimeUs now_us() const override { return t; }
+};
+struct Nav final : hal::Navigation {
+  hal::NavEstimate est{};
+  bool latest(hal::NavEstimate& out) override {
+    out = est;
+    return true;
+  }
+};
+struct Sonar final : hal::Sonar {
+  bool poll(hal::SonarScan&) override { return false; }
+};
+struct Hadcp final : hal::Hadcp {
+  bool poll(hal::HadcpProfile&) override { return false; }
+};
+struct Modem final : hal::Modem {
+  bool receive(hal::ModemFrame&) override { return false; }
+  bool transmit(const hal::ModemFrame&) override { return true; }
+};
+struct Autopilot final : hal::Autopilot {
+  void command(const hal::AutopilotSetpoint&) override {}
+};
+struct Log final : hal::LogSink {
+  void write(hal::LogLevel, const char*, const char*) override {}
+};
+struct Data final : hal::MissionData {
+  std::uint8_t water[kSide * kSide];
+  float u[4 * 4 * 2] = {}, v[4 * 4 * 2] = {}, w[4 * 4 * 2] = {};
+  Data() {
+    for (std::uint8_t& c : water) c = 255;
+  }
+  hal::MapView map() const override {
+    hal::MapView m;
+    m.water = water;
+    m.rows = kSide;
+    m.cols = kSide;
+    m.cell_m = 10.0f;
+    m.origin_north_m = kSide * 10.0f;
+    return m;
+  }
+  hal::CurrentForecastView current_forecast() const override {
+    hal::CurrentForecastView f;
+    f.u_mps = u;
+    f.v_mps = v;
+    f.w_mps = w;
+    f.nx = 4;
+    f.ny = 4;
+    f.nz = 2;
+    f.spacing_xy_m = 300.0f;
+    f.spacing_z_m = 200.0f;
+    return f;
+  }
+  std::size_t load(std::uint16_t, std::uint8_t*, std::size_t) override { return 0; }
+  bool store(std::uint16_t, const std::uint8_t*, std::size_t) override { return true; }
+};
+
+// Static storage, as on the vehicle (the app holds the coast map and the planner).
+Clock g_clock;
+Nav g_nav;
+Sonar g_sonar;
+Hadcp g_hadcp;
+Modem g_modem;
+Autopilot g_ap;
+Log g_log;
+Data g_data;
+app::VehicleApp g_app(app::VehicleHal{g_clock, g_nav, g_sonar, g_hadcp, g_modem, g_ap, g_log, g_data});
+
+void run_frames(int n) {
+  for (int f = 0; f < n; ++f) {
+    g_clock.t += 1000000u / app::VehicleApp::kLoopHz;
+    g_nav.est.time_us = g_clock.t;
+    g_app.run_frame();
+  }
+}
+
+}  // namespace
+
+TEST_GROUP(AppNavigation){};
+
+TEST(AppNavigation, ANonFiniteEstimateIsRefusedAndTheLastGoodOneStays) {
+  app::AppConfig c;
+  c.planner.limits.depth_max_m = 200.0f;
+  c.mission.volume_max_m = Vec3f(1000.0f, 1000.0f, 200.0f);
+  c.mission.loiter_centre_m = Vec3f(500.0f, 500.0f, 20.0f);
+  c.mission.loiter_radius_m = 50.0f;
+  CHECK(g_app.init(c) == Status::Ok);
+  g_nav.est.north_m = 400.0;
+  g_nav.est.east_m = 300.0;
+  g_nav.est.depth_m = 20.0;
+  g_nav.est.heading_rad = 0.5f;
+  g_nav.est.valid = true;
+  run_frames(5);
+  DOUBLES_EQUAL(400.0, g_app.nav().north_m, 0.0);
+  LONGS_EQUAL(0, g_app.sensor_rejections());
+  // Each field in turn goes bad (the navigator still says valid): nothing of it is stored.
+  const double inf = std::numeric_limits<double>::infinity();
+  std::uint32_t refused = 0;
+  for (int field = 0; field < 4; ++field) {
+    hal::NavEstimate bad = g_nav.est;
+    bad.north_m = 410.0;  // would move the vehicle if it were taken
+    if (field == 0) bad.north_m = std::nan("");
+    if (field == 1) bad.east_m = inf;
+    if (field == 2) bad.depth_m = -inf;
+    if (field == 3) bad.heading_rad = std::nanf("");
+    const hal::NavEstimate good = g_nav.est;
+    g_nav.est = bad;
+    const std::uint32_t before = g_app.sensor_rejections();
+    run_frames(1);
+    CHECK(g_app.sensor_rejections() > before);
+    refused += g_app.sensor_rejections() - before;
+    DOUBLES_EQUAL(400.0, g_app.nav().north_m, 0.0);
+    DOUBLES_EQUAL(300.0, g_app.nav().east_m, 0.0);
+    DOUBLES_EQUAL(20.0, g_app.nav().depth_m, 0.0);
+    DOUBLES_EQUAL(0.5, g_app.nav().heading_rad, 0.0);
+    g_nav.est = good;
+  }
+  LONGS_EQUAL(refused, g_app.sensor_rejections());
+  // A good estimate is taken again.
+  g_nav.est.north_m = 420.0;
+  run_frames(1);
+  DOUBLES_EQUAL(420.0, g_app.nav().north_m, 0.0);
+}
