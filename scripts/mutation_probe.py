@@ -27,12 +27,16 @@ starting with `#` is a comment. The value is everything after the colon and one 
 the end of the line (trailing blanks dropped), taken literally: no quoting, no escapes. A text
 of several lines continues on `find+:` (or `repl+:`) lines, each adding a newline and its value.
 
-  name: mission.early_met              unique; --only selects by it
-  file: firmware/mission/mission.cpp   relative to the tree's root
-  find: if (now_s >= tr - eps) {       the exact text to replace; must occur exactly once
-  repl: if (now_s >= -1e30f) {         its replacement (may be empty: the text is deleted)
-  test: ^test_mission_window\\.         the CTest regex (ctest -R) of the tests that must catch it
-  why: Waiting declares met at once    optional: what rule the mutation breaks
+  name: mission.early_arrival_met_at_once
+  file: firmware/mission/mission.cpp
+  find: if (now_s >= tr - eps) {
+  repl: if (now_s >= tr - eps - 1e30f) {
+  test: ^test_mission_window\\.
+  why: an early arrival waits for the window to open (Tr - eps) before declaring met
+
+name is unique (--only selects by it); file is relative to the tree's root; find is the exact
+text to replace and must occur exactly once; repl replaces it (empty: the text is deleted); test
+is the CTest regex (ctest -R) of the fast tests that must catch it; why (optional) is the rule.
 """
 from __future__ import annotations
 

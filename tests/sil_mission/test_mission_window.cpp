@@ -114,12 +114,10 @@ struct Window {
   void remember(const P&) {}
   void remember(const WindowTime& w) { t_minus_tr.push_back(w.t_minus_tr_s); }
   void remember(const ReplanTrigger& r) { replan_reasons.push_back(r.reason); }
-  void remember(const CancelCause& c) { rejected_reasons.push_back(c.reason); }
 
   std::vector<comms::Message> sent;
   std::vector<float> t_minus_tr;
   std::vector<plan::ReplanReason> replan_reasons;
-  std::vector<comms::CancelReason> rejected_reasons;  // request_rejected and cancel_sent events
 };
 
 bool has(const std::vector<MissionEventType>& v, MissionEventType t) {
