@@ -4,6 +4,7 @@
 #include "firmware/core/math.hpp"
 #include "firmware/core/ring_buffer.hpp"
 #include "firmware/core/rng.hpp"
+#include "firmware/core/simd.hpp"
 #include "firmware/core/static_vector.hpp"
 #include "firmware/core/status.hpp"
 #include "firmware/core/text.hpp"

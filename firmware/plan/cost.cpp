@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "firmware/core/fmath.hpp"
+#include "firmware/core/simd.hpp"
 
 namespace rdv::plan {
 namespace {
@@ -35,6 +36,11 @@ inline float sq(float v) { return v * v; }
 inline float excess_sq(float value, float limit) {  // max(0, |value| - limit)^2 / limit^2
   const float e = std::fabs(value) - limit;
   return e > 0.0f ? (e * e) / (limit * limit) : 0.0f;
+}
+// excess_sq in four lanes (the same operations).
+inline simd::F4 excess_sq4(simd::F4 value, float limit) {
+  const simd::F4 e = simd::abs(value) - limit;
+  return simd::select(e > 0.0f, (e * e) / (limit * limit), simd::splat(0.0f));
 }
 
 }  // namespace
@@ -196,12 +202,15 @@ CostBreakdown RendezvousCost::run(const float* x, TrajectoryHistory* history) {
 // Per-evaluation arrays (never outlive one run_controls).
 struct RendezvousCost::Scratch {
   std::uint16_t samples = 0;
-  Vec3f p[cap::kMaxSamples];        // B-spline samples
-  float t_at[cap::kMaxSamples];     // time since X0 at each sample
-  float coast_d[cap::kMaxSamples];  // coast clearance at each sample (1e30: no coast)
+  Vec3f p[cap::kMaxSamples];                    // B-spline samples
+  float t_at[cap::kMaxSamples + simd::kLanes];  // time since X0 at each sample (padded, as px)
+  float coast_d[cap::kMaxSamples];              // coast clearance at each sample (1e30: no coast)
   // Per segment, CoastMap::lipschitz_length_m of its horizontal extent; -1 for a segment too
   // short to fly, which the coast test skips. Written by the kinematics pass, which has d at hand.
   float coast_len[cap::kMaxSamples];
+  // The samples again, one array per axis and padded with the last sample to whole lane groups:
+  // the kinematics pass loads four consecutive segments' ends from them.
+  float px[cap::kMaxSamples + simd::kLanes], py[cap::kMaxSamples + simd::kLanes], pz[cap::kMaxSamples + simd::kLanes];
 };
 
 // Per-evaluation running sums, apart from Scratch: the samples' address is handed to the
@@ -238,17 +247,12 @@ struct RendezvousCost::PathChunks {
 // "Kinematics along the path"): the crab-angle ground speed in the current at the midpoint, the
 // body-frame velocities, pitch and yaw rate, and their state-bound terms (Eq. 11, Eq. 14 2nd-5th
 // terms, summed here and averaged in assemble). Returns the segment time.
-[[gnu::always_inline]] inline float RendezvousCost::fly_segment(const Scratch& s, Sums& sum, std::uint16_t k,
-                                                                const Vec3f& d, float len2, bool detail,
+[[gnu::always_inline]] inline float RendezvousCost::fly_segment(Sums& sum, const Vec3f& d, float len2, bool detail,
                                                                 SegmentState& st) const {
   const float len = fm::sqrtf(len2);
   sum.length += len;
   const Vec3f t = d / len;
-  if (world_.current != nullptr) {
-    const Vec3f mid = 0.5f * (s.p[k] + s.p[k + 1]);
-    st.c = world_.current->sample(mid.x(), mid.y(), mid.z());  // Eq. 6, current at the midpoint
-  }
-  const Vec3f& c = st.c;
+  const Vec3f& c = st.c;  // Eq. 6, the current at the midpoint (sampled by the caller)
   // Crab: choose the heading so that V h + c points along t; ground speed along t is
   // s = c.t + sqrt(V^2 - |c - (c.t) t|^2) (docs/model.md).
   const float cpar = c.dot(t);
@@ -281,8 +285,16 @@ struct RendezvousCost::PathChunks {
     st.theta = fm::atan2_fast(sin_th, cos_th);
     sum.sum_pitch += excess_sq(st.theta, limits_.theta_max_rad);
   }
-  // Yaw rate (Eq. 5): heading change between consecutive segments over the time between
-  // their midpoints, the angle wrapped to (-pi, pi] by atan2 of cross and dot products.
+  yaw_rate(sum, cos_psi, sin_psi, dt, detail, st);
+  if (detail) st.psi = fm::atan2_fast(sin_psi, cos_psi);
+  return dt;
+}
+
+// Yaw rate (Eq. 5): heading change between consecutive segments over the time between their
+// midpoints, the angle wrapped to (-pi, pi] by atan2 of cross and dot products; then this
+// segment becomes the previous one.
+[[gnu::always_inline]] inline void RendezvousCost::yaw_rate(Sums& sum, float cos_psi, float sin_psi, float dt,
+                                                            bool detail, SegmentState& st) const {
   if (sum.have_prev) {
     const float cross = sum.prev_cos_psi * sin_psi - sum.prev_sin_psi * cos_psi;
     const float dot = sum.prev_cos_psi * cos_psi + sum.prev_sin_psi * sin_psi;
@@ -295,12 +307,10 @@ struct RendezvousCost::PathChunks {
       sum.sum_yaw += excess_sq(st.r, limits_.r_max_radps);
     }
   }
-  if (detail) st.psi = fm::atan2_fast(sin_psi, cos_psi);
   sum.prev_cos_psi = cos_psi;
   sum.prev_sin_psi = sin_psi;
   sum.prev_dt = dt;
   sum.have_prev = true;
-  return dt;
 }
 
 // Pass 1, kinematics (Eq. 3-8): every segment's time (a segment shorter than a millimetre takes
@@ -317,7 +327,11 @@ struct RendezvousCost::PathChunks {
     float dt = 0.0f;
     s.coast_len[k] = -1.0f;
     if (len2 > kTinySegmentM * kTinySegmentM) {
-      dt = fly_segment(s, sum, k, d, len2, history != nullptr, st);
+      if (world_.current != nullptr) {
+        const Vec3f mid = 0.5f * (s.p[k] + s.p[k + 1]);
+        st.c = world_.current->sample(mid.x(), mid.y(), mid.z());
+      }
+      dt = fly_segment(sum, d, len2, history != nullptr, st);
       s.coast_len[k] = world::CoastMap::lipschitz_length_m(d.x(), d.y());
     }
     s.t_at[k + 1] = s.t_at[k] + dt;
@@ -330,6 +344,96 @@ struct RendezvousCost::PathChunks {
       history->r_radps[k] = st.r;
       history->ground_speed_mps[k] = st.ground;
       history->current_mps[k] = st.c;
+    }
+  }
+}
+
+// The samples one array per axis, padded with the last sample to whole lane groups.
+[[gnu::always_inline]] inline void RendezvousCost::pad_samples(Scratch& s) {
+  const std::uint16_t n = s.samples;
+  for (std::uint16_t k = 0; k < n; ++k) {
+    s.px[k] = s.p[k].x();
+    s.py[k] = s.p[k].y();
+    s.pz[k] = s.p[k].z();
+  }
+  for (std::uint16_t k = n; k < n + simd::kLanes; ++k) {
+    s.px[k] = s.px[n - 1];
+    s.py[k] = s.py[n - 1];
+    s.pz[k] = s.pz[n - 1];
+  }
+}
+
+// Pass 1 without a history (evaluate() and evaluate_detailed without one): the same sums, four
+// segments per step (docs/performance-planner.md, "Lanes"). Every per-segment quantity of
+// fly_segment is computed in one lane each with the same operations in the same order (sqrt and
+// / are exact per lane); lanes of segments too short to fly, and divisions and square roots the
+// scalar code skips, get harmless operands (1, 0) so that no lane traps, and their results are
+// never used. The sums are then added segment by segment in path order, exactly as before. A
+// segment whose heading falls back on the previous one (|water velocity| <= 1e-6) goes through
+// fly_segment itself.
+[[gnu::always_inline]] inline void RendezvousCost::kinematics_lanes(Scratch& s, Sums& sum) const {
+  using simd::F4;
+  using simd::I4;
+  const std::uint16_t n = s.samples;
+  pad_samples(s);
+  const F4 zero = simd::splat(0.0f), one = simd::splat(1.0f);
+  s.t_at[0] = 0.0f;
+  for (std::uint16_t k0 = 0; k0 + 1 < n; k0 = static_cast<std::uint16_t>(k0 + simd::kLanes)) {
+    const F4 ax = simd::load(s.px + k0), ay = simd::load(s.py + k0), az = simd::load(s.pz + k0);
+    const F4 bx = simd::load(s.px + k0 + 1), by = simd::load(s.py + k0 + 1), bz = simd::load(s.pz + k0 + 1);
+    const F4 dx = bx - ax, dy = by - ay, dz = bz - az;
+    const F4 len2 = dx * dx + (dy * dy + dz * dz);  // Vec3f::squaredNorm: x + (y + z)
+    const I4 flown = len2 > kTinySegmentM * kTinySegmentM;
+    const F4 len = simd::select(flown, simd::sqrt(len2), one);
+    const F4 tx = dx / len, ty = dy / len, tz = dz / len;
+    F4 cx = zero, cy = zero, cz = zero;
+    if (world_.current != nullptr)
+      world_.current->sample4(0.5f * (ax + bx), 0.5f * (ay + by), 0.5f * (az + bz), cx, cy, cz);
+    const F4 cpar = cx * tx + (cy * ty + cz * tz);  // Vec3f::dot: x + (y + z)
+    const F4 rx = cx - cpar * tx, ry = cy - cpar * ty, rz = cz - cpar * tz;
+    const F4 disc = speed2_ - (rx * rx + (ry * ry + rz * rz));
+    const I4 real = disc >= 0.0f;
+    F4 ground = simd::select(real, cpar + simd::sqrt(simd::select(real, disc, zero)), simd::splat(-1.0f));
+    const I4 unflyable = !(ground > kGroundSpeedFloorMps);
+    ground = simd::select(unflyable, simd::splat(kGroundSpeedFloorMps), ground);
+    const F4 dt = len / ground;
+    const F4 gx = ground * tx, gy = ground * ty, gz = ground * tz;
+    const F4 wx = gx - cx, wy = gy - cy;
+    const F4 wh = simd::sqrt(wx * wx + wy * wy);
+    const I4 heading = wh > 1e-6f;
+    const F4 whs = simd::select(heading, wh, one);
+    const F4 cos_psi = wx / whs, sin_psi = wy / whs;
+    const F4 horiz = simd::sqrt(dx * dx + dy * dy);
+    const F4 cos_th = horiz / len, sin_th = -dz / len;
+    const F4 u = gx * cos_psi * cos_th + gy * sin_psi * cos_th - gz * sin_th;
+    const F4 v = -gx * sin_psi + gy * cos_psi;
+    const F4 surge = excess_sq4(u, limits_.u_max_mps), sway = excess_sq4(v, limits_.v_max_mps);
+    const I4 steep = simd::abs(dz) > tan_theta_max_ * horiz;
+    const int lanes = n - 1 - k0 < simd::kLanes ? n - 1 - k0 : simd::kLanes;
+    for (int l = 0; l < lanes; ++l) {
+      const std::uint16_t k = static_cast<std::uint16_t>(k0 + l);
+      if (!flown[l]) {
+        s.coast_len[k] = -1.0f;
+        s.t_at[k + 1] = s.t_at[k] + 0.0f;
+        continue;
+      }
+      s.coast_len[k] = world::CoastMap::lipschitz_length_m(dx[l], dy[l]);
+      SegmentState st;
+      if (!heading[l]) {
+        st.c = Vec3f(cx[l], cy[l], cz[l]);
+        s.t_at[k + 1] = s.t_at[k] + fly_segment(sum, Vec3f(dx[l], dy[l], dz[l]), len2[l], false, st);
+        continue;
+      }
+      sum.length += len[l];
+      if (unflyable[l]) {
+        ++sum.unflyable;
+        sum.sum_surge += 1.0f;
+      }
+      sum.sum_surge += surge[l];
+      sum.sum_sway += sway[l];
+      if (steep[l]) sum.sum_pitch += excess_sq(fm::atan2_fast(sin_th[l], cos_th[l]), limits_.theta_max_rad);
+      yaw_rate(sum, cos_psi[l], sin_psi[l], dt[l], false, st);
+      s.t_at[k + 1] = s.t_at[k] + dt[l];
     }
   }
 }
@@ -366,7 +470,8 @@ struct RendezvousCost::PathChunks {
 }
 
 // The chunk boxes, their time windows and the whole path's box (obstacle culling below).
-[[gnu::always_inline]] inline void RendezvousCost::build_chunks(const Scratch& s, PathChunks& ch) const {
+[[gnu::always_inline]] inline void RendezvousCost::build_chunks(Scratch& s, PathChunks& ch) const {
+  for (std::uint16_t k = s.samples; k < s.samples + simd::kLanes; ++k) s.t_at[k] = s.t_at[s.samples - 1];
   const float t0 = problem_.t0_s;
   ch.path_lo = s.p[0];
   ch.path_hi = s.p[0];
@@ -396,32 +501,54 @@ template <bool kDetail>
                                                                   const world::ObstacleForecast& ob, std::uint16_t k0,
                                                                   std::uint16_t k1, float boundary_tb,
                                                                   bool monotone) const {
+  using simd::F4;
+  using simd::I4;
   const float t0 = problem_.t0_s;
   // A segment whose closest approach exceeds the chunk's largest boundary plus the margin
   // adds exactly 0; evaluate() skips the rest of its work (the exact minimum clearance is
   // only reported by the detailed evaluations).
   const float skip2 =
       (boundary_tb + weights_.obstacle_margin_m) * (boundary_tb + weights_.obstacle_margin_m) * kClearSkipFactor;
-  Vec3f centre_a = ob.centre_at(t0 + s.t_at[k0]);
-  for (std::uint16_t k = k0; k < k1; ++k) {
-    const float tkb = t0 + s.t_at[k + 1];
-    const Vec3f centre_b = ob.centre_at(tkb);
-    const Vec3f a = s.p[k] - centre_a;
-    centre_a = centre_b;
-    if (s.t_at[k + 1] < problem_.check_from_s) continue;  // already flown
-    const Vec3f b = s.p[k + 1] - centre_b;
-    const Vec3f ab = b - a;
-    const float ab2 = ab.squaredNorm();
-    float f = ab2 > 0.0f ? -a.dot(ab) / ab2 : 0.0f;
-    f = f < 0.0f ? 0.0f : (f > 1.0f ? 1.0f : f);
-    const float dist2 = (a + f * ab).squaredNorm();
-    if (!kDetail && monotone && dist2 > skip2) continue;
-    const float dist = fm::sqrtf(dist2);  // == (a + f * ab).norm()
-    const float clear = dist - ob.boundary_at(tkb);
-    if (clear < sum.min_obst) sum.min_obst = clear;
-    const float dd = clear - weights_.obstacle_margin_m;
-    if (dd < 0.0f) sum.collision += dd * dd * inv_margin2_;
+  const F4 zero = simd::splat(0.0f), one = simd::splat(1.0f);
+  // Four segments per step: the obstacle's centre at both ends of each (centre_at, the same
+  // operations per lane), the closest approach in the obstacle's frame and its square. Lanes past
+  // k1 read the padded samples and times and are not used.
+  for (std::uint16_t g = k0; g < k1; g = static_cast<std::uint16_t>(g + simd::kLanes)) {
+    const F4 ta = t0 + simd::load(s.t_at + g), tb = t0 + simd::load(s.t_at + g + 1);
+    F4 ca[3], cb[3];
+    centre4(ob, ta, ca);
+    centre4(ob, tb, cb);
+    const F4 ax = simd::load(s.px + g) - ca[0], ay = simd::load(s.py + g) - ca[1], az = simd::load(s.pz + g) - ca[2];
+    const F4 bx = simd::load(s.px + g + 1) - cb[0], by = simd::load(s.py + g + 1) - cb[1];
+    const F4 bz = simd::load(s.pz + g + 1) - cb[2];
+    const F4 abx = bx - ax, aby = by - ay, abz = bz - az;
+    const F4 ab2 = abx * abx + (aby * aby + abz * abz);
+    const I4 moves = ab2 > 0.0f;
+    F4 f = simd::select(moves, -(ax * abx + (ay * aby + az * abz)) / simd::select(moves, ab2, one), zero);
+    f = simd::select(f < 0.0f, zero, simd::select(f > 1.0f, one, f));
+    const F4 ex = ax + f * abx, ey = ay + f * aby, ez = az + f * abz;
+    const F4 dist2 = ex * ex + (ey * ey + ez * ez);
+    const int lanes = k1 - g < simd::kLanes ? k1 - g : simd::kLanes;
+    for (int l = 0; l < lanes; ++l) {
+      const std::uint16_t k = static_cast<std::uint16_t>(g + l);
+      if (s.t_at[k + 1] < problem_.check_from_s) continue;  // already flown
+      if (!kDetail && monotone && dist2[l] > skip2) continue;
+      const float dist = fm::sqrtf(dist2[l]);  // == (a + f * ab).norm()
+      const float clear = dist - ob.boundary_at(tb[l]);
+      if (clear < sum.min_obst) sum.min_obst = clear;
+      const float dd = clear - weights_.obstacle_margin_m;
+      if (dd < 0.0f) sum.collision += dd * dd * inv_margin2_;
+    }
   }
+}
+
+// ObstacleForecast::centre_at at four times (the same operations per lane).
+[[gnu::always_inline]] inline void RendezvousCost::centre4(const world::ObstacleForecast& ob, simd::F4 t, simd::F4* c) {
+  const simd::F4 d = t - ob.t0_s;
+  simd::F4 el = simd::select(t > ob.t0_s, d, simd::splat(0.0f));  // elapsed()
+  el = simd::select(el < ob.horizon_s, el, simd::splat(ob.horizon_s));
+  const simd::F4 dt = simd::select(t < ob.t0_s, d, el);  // before t0: plain extrapolation
+  for (int a = 0; a < 3; ++a) c[a] = ob.position_m[a] + ob.velocity_mps[a] * dt;
 }
 
 // One obstacle against the whole path: culled first by the whole path's box, then chunk by
@@ -466,8 +593,10 @@ template <bool kDetail>
 // Pass 3, obstacles (Eq. 14, 7th term, spatio-temporally; docs/model.md "Cost"): every segment still
 // ahead against every obstacle where it will be when the vehicle flies that segment.
 template <bool kDetail>
-[[gnu::always_inline]] inline void RendezvousCost::obstacle_pass(const Scratch& s, Sums& sum) const {
+[[gnu::always_inline]] inline void RendezvousCost::obstacle_pass(Scratch& s, Sums& sum,
+                                                                 const TrajectoryHistory* history) const {
   if (world_.obstacle_count == 0) return;
+  if (history != nullptr) pad_samples(s);  // the scalar kinematics pass did not
   PathChunks ch;
   build_chunks(s, ch);
   for (std::size_t o = 0; o < world_.obstacle_count; ++o) obstacle_terms<kDetail>(s, sum, ch, world_.obstacles[o]);
@@ -538,9 +667,12 @@ CostBreakdown RendezvousCost::run_controls(const Vec3f* ctrl, TrajectoryHistory*
   s.samples = basis_->samples();
   basis_->evaluate(ctrl, s.p);
   Sums sum;
-  kinematics_pass(s, sum, history);
+  if (history != nullptr)
+    kinematics_pass(s, sum, history);
+  else
+    kinematics_lanes(s, sum);
   coast_depth_pass(s, sum);
-  obstacle_pass<kDetail>(s, sum);
+  obstacle_pass<kDetail>(s, sum, history);
   CostBreakdown out = assemble(s, sum);
   if (history != nullptr) finish_history(s, *history);
   return out;

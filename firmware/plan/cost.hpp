@@ -11,6 +11,7 @@
 
 #include "firmware/core/capacity.hpp"
 #include "firmware/core/math.hpp"
+#include "firmware/core/simd.hpp"
 #include "firmware/core/status.hpp"
 #include "firmware/plan/bspline.hpp"
 #include "firmware/plan/optimizer.hpp"
@@ -144,11 +145,14 @@ class RendezvousCost final : public CostFunction {
   struct Sums;          // its running sums (the terms before assembly)
   struct SegmentState;  // one segment's u, v, w, theta, psi, r, ground speed and current
   struct PathChunks;    // the path's chunk boxes and time windows for the obstacle culling
-  inline float fly_segment(const Scratch& s, Sums& sum, std::uint16_t k, const Vec3f& d, float len2, bool detail,
-                           SegmentState& st) const;
+  inline float fly_segment(Sums& sum, const Vec3f& d, float len2, bool detail, SegmentState& st) const;
+  inline void yaw_rate(Sums& sum, float cos_psi, float sin_psi, float dt, bool detail, SegmentState& st) const;
   inline void kinematics_pass(Scratch& s, Sums& sum, TrajectoryHistory* history) const;
+  inline void kinematics_lanes(Scratch& s, Sums& sum) const;  // the same, four segments per step
   inline void coast_depth_pass(Scratch& s, Sums& sum) const;
-  inline void build_chunks(const Scratch& s, PathChunks& ch) const;
+  static inline void pad_samples(Scratch& s);
+  static inline void centre4(const world::ObstacleForecast& ob, simd::F4 t, simd::F4* c);
+  inline void build_chunks(Scratch& s, PathChunks& ch) const;
   template <bool kDetail>
   inline void chunk_segments(const Scratch& s, Sums& sum, const world::ObstacleForecast& ob, std::uint16_t k0,
                              std::uint16_t k1, float boundary_tb, bool monotone) const;
@@ -156,7 +160,7 @@ class RendezvousCost final : public CostFunction {
   inline void obstacle_terms(const Scratch& s, Sums& sum, const PathChunks& ch,
                              const world::ObstacleForecast& ob) const;
   template <bool kDetail>
-  inline void obstacle_pass(const Scratch& s, Sums& sum) const;
+  inline void obstacle_pass(Scratch& s, Sums& sum, const TrajectoryHistory* history) const;
   inline CostBreakdown assemble(const Scratch& s, const Sums& sum) const;
   static inline void finish_history(const Scratch& s, TrajectoryHistory& history);
 

@@ -94,6 +94,10 @@ Status CoastMap::init(const hal::MapView& view) {
   cell_m_ = view.cell_m;
   south_m_ = static_cast<float>(view.origin_north_m - static_cast<double>(rows_) * cell);
   west_m_ = static_cast<float>(view.origin_east_m);
+  inv_cell_ = 1.0f / cell_m_;
+  top_m_ = south_m_ + static_cast<float>(rows_) * cell_m_;
+  umax_ = static_cast<float>(cols_) + 1.0f;
+  vmax_ = static_cast<float>(rows_) + 1.0f;
   utm_easting0_m_ = view.utm_easting0_m;
   utm_northing0_m_ = view.utm_northing0_m;
   utm_zone_ = view.utm_zone;
@@ -172,37 +176,11 @@ void CoastMap::compute_edt() {
   }
 }
 
-float CoastMap::bilinear(float u, float v) const {
-  // u: padded column coordinate in [0, cols+1], v: padded row coordinate in [0, rows+1].
-  std::uint32_t c0 = static_cast<std::uint32_t>(u);
-  std::uint32_t r0 = static_cast<std::uint32_t>(v);
-  if (c0 > cols_) c0 = cols_;
-  if (r0 > rows_) r0 = rows_;
-  const float fu = u - static_cast<float>(c0);
-  const float fv = v - static_cast<float>(r0);
-  const float* top = &field_[r0 * stride_ + c0];
-  const float* bot = top + stride_;
-  const float a = top[0] + fu * (top[1] - top[0]);
-  const float b = bot[0] + fu * (bot[1] - bot[0]);
-  return a + fv * (b - a);
-}
-
-float CoastMap::clearance_m(float north_m, float east_m) const {
-  if (!ready_ || !(north_m == north_m) || !(east_m == east_m)) {
-    ++rejected_queries_;
-    return kNoClearance_m;
-  }
-  const float inv = 1.0f / cell_m_;
-  const float top = south_m_ + static_cast<float>(rows_) * cell_m_;
-  // Padded coordinates: node (R, C) sits at u = C, v = R; the raster spans [0.5, n + 0.5].
-  const float u = (east_m - west_m_) * inv + 0.5f;
-  const float v = (top - north_m) * inv + 0.5f;
-  const float umax = static_cast<float>(cols_) + 1.0f;
-  const float vmax = static_cast<float>(rows_) + 1.0f;
-  if (u >= 0.0f && u <= umax && v >= 0.0f && v <= vmax) return bilinear(u, v);
-  // Outside the ring: min(ring value at the nearest ring point, -distance to the raster). Both
-  // terms are 1-Lipschitz and they meet the interior continuously on the ring, whose values are
-  // already <= -distance to the raster (the ring is land).
+// clearance_m beyond the ring: min(ring value at the nearest ring point, -distance to the
+// raster). Both terms are 1-Lipschitz and they meet the interior continuously on the ring, whose
+// values are already <= -distance to the raster (the ring is land).
+float CoastMap::outside(float u, float v) const {
+  const float umax = umax_, vmax = vmax_;
   const float pu = u < 0.0f ? 0.0f : (u > umax ? umax : u);
   const float pv = v < 0.0f ? 0.0f : (v > vmax ? vmax : v);
   const float ring = bilinear(pu, pv);

@@ -53,8 +53,10 @@ class CoastMap {
   // the L1 norm (contract above). Outside the ring of land nodes around the raster the value is
   // min(field at the nearest ring point, -distance to the raster): it keeps decreasing away
   // from the area (floored at kNoClearance_m, so it stays finite). NaN input or a map not
-  // ready: kNoClearance_m, counted.
-  float clearance_m(float north_m, float east_m) const;
+  // ready: kNoClearance_m, counted. Defined below, inline: the planner's cost calls it for every
+  // sample (docs/performance-planner.md, issue 12); the arithmetic is that of the out-of-line
+  // version it replaced, bit for bit (sil/bench/cost_reference.cpp keeps that one).
+  inline float clearance_m(float north_m, float east_m) const;
   // The length the segment test must compare against (see the Lipschitz contract).
   static float lipschitz_length_m(float d_north_m, float d_east_m) {
     return (d_north_m < 0.0f ? -d_north_m : d_north_m) + (d_east_m < 0.0f ? -d_east_m : d_east_m);
@@ -85,12 +87,19 @@ class CoastMap {
   float cell_north_m(std::uint16_t r) const { return north_m() - (static_cast<float>(r) + 0.5f) * cell_m_; }
   float cell_east_m(std::uint16_t c) const { return west_m_ + (static_cast<float>(c) + 0.5f) * cell_m_; }
 
+  // Node (R, C) of the padded field (ring included: R in [0, rows+1], C in [0, cols+1]), as the
+  // lookup reads it; out of range or not ready: kNoClearance_m. For tools and the cost's reference.
+  float padded_node_m(std::uint32_t R, std::uint32_t C) const {
+    return (ready_ && R <= rows_ + 1u && C <= cols_ + 1u) ? node(R, C) : kNoClearance_m;
+  }
+
   // Queries answered with kNoClearance_m (NaN coordinate or not ready).
   std::uint32_t rejected_queries() const { return rejected_queries_; }
 
  private:
   float node(std::uint32_t R, std::uint32_t C) const { return field_[R * stride_ + C]; }
-  float bilinear(float u, float v) const;
+  inline float bilinear(float u, float v) const;
+  float outside(float u, float v) const;  // beyond the ring (rare: out of line)
   void compute_edt();
 
   // Padded node grid: (rows+2) x (cols+2), row-major, ring = land. Node (R, C) is cell
@@ -105,10 +114,42 @@ class CoastMap {
   float cell_m_ = 0.0f;
   float south_m_ = 0.0f;
   float west_m_ = 0.0f;
+  // Set by init from the members above with the expressions clearance_m used to evaluate per
+  // call (the same bits): 1 / cell, the north edge, and the padded coordinates' upper limits.
+  float inv_cell_ = 0.0f;
+  float top_m_ = 0.0f;
+  float umax_ = 0.0f, vmax_ = 0.0f;
   double utm_easting0_m_ = 0.0;
   double utm_northing0_m_ = 0.0;
   std::int16_t utm_zone_ = 0;
   bool ready_ = false;
 };
+
+inline float CoastMap::bilinear(float u, float v) const {
+  // u: padded column coordinate in [0, cols+1], v: padded row coordinate in [0, rows+1].
+  std::uint32_t c0 = static_cast<std::uint32_t>(u);
+  std::uint32_t r0 = static_cast<std::uint32_t>(v);
+  if (c0 > cols_) c0 = cols_;
+  if (r0 > rows_) r0 = rows_;
+  const float fu = u - static_cast<float>(c0);
+  const float fv = v - static_cast<float>(r0);
+  const float* top = &field_[r0 * stride_ + c0];
+  const float* bot = top + stride_;
+  const float a = top[0] + fu * (top[1] - top[0]);
+  const float b = bot[0] + fu * (bot[1] - bot[0]);
+  return a + fv * (b - a);
+}
+
+inline float CoastMap::clearance_m(float north_m, float east_m) const {
+  if (!ready_ || !(north_m == north_m) || !(east_m == east_m)) {
+    ++rejected_queries_;
+    return kNoClearance_m;
+  }
+  // Padded coordinates: node (R, C) sits at u = C, v = R; the raster spans [0.5, n + 0.5].
+  const float u = (east_m - west_m_) * inv_cell_ + 0.5f;
+  const float v = (top_m_ - north_m) * inv_cell_ + 0.5f;
+  if (u >= 0.0f && u <= umax_ && v >= 0.0f && v <= vmax_) return bilinear(u, v);
+  return outside(u, v);
+}
 
 }  // namespace rdv::world

@@ -10,24 +10,6 @@ namespace {
 bool finite(float x) { return std::isfinite(x); }
 bool finite(double x) { return std::isfinite(x); }
 
-float clampf(float x, float lo, float hi) { return x < lo ? lo : (x > hi ? hi : x); }
-
-// Fractional node coordinate along one axis, clamped to [0, n-1]; i0 is the lower node of the
-// interpolation interval (at most n-2, so i0+1 is always a node) and t the weight of i0+1.
-void axis_weights(float x, float origin, float spacing, std::uint16_t n, std::size_t& i0, float& t) {
-  if (n < 2) {
-    i0 = 0;
-    t = 0.0f;
-    return;
-  }
-  const float top = static_cast<float>(n - 1);
-  const float f = clampf((x - origin) / spacing, 0.0f, top);
-  float fl = std::floor(f);
-  if (fl > top - 1.0f) fl = top - 1.0f;
-  i0 = static_cast<std::size_t>(fl);
-  t = f - fl;
-}
-
 // Spreading weights in grid units (header, "HADCP blending"): sigma_h = 1 horizontal spacing,
 // sigma_z = 0.5 vertical spacing, both cut at 3 sigma.
 constexpr float kCutH = 3.0f;         // 3 sigma_h, in nodes
@@ -96,27 +78,6 @@ Vec3f CurrentField::node(std::uint16_t i, std::uint16_t j, std::uint16_t k) cons
   const std::size_t ii = i < nx_ ? i : nx_ - 1u, jj = j < ny_ ? j : ny_ - 1u, kk = k < nz_ ? k : nz_ - 1u;
   const std::size_t q = index(ii, jj, kk);
   return Vec3f(u_[q], v_[q], w_[q]);
-}
-
-Vec3f CurrentField::sample(float north_m, float east_m, float depth_m) const {
-  if (!ready_ || !finite(north_m) || !finite(east_m) || !finite(depth_m)) return Vec3f::Zero();
-  std::size_t i0, j0, k0;
-  float ti, tj, tk;
-  axis_weights(north_m, origin_north_m_, spacing_xy_m_, nx_, i0, ti);
-  axis_weights(east_m, origin_east_m_, spacing_xy_m_, ny_, j0, tj);
-  axis_weights(depth_m, origin_depth_m_, spacing_z_m_, nz_, k0, tk);
-  const std::size_t k1 = nz_ > 1 ? k0 + 1 : k0;
-  const std::size_t q00 = index(i0, j0, k0), q10 = index(i0, j0 + 1, k0);  // q<j><k>
-  const std::size_t q01 = index(i0, j0, k1), q11 = index(i0, j0 + 1, k1);
-  const float wi0 = 1.0f - ti, wj0 = 1.0f - tj, wk0 = 1.0f - tk;
-  // Corner weights (i, j, k) in the same order as the eight reads below.
-  const float c000 = wi0 * wj0 * wk0, c100 = ti * wj0 * wk0, c010 = wi0 * tj * wk0, c110 = ti * tj * wk0;
-  const float c001 = wi0 * wj0 * tk, c101 = ti * wj0 * tk, c011 = wi0 * tj * tk, c111 = ti * tj * tk;
-  auto blend = [&](const float* a) {
-    return c000 * a[q00] + c100 * a[q00 + 1] + c010 * a[q10] + c110 * a[q10 + 1] + c001 * a[q01] + c101 * a[q01 + 1] +
-           c011 * a[q11] + c111 * a[q11 + 1];
-  };
-  return Vec3f(blend(u_), blend(v_), blend(w_));
 }
 
 // Step 1 of the blending (docs/ocean-currents.md "HADCP blending"): the whole profile (count,

@@ -11,10 +11,13 @@
 // the nodes around it with a separable Gaussian weight w (sigma = one horizontal spacing and half
 // a vertical spacing, cut at 3 sigma); node p moves by gain * sum_c(w_pc d_c) / (sum_c w_pc + R).
 #pragma once
+#include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 #include "firmware/core/capacity.hpp"
 #include "firmware/core/math.hpp"
+#include "firmware/core/simd.hpp"
 #include "firmware/core/status.hpp"
 #include "hal/types.hpp"
 
@@ -65,7 +68,12 @@ class CurrentField {
 
   // Trilinear sample at a local NED position; positions outside the grid are clamped to its
   // edge (the forecast is the best belief there is). Not ready or a non-finite position: zero.
-  Vec3f sample(float north_m, float east_m, float depth_m) const;
+  // Defined below, inline: the planner's cost calls it for every path segment (issue 12,
+  // docs/performance-planner.md); the same bits as the out-of-line version it replaced
+  // (sil/bench/cost_reference.cpp keeps that one, tests/plan_cost compares them).
+  inline Vec3f sample(float north_m, float east_m, float depth_m) const;
+  // sample() at four positions at once (one per lane): the same bits as four sample() calls.
+  inline void sample4(simd::F4 north_m, simd::F4 east_m, simd::F4 depth_m, simd::F4& u, simd::F4& v, simd::F4& w) const;
 
   // Blends one HADCP profile into the grid near the vehicle (scheme above). Bad cells are
   // rejected and counted, never stored. Returns Ok if at least one cell was used, Empty if the
@@ -87,10 +95,18 @@ class CurrentField {
   std::uint16_t nz() const { return nz_; }
   // Node value (u, v, w) at grid index (i north, j east, k down); indices are clamped.
   Vec3f node(std::uint16_t i, std::uint16_t j, std::uint16_t k) const;
+  // The grid's geometry as init stored it (spacing_z_m is 1 for a single layer).
+  float origin_north_m() const { return origin_north_m_; }
+  float origin_east_m() const { return origin_east_m_; }
+  float origin_depth_m() const { return origin_depth_m_; }
+  float spacing_xy_m() const { return spacing_xy_m_; }
+  float spacing_z_m() const { return spacing_z_m_; }
 
  private:
   static constexpr std::size_t kMaxNodes = cap::kCurrentMaxNodesXY * cap::kCurrentMaxNodesXY * cap::kCurrentMaxLayers;
   std::size_t index(std::size_t i, std::size_t j, std::size_t k) const { return (k * ny_ + j) * nx_ + i; }
+  static inline void axis_weights(float x, float origin, float spacing, std::uint16_t n, std::size_t& i0, float& t);
+  static inline void axis_weights4(simd::F4 x, float origin, float spacing, std::uint16_t n, simd::I4& i0, simd::F4& t);
   // The steps of assimilate(), in order (docs/ocean-currents.md "HADCP blending").
   struct CellInnovation;
   Status check_profile(const hal::HadcpProfile& p, const hal::NavEstimate& nav) const;
@@ -113,5 +129,105 @@ class CurrentField {
   CurrentFieldStats stats_{};
   bool ready_ = false;
 };
+
+// Fractional node coordinate along one axis, clamped to [0, n-1]; i0 is the lower node of the
+// interpolation interval (at most n-2, so i0+1 is always a node) and t the weight of i0+1.
+// floor(f) of the clamped f >= 0 is its integer truncation (a conversion instead of a libm call
+// on targets without a rounding instruction); -0 is clamped to +0 so that t = f - floor(f) keeps
+// its +0 (the bits of the version with std::floor).
+inline void CurrentField::axis_weights(float x, float origin, float spacing, std::uint16_t n, std::size_t& i0,
+                                       float& t) {
+  if (n < 2) {
+    i0 = 0;
+    t = 0.0f;
+    return;
+  }
+  const float top = static_cast<float>(n - 1);
+  const float q = (x - origin) / spacing;
+  const float f = q > 0.0f ? (q > top ? top : q) : 0.0f;
+  float fl = static_cast<float>(static_cast<std::int32_t>(f));
+  if (fl > top - 1.0f) fl = top - 1.0f;
+  i0 = static_cast<std::size_t>(fl);
+  t = f - fl;
+}
+
+inline Vec3f CurrentField::sample(float north_m, float east_m, float depth_m) const {
+  if (!ready_ || !std::isfinite(north_m) || !std::isfinite(east_m) || !std::isfinite(depth_m)) return Vec3f::Zero();
+  std::size_t i0, j0, k0;
+  float ti, tj, tk;
+  axis_weights(north_m, origin_north_m_, spacing_xy_m_, nx_, i0, ti);
+  axis_weights(east_m, origin_east_m_, spacing_xy_m_, ny_, j0, tj);
+  axis_weights(depth_m, origin_depth_m_, spacing_z_m_, nz_, k0, tk);
+  const std::size_t k1 = nz_ > 1 ? k0 + 1 : k0;
+  const std::size_t q00 = index(i0, j0, k0), q10 = index(i0, j0 + 1, k0);  // q<j><k>
+  const std::size_t q01 = index(i0, j0, k1), q11 = index(i0, j0 + 1, k1);
+  const float wi0 = 1.0f - ti, wj0 = 1.0f - tj, wk0 = 1.0f - tk;
+  // Corner weights (i, j, k) in the same order as the eight reads below.
+  const float c000 = wi0 * wj0 * wk0, c100 = ti * wj0 * wk0, c010 = wi0 * tj * wk0, c110 = ti * tj * wk0;
+  const float c001 = wi0 * wj0 * tk, c101 = ti * wj0 * tk, c011 = wi0 * tj * tk, c111 = ti * tj * tk;
+  const auto blend = [&](const float* a) {
+    return c000 * a[q00] + c100 * a[q00 + 1] + c010 * a[q10] + c110 * a[q10 + 1] + c001 * a[q01] + c101 * a[q01 + 1] +
+           c011 * a[q11] + c111 * a[q11 + 1];
+  };
+  return Vec3f(blend(u_), blend(v_), blend(w_));
+}
+
+// axis_weights in four lanes: the same operations in the same order.
+inline void CurrentField::axis_weights4(simd::F4 x, float origin, float spacing, std::uint16_t n, simd::I4& i0,
+                                        simd::F4& t) {
+  if (n < 2) {
+    i0 = simd::splat_i(0);
+    t = simd::splat(0.0f);
+    return;
+  }
+  const simd::F4 top = simd::splat(static_cast<float>(n - 1));
+  const simd::F4 zero = simd::splat(0.0f);
+  const simd::F4 q = (x - origin) / spacing;
+  const simd::F4 f = simd::select(q > zero, simd::select(q > top, top, q), zero);
+  simd::F4 fl = simd::to_f(simd::trunc_i(f));
+  const simd::F4 top1 = top - 1.0f;
+  fl = simd::select(fl > top1, top1, fl);
+  i0 = simd::trunc_i(fl);
+  t = f - fl;
+}
+
+inline void CurrentField::sample4(simd::F4 north_m, simd::F4 east_m, simd::F4 depth_m, simd::F4& u, simd::F4& v,
+                                  simd::F4& w) const {
+  // Finite: |x| <= FLT_MAX (false for NaN). A lane that is not (never on a planner path) takes
+  // the scalar path, which returns zero for it.
+  const simd::F4 big = simd::splat(3.40282347e38f);
+  if (!ready_ || simd::any(!((simd::abs(north_m) <= big) & (simd::abs(east_m) <= big) & (simd::abs(depth_m) <= big)))) {
+    for (int l = 0; l < simd::kLanes; ++l) {
+      const Vec3f c = sample(north_m[l], east_m[l], depth_m[l]);
+      u[l] = c.x();
+      v[l] = c.y();
+      w[l] = c.z();
+    }
+    return;
+  }
+  simd::I4 i0, j0, k0;
+  simd::F4 ti, tj, tk;
+  axis_weights4(north_m, origin_north_m_, spacing_xy_m_, nx_, i0, ti);
+  axis_weights4(east_m, origin_east_m_, spacing_xy_m_, ny_, j0, tj);
+  axis_weights4(depth_m, origin_depth_m_, spacing_z_m_, nz_, k0, tk);
+  const simd::I4 k1 = nz_ > 1 ? k0 + 1 : k0;
+  const std::int32_t nx = nx_, ny = ny_;
+  const simd::I4 q00 = (k0 * ny + j0) * nx + i0, q10 = (k0 * ny + (j0 + 1)) * nx + i0;
+  const simd::I4 q01 = (k1 * ny + j0) * nx + i0, q11 = (k1 * ny + (j0 + 1)) * nx + i0;
+  const simd::F4 one = simd::splat(1.0f);
+  const simd::F4 wi0 = one - ti, wj0 = one - tj, wk0 = one - tk;
+  const simd::F4 c000 = wi0 * wj0 * wk0, c100 = ti * wj0 * wk0, c010 = wi0 * tj * wk0, c110 = ti * tj * wk0;
+  const simd::F4 c001 = wi0 * wj0 * tk, c101 = ti * wj0 * tk, c011 = wi0 * tj * tk, c111 = ti * tj * tk;
+  const auto gather = [](const float* a, simd::I4 q, std::int32_t off) {
+    return simd::F4{a[q[0] + off], a[q[1] + off], a[q[2] + off], a[q[3] + off]};
+  };
+  const auto blend = [&](const float* a) {
+    return c000 * gather(a, q00, 0) + c100 * gather(a, q00, 1) + c010 * gather(a, q10, 0) + c110 * gather(a, q10, 1) +
+           c001 * gather(a, q01, 0) + c101 * gather(a, q01, 1) + c011 * gather(a, q11, 0) + c111 * gather(a, q11, 1);
+  };
+  u = blend(u_);
+  v = blend(v_);
+  w = blend(w_);
+}
 
 }  // namespace rdv::world

@@ -3,13 +3,17 @@
 // default map, on random x in [0,1]^15 and on near-feasible x (the final population of a
 // finished DE plan). Figures in docs/performance-planner.md.
 //   bench_cost [--instances 10] [--random 200] [--passes 15] [--samples 64|128] [--kind random|near]
-//              [--dump FILE] [--no-witness]
+//              [--dump FILE] [--reference] [--no-reference] [--no-witness]
 // --dump writes every (total, violation, feasible, tf, min clearances) of the evaluated x at
-// both S to FILE, one line each: diff two dumps to see what a change to cost.cpp did.
+// both S to FILE, one line each; with --reference the dump comes from the frozen scalar
+// reference (sil/bench/cost_reference.hpp) instead, so `cmp` of the two dumps proves that the
+// fast cost gives the same bits. Every timing line also times the reference on the same x in the
+// same pass and prints the ratio fast / reference (median of the per-pass ratios);
+// --no-reference times the fast cost alone (for callgrind).
 // Instruction count: run one configuration under callgrind with collection off at start; the
 // timed loops switch it on (CALLGRIND_TOGGLE_COLLECT, a no-op outside valgrind), so Ir / the
 // printed number of collected evaluations is the instruction count per evaluation:
-//   valgrind --tool=callgrind --collect-atstart=no build/h-bench/sil/bench_cost --passes 1 --samples 64 --kind random
+//   valgrind --tool=callgrind --collect-atstart=no build/host/sil/bench_cost --no-reference --instances 3 --passes 1 --samples 64 --kind near
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -24,6 +28,7 @@
 #endif
 
 #include "firmware/plan/planner.hpp"
+#include "sil/bench/cost_reference.hpp"
 #include "sil/bench/instances.hpp"
 
 using namespace rdv;
@@ -35,6 +40,7 @@ world::CurrentField g_current;  // 171 KB: static (the plan that makes the near-
 plan::Planner g_planner;
 plan::BSplineBasis g_basis;
 plan::RendezvousCost g_cost;
+bench::ReferenceCost g_ref;  // the frozen scalar cost (same-run ratios, --reference dumps)
 volatile float g_sink = 0.0f;
 
 struct XSet {
@@ -63,6 +69,8 @@ struct BenchOptions {
   int only_samples = 0, only_kind = -1;  // 0 / -1: every S, both kinds (0 random, 1 near-feasible)
   std::string dump_path;
   bool require_witness = true;
+  bool dump_reference = false;  // --reference: dump the reference cost's evaluations
+  bool time_reference = true;   // --no-reference: time the fast cost alone
 };
 
 BenchOptions parse_options(int argc, char** argv) {
@@ -81,8 +89,11 @@ BenchOptions parse_options(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--dump") && i + 1 < argc)
       o.dump_path = argv[++i];
   }
-  for (int i = 1; i < argc; ++i)
+  for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--no-witness")) o.require_witness = false;
+    if (!std::strcmp(argv[i], "--reference")) o.dump_reference = true;
+    if (!std::strcmp(argv[i], "--no-reference")) o.time_reference = false;
+  }
   return o;
 }
 
@@ -109,11 +120,13 @@ bool make_inputs(const bench::InstanceSet& set, const BenchOptions& o, Inputs& i
 bool configure(const bench::InstanceSet& set, const Inputs& in, int i, const plan::WorldView* view = nullptr) {
   const bench::Instance& inst = set.instances()[static_cast<std::size_t>(i)];
   const plan::WorldView w = view != nullptr ? *view : set.view(inst, in.fields[static_cast<std::size_t>(i)].get());
-  return g_cost.configure(g_basis, inst.problem, plan::VehicleLimits{}, plan::CostWeights{}, w) == Status::Ok;
+  return g_cost.configure(g_basis, inst.problem, plan::VehicleLimits{}, plan::CostWeights{}, w) == Status::Ok &&
+         g_ref.configure(g_basis, inst.problem, plan::VehicleLimits{}, plan::CostWeights{}, w) == Status::Ok;
 }
 
 // --dump: every (total, violation, breakdown) of the evaluated x at both S, one line each.
-int write_dump(const bench::InstanceSet& set, const Inputs& in, const BenchOptions& o) {
+template <class Cost>
+int write_dump(const bench::InstanceSet& set, const Inputs& in, const BenchOptions& o, Cost& cost) {
   FILE* f = std::fopen(o.dump_path.c_str(), "w");
   if (f == nullptr) return 1;
   for (std::uint16_t samples : {std::uint16_t{64}, std::uint16_t{128}}) {
@@ -123,8 +136,8 @@ int write_dump(const bench::InstanceSet& set, const Inputs& in, const BenchOptio
       for (const XSet* xs : {&in.random_x[static_cast<std::size_t>(i)], &in.near_x[static_cast<std::size_t>(i)]}) {
         for (std::size_t r = 0; r < xs->rows(); ++r) {
           float viol = 0.0f;
-          const float total = g_cost.evaluate(&xs->x[r * 15], 15, viol);
-          const plan::CostBreakdown b = g_cost.evaluate_detailed(&xs->x[r * 15]);
+          const float total = cost.evaluate(&xs->x[r * 15], 15, viol);
+          const plan::CostBreakdown b = cost.evaluate_detailed(&xs->x[r * 15]);
           std::fprintf(f, "%u %d %zu %a %a | %a %a %d %a %a %a %a %a %a %a %a %u %a\n", samples, i, r, total, viol,
                        b.total, b.violation, b.feasible ? 1 : 0, b.tf_s, b.length_m, b.collision, b.surge, b.sway,
                        b.pitch, b.yaw_rate, b.min_coast_clearance_m, b.unflyable_segments, b.min_obstacle_clearance_m);
@@ -133,7 +146,7 @@ int write_dump(const bench::InstanceSet& set, const Inputs& in, const BenchOptio
     }
   }
   std::fclose(f);
-  std::printf("bench_cost: wrote %s\n", o.dump_path.c_str());
+  std::printf("bench_cost: wrote %s (%s cost)\n", o.dump_path.c_str(), o.dump_reference ? "reference" : "fast");
   return 0;
 }
 
@@ -141,10 +154,11 @@ int write_dump(const bench::InstanceSet& set, const Inputs& in, const BenchOptio
 bool time_evaluations(const bench::InstanceSet& set, const Inputs& in, const BenchOptions& o, std::uint16_t samples,
                       int kind) {
   const std::vector<XSet>& xs = kind == 0 ? in.random_x : in.near_x;
-  std::vector<double> ns, cpu;  // per pass: ns per evaluation over all instances (wall, CPU)
+  std::vector<double> ns, cpu;     // per pass: ns per evaluation over all instances (wall, CPU)
+  std::vector<double> ref, ratio;  // per pass: the reference's CPU ns/eval, fast / reference
   long calls = 0, feasible = 0;
   for (int pass = 0; pass < o.passes; ++pass) {
-    double pass_ns = 0.0, pass_cpu = 0.0;
+    double pass_ns = 0.0, pass_cpu = 0.0, pass_ref = 0.0;
     long pass_calls = 0;
     for (int i = 0; i < o.n_inst; ++i) {
       if (!configure(set, in, i)) return false;
@@ -161,6 +175,14 @@ bool time_evaluations(const bench::InstanceSet& set, const Inputs& in, const Ben
       }
       const double w = sw.wall_ns(), c = sw.cpu_ns();
       CALLGRIND_TOGGLE_COLLECT;
+      if (o.time_reference) {  // the same x through the reference, right after (same load)
+        const bench::Stopwatch swr;
+        for (std::size_t r = 0; r < rows; ++r) {
+          float viol = 0.0f;
+          acc += g_ref.evaluate(&x.x[r * 15], 15, viol);
+        }
+        pass_ref += swr.cpu_ns();
+      }
       g_sink = acc;
       pass_ns += w;
       pass_cpu += c;
@@ -169,6 +191,10 @@ bool time_evaluations(const bench::InstanceSet& set, const Inputs& in, const Ben
     }
     ns.push_back(pass_ns / static_cast<double>(pass_calls));
     cpu.push_back(pass_cpu / static_cast<double>(pass_calls));
+    if (o.time_reference) {
+      ref.push_back(pass_ref / static_cast<double>(pass_calls));
+      ratio.push_back(pass_cpu / pass_ref);
+    }
     calls += pass_calls;
   }
   const double med = bench::median(cpu);
@@ -178,6 +204,12 @@ bool time_evaluations(const bench::InstanceSet& set, const Inputs& in, const Ben
       samples, kind == 0 ? "random x" : "near-feasible", med, bench::quantile(cpu, 0.25), bench::quantile(cpu, 0.75),
       bench::quantile(cpu, 0.0), 1e9 / med, bench::median(ns), bench::quantile(ns, 0.0), calls / o.passes,
       100.0 * static_cast<double>(feasible) / static_cast<double>(calls / o.passes));
+  if (o.time_reference)
+    std::printf(
+        "      reference (scalar, frozen): CPU median %7.1f ns/eval; same-run ratio fast / reference: median %.3f "
+        "(q25 %.3f, q75 %.3f) = %.2fx faster\n",
+        bench::median(ref), bench::median(ratio), bench::quantile(ratio, 0.25), bench::quantile(ratio, 0.75),
+        1.0 / bench::median(ratio));
   return true;
 }
 
@@ -233,7 +265,7 @@ int main(int argc, char** argv) {
   }
   Inputs in;
   if (!make_inputs(set, o, in)) return 1;
-  if (!o.dump_path.empty()) return write_dump(set, in, o);
+  if (!o.dump_path.empty()) return o.dump_reference ? write_dump(set, in, o, g_ref) : write_dump(set, in, o, g_cost);
 
   std::printf("bench_cost: %d instances (20 obstacles each, currents, default map), %d passes\n", o.n_inst, o.passes);
   for (std::uint16_t samples : {std::uint16_t{64}, std::uint16_t{128}}) {

@@ -4,7 +4,7 @@
 # with cold/warm re-plans, the route front-end on the shipped maps (docs/planner.md), and the
 # side-by-side against pagmo2 (optional, never in firmware).
 # Paths are relative to sil/.
-add_library(rdv_sil_bench STATIC bench/instances.cpp)
+add_library(rdv_sil_bench STATIC bench/instances.cpp bench/cost_reference.cpp)
 target_include_directories(rdv_sil_bench PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rdv_sil_bench PUBLIC rdv_fw_plan_cost rdv_sil_maps rdv_sil_ocean_currents
                                            rdv_sil_ocean_obstacles)
