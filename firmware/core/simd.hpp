@@ -21,7 +21,11 @@ typedef std::int32_t I4 __attribute__((vector_size(16)));  // NOLINT(modernize-u
 
 inline F4 splat(float v) { return F4{v, v, v, v}; }
 inline I4 splat_i(std::int32_t v) { return I4{v, v, v, v}; }
-inline F4 load(const float* p) { return F4{p[0], p[1], p[2], p[3]}; }
+inline F4 load(const float* p) {  // four consecutive floats, any alignment
+  F4 v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
 inline void store(float* p, F4 v) {
   for (int l = 0; l < kLanes; ++l) p[l] = v[l];
 }

@@ -1,6 +1,8 @@
 // plan/bspline.cpp — basis of the clamped B-spline, computed once in double and stored in float.
 #include "firmware/plan/bspline.hpp"
 
+#include "firmware/core/simd.hpp"
+
 namespace rdv::plan {
 
 Status BSplineBasis::init(std::uint8_t control_points, std::uint8_t degree, std::uint16_t samples) {
@@ -64,16 +66,15 @@ Status BSplineBasis::init(std::uint8_t control_points, std::uint8_t degree, std:
 }
 
 void BSplineBasis::evaluate(const Vec3f* control, Vec3f* positions) const {
+  // x, y and z side by side in three lanes (core/simd.hpp; the fourth is 0): each lane is the
+  // scalar sum 0 + b_first c_first + ... in increasing i, the same bits (issue 12).
+  simd::F4 c[cap::kMaxControlPoints];
+  for (std::uint8_t i = 0; i < n_; ++i) c[i] = simd::F4{control[i].x(), control[i].y(), control[i].z(), 0.0f};
   for (std::uint16_t k = 0; k < s_; ++k) {
     const int first = first_[k];
-    float x = 0.0f, y = 0.0f, z = 0.0f;
-    for (int i = first; i <= first + p_; ++i) {
-      const float b = w_[k][i];
-      x += b * control[i].x();
-      y += b * control[i].y();
-      z += b * control[i].z();
-    }
-    positions[k] = Vec3f(x, y, z);
+    simd::F4 acc = simd::splat(0.0f);
+    for (int i = first; i <= first + p_; ++i) acc += w_[k][i] * c[i];
+    positions[k] = Vec3f(acc[0], acc[1], acc[2]);
   }
 }
 

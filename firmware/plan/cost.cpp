@@ -241,6 +241,10 @@ struct RendezvousCost::PathChunks {
   float ta[kMaxChunks], tb[kMaxChunks];
   Vec3f path_lo, path_hi;
   std::uint16_t count = 0;
+  // The same boxes and windows one array per quantity, padded with the last chunk to whole lane
+  // groups: the first culling test runs on four chunks at a time.
+  static constexpr std::size_t kPadded = (kMaxChunks + simd::kLanes - 1) / simd::kLanes * simd::kLanes;
+  float lo4[3][kPadded], hi4[3][kPadded], ta4[kPadded], tb4[kPadded];
 };
 
 // Kinematics of one segment d = p[k+1] - p[k] of squared length len2 (Eq. 3-7; docs/planner.md
@@ -490,6 +494,15 @@ struct RendezvousCost::PathChunks {
     ch.path_lo = ch.path_lo.cwiseMin(lo);
     ch.path_hi = ch.path_hi.cwiseMax(hi);
   }
+  for (std::size_t c = 0; c < PathChunks::kPadded; ++c) {
+    const std::size_t from = c < ch.count ? c : ch.count - 1u;
+    for (int a = 0; a < 3; ++a) {
+      ch.lo4[a][c] = ch.lo[from][a];
+      ch.hi4[a][c] = ch.hi[from][a];
+    }
+    ch.ta4[c] = ch.ta[from];
+    ch.tb4[c] = ch.tb[from];
+  }
 }
 
 // Segments k0..k1-1 of one chunk against obstacle ob (docs/planner.md "Obstacles,
@@ -572,21 +585,35 @@ template <bool kDetail>
     const float reach = 0.5f * vel * (tb - ta) + boundary_end + weights_.obstacle_margin_m + kCullPadM;
     if (box_apart(cmid, reach, ch.path_lo, ch.path_hi)) return;
   }
-  std::size_t chunk = 0;  // not uint16_t: GCC then steps the chunk addresses (1.6 % fewer instructions)
-  for (std::uint16_t k0 = 0; k0 + 1 < n; k0 = static_cast<std::uint16_t>(k0 + kChunk), ++chunk) {
-    const std::uint16_t k1 = static_cast<std::uint16_t>((k0 + kChunk < n - 1) ? k0 + kChunk : n - 1);
-    // Chunk box of the path and the obstacle's reach over the chunk's time window.
-    const float ta = ch.ta[chunk], tb = ch.tb[chunk];
-    const Vec3f cmid = ob.centre_at(0.5f * (ta + tb));
-    const float sweep = 0.5f * vel * (tb - ta);
-    // With the (larger) boundary at the end of the plan first: apart then means apart with
-    // the chunk's own boundary too (the same decision), and saves its square root.
-    if (monotone && box_apart(cmid, sweep + boundary_end + weights_.obstacle_margin_m, ch.lo[chunk], ch.hi[chunk]))
-      continue;
-    const float boundary_tb = ob.boundary_at(tb);  // >= every segment's boundary in the chunk
-    const float reach = sweep + boundary_tb + weights_.obstacle_margin_m;
-    if (box_apart(cmid, reach, ch.lo[chunk], ch.hi[chunk])) continue;  // far from this chunk
-    chunk_segments<kDetail>(s, sum, ob, k0, k1, boundary_tb, monotone);
+  // Chunk box of the path and the obstacle's reach over the chunk's time window, four chunks at a
+  // time (the same operations per lane as the scalar test; a box test is a decision, and equal
+  // operands give the equal decision). With the (larger) boundary at the end of the plan first:
+  // apart then means apart with the chunk's own boundary too (the same decision), and saves its
+  // square root.
+  const float margin = weights_.obstacle_margin_m;
+  for (std::size_t c0 = 0; c0 < ch.count; c0 += simd::kLanes) {
+    const simd::F4 ta = simd::load(ch.ta4 + c0), tb = simd::load(ch.tb4 + c0);
+    simd::F4 cmid[3];
+    centre4(ob, 0.5f * (ta + tb), cmid);
+    const simd::F4 sweep = 0.5f * vel * (tb - ta);
+    simd::I4 apart = simd::splat_i(0);
+    if (monotone) {
+      const simd::F4 reach = sweep + boundary_end + margin;
+      for (int a = 0; a < 3; ++a)
+        apart |= (cmid[a] + reach < simd::load(ch.lo4[a] + c0)) | (cmid[a] - reach > simd::load(ch.hi4[a] + c0));
+    }
+    const std::size_t lanes = ch.count - c0 < simd::kLanes ? ch.count - c0 : simd::kLanes;
+    for (std::size_t l = 0; l < lanes; ++l) {
+      if (apart[l]) continue;
+      const std::size_t chunk = c0 + l;
+      const std::uint16_t k0 = static_cast<std::uint16_t>(chunk * kChunk);
+      const std::uint16_t k1 = static_cast<std::uint16_t>((k0 + kChunk < n - 1) ? k0 + kChunk : n - 1);
+      const float boundary_tb = ob.boundary_at(tb[l]);  // >= every segment's boundary in the chunk
+      const float reach = sweep[l] + boundary_tb + margin;
+      const Vec3f c(cmid[0][l], cmid[1][l], cmid[2][l]);
+      if (box_apart(c, reach, ch.lo[chunk], ch.hi[chunk])) continue;  // far from this chunk
+      chunk_segments<kDetail>(s, sum, ob, k0, k1, boundary_tb, monotone);
+    }
   }
 }
 

@@ -49,9 +49,9 @@ Status CurrentField::init(const hal::CurrentForecastView& f) {
     }
   }
   for (std::size_t q = 0; q < n; ++q) {
-    u_[q] = f.u_mps[q];
-    v_[q] = f.v_mps[q];
-    w_[q] = f.w_mps[q];
+    uvw_[3 * q] = f.u_mps[q];
+    uvw_[3 * q + 1] = f.v_mps[q];
+    uvw_[3 * q + 2] = f.w_mps[q];
   }
   nx_ = f.nx;
   ny_ = f.ny;
@@ -77,7 +77,7 @@ Vec3f CurrentField::node(std::uint16_t i, std::uint16_t j, std::uint16_t k) cons
   if (!ready_) return Vec3f::Zero();
   const std::size_t ii = i < nx_ ? i : nx_ - 1u, jj = j < ny_ ? j : ny_ - 1u, kk = k < nz_ ? k : nz_ - 1u;
   const std::size_t q = index(ii, jj, kk);
-  return Vec3f(u_[q], v_[q], w_[q]);
+  return Vec3f(uvw_[3 * q], uvw_[3 * q + 1], uvw_[3 * q + 2]);
 }
 
 // Step 1 of the blending (docs/ocean-currents.md "HADCP blending"): the whole profile (count,
@@ -177,8 +177,8 @@ float CurrentField::spread(const CellInnovation* cells, std::size_t used, float 
         const float scale = kBlendGain / (wsum + kBlendForecastWeight);
         const float du = scale * nu, dv = scale * nv;
         const std::size_t q = index(i, j, k);
-        u_[q] += du;
-        v_[q] += dv;
+        uvw_[3 * q] += du;
+        uvw_[3 * q + 1] += dv;
         const float change = std::sqrt(du * du + dv * dv);
         max_change = change > max_change ? change : max_change;
       }

@@ -113,9 +113,9 @@ class CurrentField {
   std::size_t innovations(const hal::HadcpProfile& p, const hal::NavEstimate& nav, float fk, CellInnovation* cells);
   float spread(const CellInnovation* cells, std::size_t used, float fk);
 
-  float u_[kMaxNodes] = {};
-  float v_[kMaxNodes] = {};
-  float w_[kMaxNodes] = {};
+  // Node q's (u, v, w) at uvw_[3q], uvw_[3q + 1], uvw_[3q + 2]: one four-float load reads a node's
+  // three components (sample4), the one float more keeps the last node's load inside the array.
+  float uvw_[3 * kMaxNodes + 1] = {};
   std::uint16_t nx_ = 0, ny_ = 0, nz_ = 0;
   float spacing_xy_m_ = 0.0f, spacing_z_m_ = 0.0f;
   float origin_north_m_ = 0.0f, origin_east_m_ = 0.0f, origin_depth_m_ = 0.0f;
@@ -165,11 +165,12 @@ inline Vec3f CurrentField::sample(float north_m, float east_m, float depth_m) co
   // Corner weights (i, j, k) in the same order as the eight reads below.
   const float c000 = wi0 * wj0 * wk0, c100 = ti * wj0 * wk0, c010 = wi0 * tj * wk0, c110 = ti * tj * wk0;
   const float c001 = wi0 * wj0 * tk, c101 = ti * wj0 * tk, c011 = wi0 * tj * tk, c111 = ti * tj * tk;
-  const auto blend = [&](const float* a) {
-    return c000 * a[q00] + c100 * a[q00 + 1] + c010 * a[q10] + c110 * a[q10 + 1] + c001 * a[q01] + c101 * a[q01 + 1] +
-           c011 * a[q11] + c111 * a[q11 + 1];
+  const auto blend = [&](std::size_t a) {  // component a of the eight corners, in this order
+    const float* g = uvw_ + a;
+    return c000 * g[3 * q00] + c100 * g[3 * (q00 + 1)] + c010 * g[3 * q10] + c110 * g[3 * (q10 + 1)] +
+           c001 * g[3 * q01] + c101 * g[3 * (q01 + 1)] + c011 * g[3 * q11] + c111 * g[3 * (q11 + 1)];
   };
-  return Vec3f(blend(u_), blend(v_), blend(w_));
+  return Vec3f(blend(0), blend(1), blend(2));
 }
 
 // axis_weights in four lanes: the same operations in the same order.
@@ -218,16 +219,21 @@ inline void CurrentField::sample4(simd::F4 north_m, simd::F4 east_m, simd::F4 de
   const simd::F4 wi0 = one - ti, wj0 = one - tj, wk0 = one - tk;
   const simd::F4 c000 = wi0 * wj0 * wk0, c100 = ti * wj0 * wk0, c010 = wi0 * tj * wk0, c110 = ti * tj * wk0;
   const simd::F4 c001 = wi0 * wj0 * tk, c101 = ti * wj0 * tk, c011 = wi0 * tj * tk, c111 = ti * tj * tk;
-  const auto gather = [](const float* a, simd::I4 q, std::int32_t off) {
-    return simd::F4{a[q[0] + off], a[q[1] + off], a[q[2] + off], a[q[3] + off]};
-  };
-  const auto blend = [&](const float* a) {
-    return c000 * gather(a, q00, 0) + c100 * gather(a, q00, 1) + c010 * gather(a, q10, 0) + c110 * gather(a, q10, 1) +
-           c001 * gather(a, q01, 0) + c101 * gather(a, q01, 1) + c011 * gather(a, q11, 0) + c111 * gather(a, q11, 1);
-  };
-  u = blend(u_);
-  v = blend(v_);
-  w = blend(w_);
+  // Per lane, the eight corners' (u, v, w, next) as four-float loads, blended in sample()'s
+  // order: each of the first three lanes of the sum is that component's blend (the fourth is
+  // unused and finite).
+  for (int l = 0; l < simd::kLanes; ++l) {
+    const float* n00 = uvw_ + 3 * q00[l];
+    const float* n10 = uvw_ + 3 * q10[l];
+    const float* n01 = uvw_ + 3 * q01[l];
+    const float* n11 = uvw_ + 3 * q11[l];
+    const simd::F4 acc = c000[l] * simd::load(n00) + c100[l] * simd::load(n00 + 3) + c010[l] * simd::load(n10) +
+                         c110[l] * simd::load(n10 + 3) + c001[l] * simd::load(n01) + c101[l] * simd::load(n01 + 3) +
+                         c011[l] * simd::load(n11) + c111[l] * simd::load(n11 + 3);
+    u[l] = acc[0];
+    v[l] = acc[1];
+    w[l] = acc[2];
+  }
 }
 
 }  // namespace rdv::world

@@ -538,7 +538,7 @@ CostBreakdown ReferenceCost::run_controls(const Vec3f* ctrl, TrajectoryHistory* 
   ++evaluations_;
   Scratch s;
   s.samples = basis_->samples();
-  basis_->evaluate(ctrl, s.p);
+  reference_bspline(*basis_, ctrl, s.p);
   Sums sum;
   kinematics_pass(s, sum, history);
   coast_depth_pass(s, sum);
@@ -546,6 +546,22 @@ CostBreakdown ReferenceCost::run_controls(const Vec3f* ctrl, TrajectoryHistory* 
   CostBreakdown out = assemble(s, sum);
   if (history != nullptr) finish_history(s, *history);
   return out;
+}
+
+// ---- BSplineBasis::evaluate as it was (firmware/plan/bspline.cpp at 50ae4b4), through the
+// basis' accessors.
+void reference_bspline(const BSplineBasis& basis, const Vec3f* control, Vec3f* positions) {
+  for (std::uint16_t k = 0; k < basis.samples(); ++k) {
+    const int first = basis.first_nonzero(k);
+    float x = 0.0f, y = 0.0f, z = 0.0f;
+    for (int i = first; i <= first + basis.degree(); ++i) {
+      const float b = basis.weight(k, static_cast<std::uint8_t>(i));
+      x += b * control[i].x();
+      y += b * control[i].y();
+      z += b * control[i].z();
+    }
+    positions[k] = Vec3f(x, y, z);
+  }
 }
 
 // ---- the world lookups as they were (firmware/world/current_field.cpp, coast_map.cpp at 50ae4b4)

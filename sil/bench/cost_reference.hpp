@@ -1,6 +1,6 @@
 // sil/bench/cost_reference.hpp — the scalar reference of the rendezvous cost: a frozen copy of
-// firmware/plan/cost.{hpp,cpp} and of the world lookups it calls (CurrentField::sample,
-// CoastMap::clearance_m) as they were before issue 12 made them fast (main at 50ae4b4).
+// firmware/plan/cost.{hpp,cpp}, of the B-spline evaluation and of the world lookups it calls
+// (BSplineBasis::evaluate, CurrentField::sample, CoastMap::clearance_m) as they were before issue 12 made them fast (main at 50ae4b4).
 // Owns: nothing the vehicle runs. It exists so that benchmarks (bench_cost: the same-run ratio
 // fast / reference and --dump-reference) and tests (tests/plan_cost, test_cost_reference) can
 // prove that the fast cost gives the same bits as this one on every target the tests run on
@@ -23,6 +23,8 @@ using plan::TrajectoryHistory;
 using plan::VehicleLimits;
 using plan::WorldView;
 
+// BSplineBasis::evaluate as it was.
+void reference_bspline(const BSplineBasis& basis, const Vec3f* control, Vec3f* positions);
 // The world lookups as they were (the same arithmetic, read through the grids' accessors).
 Vec3f reference_current_sample(const world::CurrentField& field, float north_m, float east_m, float depth_m);
 float reference_coast_clearance_m(const world::CoastMap& coast, float north_m, float east_m);
