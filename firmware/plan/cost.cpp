@@ -37,11 +37,8 @@ inline float excess_sq(float value, float limit) {  // max(0, |value| - limit)^2
   const float e = std::fabs(value) - limit;
   return e > 0.0f ? (e * e) / (limit * limit) : 0.0f;
 }
-// excess_sq in four lanes (the same operations).
-inline simd::F4 excess_sq4(simd::F4 value, float limit) {
-  const simd::F4 e = simd::abs(value) - limit;
-  return simd::select(e > 0.0f, (e * e) / (limit * limit), simd::splat(0.0f));
-}
+// excess_sq from e = |value| - limit (computed in a lane).
+inline float excess_sq_of(float e, float limit) { return e > 0.0f ? (e * e) / (limit * limit) : 0.0f; }
 
 }  // namespace
 
@@ -202,9 +199,9 @@ CostBreakdown RendezvousCost::run(const float* x, TrajectoryHistory* history) {
 // Per-evaluation arrays (never outlive one run_controls).
 struct RendezvousCost::Scratch {
   std::uint16_t samples = 0;
-  Vec3f p[cap::kMaxSamples];                    // B-spline samples
-  float t_at[cap::kMaxSamples + simd::kLanes];  // time since X0 at each sample (padded, as px)
-  float coast_d[cap::kMaxSamples];              // coast clearance at each sample (1e30: no coast)
+  Vec3f p[cap::kMaxSamples];                       // B-spline samples
+  float t_at[cap::kMaxSamples + simd::kLanes];     // time since X0 at each sample (padded, as px)
+  float coast_d[cap::kMaxSamples + simd::kLanes];  // coast clearance at each sample (1e30: no coast; padded)
   // Per segment, CoastMap::lipschitz_length_m of its horizontal extent; -1 for a segment too
   // short to fly, which the coast test skips. Written by the kinematics pass, which has d at hand.
   float coast_len[cap::kMaxSamples];
@@ -379,7 +376,6 @@ struct RendezvousCost::PathChunks {
   using simd::F4;
   using simd::I4;
   const std::uint16_t n = s.samples;
-  pad_samples(s);
   const F4 zero = simd::splat(0.0f), one = simd::splat(1.0f);
   s.t_at[0] = 0.0f;
   for (std::uint16_t k0 = 0; k0 + 1 < n; k0 = static_cast<std::uint16_t>(k0 + simd::kLanes)) {
@@ -411,7 +407,8 @@ struct RendezvousCost::PathChunks {
     const F4 cos_th = horiz / len, sin_th = -dz / len;
     const F4 u = gx * cos_psi * cos_th + gy * sin_psi * cos_th - gz * sin_th;
     const F4 v = -gx * sin_psi + gy * cos_psi;
-    const F4 surge = excess_sq4(u, limits_.u_max_mps), sway = excess_sq4(v, limits_.v_max_mps);
+    // |u| - u_max and |v| - v_max; excess_sq's square and division only where positive (below).
+    const F4 over_u = simd::abs(u) - limits_.u_max_mps, over_v = simd::abs(v) - limits_.v_max_mps;
     const I4 steep = simd::abs(dz) > tan_theta_max_ * horiz;
     const int lanes = n - 1 - k0 < simd::kLanes ? n - 1 - k0 : simd::kLanes;
     for (int l = 0; l < lanes; ++l) {
@@ -433,8 +430,8 @@ struct RendezvousCost::PathChunks {
         ++sum.unflyable;
         sum.sum_surge += 1.0f;
       }
-      sum.sum_surge += surge[l];
-      sum.sum_sway += sway[l];
+      sum.sum_surge += excess_sq_of(over_u[l], limits_.u_max_mps);
+      sum.sum_sway += excess_sq_of(over_v[l], limits_.v_max_mps);
       if (steep[l]) sum.sum_pitch += excess_sq(fm::atan2_fast(sin_th[l], cos_th[l]), limits_.theta_max_rad);
       yaw_rate(sum, cos_psi[l], sin_psi[l], dt[l], false, st);
       s.t_at[k + 1] = s.t_at[k] + dt[l];
@@ -448,8 +445,11 @@ struct RendezvousCost::PathChunks {
 [[gnu::always_inline]] inline void RendezvousCost::coast_depth_pass(Scratch& s, Sums& sum) const {
   const std::uint16_t n = s.samples;
   const float margin = weights_.coast_margin_m;
-  for (std::uint16_t k = 0; k < n; ++k)
-    s.coast_d[k] = world_.coast != nullptr ? world_.coast->clearance_m(s.p[k].x(), s.p[k].y()) : 1e30f;
+  for (std::uint16_t k = 0; k < n; k = static_cast<std::uint16_t>(k + simd::kLanes)) {  // padded samples
+    const simd::F4 d = world_.coast != nullptr ? world_.coast->clearance4(simd::load(s.px + k), simd::load(s.py + k))
+                                               : simd::splat(1e30f);
+    simd::store(s.coast_d + k, d);
+  }
   if (world_.coast != nullptr) {
     for (std::uint16_t k = 0; k + 1 < n; ++k) {
       if (s.coast_len[k] < 0.0f || !(s.t_at[k + 1] >= problem_.check_from_s)) continue;
@@ -602,28 +602,37 @@ template <bool kDetail>
       for (int a = 0; a < 3; ++a)
         apart |= (cmid[a] + reach < simd::load(ch.lo4[a] + c0)) | (cmid[a] - reach > simd::load(ch.hi4[a] + c0));
     }
+    // Then with the chunk's own boundary (boundary_at(tb) per lane, >= every segment's
+    // boundary in the chunk): a chunk apart in either test is far from this obstacle.
+    const simd::F4 boundary_tb = boundary4(ob, tb);
+    const simd::F4 reach = sweep + boundary_tb + margin;
+    for (int a = 0; a < 3; ++a)
+      apart |= (cmid[a] + reach < simd::load(ch.lo4[a] + c0)) | (cmid[a] - reach > simd::load(ch.hi4[a] + c0));
     const std::size_t lanes = ch.count - c0 < simd::kLanes ? ch.count - c0 : simd::kLanes;
     for (std::size_t l = 0; l < lanes; ++l) {
       if (apart[l]) continue;
-      const std::size_t chunk = c0 + l;
-      const std::uint16_t k0 = static_cast<std::uint16_t>(chunk * kChunk);
+      const std::uint16_t k0 = static_cast<std::uint16_t>((c0 + l) * kChunk);
       const std::uint16_t k1 = static_cast<std::uint16_t>((k0 + kChunk < n - 1) ? k0 + kChunk : n - 1);
-      const float boundary_tb = ob.boundary_at(tb[l]);  // >= every segment's boundary in the chunk
-      const float reach = sweep[l] + boundary_tb + margin;
-      const Vec3f c(cmid[0][l], cmid[1][l], cmid[2][l]);
-      if (box_apart(c, reach, ch.lo[chunk], ch.hi[chunk])) continue;  // far from this chunk
-      chunk_segments<kDetail>(s, sum, ob, k0, k1, boundary_tb, monotone);
+      chunk_segments<kDetail>(s, sum, ob, k0, k1, boundary_tb[l], monotone);
     }
   }
+}
+
+// ObstacleForecast::boundary_at at four times (the same operations per lane).
+[[gnu::always_inline]] inline simd::F4 RendezvousCost::boundary4(const world::ObstacleForecast& ob, simd::F4 t) {
+  simd::F4 dt = simd::select(t > ob.t0_s, t - ob.t0_s, simd::splat(0.0f));  // elapsed()
+  dt = simd::select(dt < ob.horizon_s, dt, simd::splat(ob.horizon_s));
+  const simd::F4 sg = ob.sigma0_m + ob.sigma_v_mps * dt;
+  const simd::F4 sigma =
+      simd::sqrt(sg * sg + ob.sigma_growth_m2_per_s * dt + ob.accel_psd_m2_per_s3 * dt * dt * dt / 3.0f);
+  return ob.radius_m + 2.0f * sigma;
 }
 
 // Pass 3, obstacles (Eq. 14, 7th term, spatio-temporally; docs/model.md "Cost"): every segment still
 // ahead against every obstacle where it will be when the vehicle flies that segment.
 template <bool kDetail>
-[[gnu::always_inline]] inline void RendezvousCost::obstacle_pass(Scratch& s, Sums& sum,
-                                                                 const TrajectoryHistory* history) const {
+[[gnu::always_inline]] inline void RendezvousCost::obstacle_pass(Scratch& s, Sums& sum) const {
   if (world_.obstacle_count == 0) return;
-  if (history != nullptr) pad_samples(s);  // the scalar kinematics pass did not
   PathChunks ch;
   build_chunks(s, ch);
   for (std::size_t o = 0; o < world_.obstacle_count; ++o) obstacle_terms<kDetail>(s, sum, ch, world_.obstacles[o]);
@@ -693,13 +702,14 @@ CostBreakdown RendezvousCost::run_controls(const Vec3f* ctrl, TrajectoryHistory*
   Scratch s;
   s.samples = basis_->samples();
   basis_->evaluate(ctrl, s.p);
+  pad_samples(s);
   Sums sum;
   if (history != nullptr)
     kinematics_pass(s, sum, history);
   else
     kinematics_lanes(s, sum);
   coast_depth_pass(s, sum);
-  obstacle_pass<kDetail>(s, sum, history);
+  obstacle_pass<kDetail>(s, sum);
   CostBreakdown out = assemble(s, sum);
   if (history != nullptr) finish_history(s, *history);
   return out;

@@ -152,6 +152,7 @@ class RendezvousCost final : public CostFunction {
   inline void coast_depth_pass(Scratch& s, Sums& sum) const;
   static inline void pad_samples(Scratch& s);
   static inline void centre4(const world::ObstacleForecast& ob, simd::F4 t, simd::F4* c);
+  static inline simd::F4 boundary4(const world::ObstacleForecast& ob, simd::F4 t);
   inline void build_chunks(Scratch& s, PathChunks& ch) const;
   template <bool kDetail>
   inline void chunk_segments(const Scratch& s, Sums& sum, const world::ObstacleForecast& ob, std::uint16_t k0,
@@ -160,7 +161,7 @@ class RendezvousCost final : public CostFunction {
   inline void obstacle_terms(const Scratch& s, Sums& sum, const PathChunks& ch,
                              const world::ObstacleForecast& ob) const;
   template <bool kDetail>
-  inline void obstacle_pass(Scratch& s, Sums& sum, const TrajectoryHistory* history) const;
+  inline void obstacle_pass(Scratch& s, Sums& sum) const;
   inline CostBreakdown assemble(const Scratch& s, const Sums& sum) const;
   static inline void finish_history(const Scratch& s, TrajectoryHistory& history);
 

@@ -27,6 +27,7 @@
 #include <cstdint>
 
 #include "firmware/core/capacity.hpp"
+#include "firmware/core/simd.hpp"
 #include "firmware/core/status.hpp"
 #include "hal/types.hpp"
 
@@ -57,6 +58,9 @@ class CoastMap {
   // sample (docs/performance-planner.md, issue 12); the arithmetic is that of the out-of-line
   // version it replaced, bit for bit (sil/bench/cost_reference.cpp keeps that one).
   inline float clearance_m(float north_m, float east_m) const;
+  // clearance_m at four positions at once (one per lane): the same bits, and the same count of
+  // rejected queries.
+  inline simd::F4 clearance4(simd::F4 north_m, simd::F4 east_m) const;
   // The length the segment test must compare against (see the Lipschitz contract).
   static float lipschitz_length_m(float d_north_m, float d_east_m) {
     return (d_north_m < 0.0f ? -d_north_m : d_north_m) + (d_east_m < 0.0f ? -d_east_m : d_east_m);
@@ -150,6 +154,39 @@ inline float CoastMap::clearance_m(float north_m, float east_m) const {
   const float v = (top_m_ - north_m) * inv_cell_ + 0.5f;
   if (u >= 0.0f && u <= umax_ && v >= 0.0f && v <= vmax_) return bilinear(u, v);
   return outside(u, v);
+}
+
+inline simd::F4 CoastMap::clearance4(simd::F4 north_m, simd::F4 east_m) const {
+  simd::F4 out;
+  // A NaN lane, a map not ready or a lane beyond the ring: every lane through clearance_m (rare).
+  bool scalar = !ready_ || simd::any(!((north_m == north_m) & (east_m == east_m)));
+  simd::F4 u{}, v{};
+  if (!scalar) {
+    u = (east_m - west_m_) * inv_cell_ + 0.5f;
+    v = (top_m_ - north_m) * inv_cell_ + 0.5f;
+    scalar = simd::any(!((u >= 0.0f) & (u <= umax_) & (v >= 0.0f) & (v <= vmax_)));
+  }
+  if (scalar) {
+    for (int l = 0; l < simd::kLanes; ++l) out[l] = clearance_m(north_m[l], east_m[l]);
+    return out;
+  }
+  // bilinear() per lane: u, v >= 0, so the truncation is the unsigned conversion it makes.
+  simd::I4 c0 = simd::trunc_i(u), r0 = simd::trunc_i(v);
+  const simd::I4 cmax = simd::splat_i(cols_), rmax = simd::splat_i(rows_);
+  c0 = c0 > cmax ? cmax : c0;
+  r0 = r0 > rmax ? rmax : r0;
+  const simd::F4 fu = u - simd::to_f(c0), fv = v - simd::to_f(r0);
+  simd::F4 t0, t1, b0, b1;
+  for (int l = 0; l < simd::kLanes; ++l) {
+    const float* top = &field_[static_cast<std::uint32_t>(r0[l]) * stride_ + static_cast<std::uint32_t>(c0[l])];
+    t0[l] = top[0];
+    t1[l] = top[1];
+    b0[l] = top[stride_];
+    b1[l] = top[stride_ + 1];
+  }
+  const simd::F4 a = t0 + fu * (t1 - t0);
+  const simd::F4 b = b0 + fu * (b1 - b0);
+  return a + fv * (b - a);
 }
 
 }  // namespace rdv::world

@@ -211,22 +211,20 @@ inline void CurrentField::sample4(simd::F4 north_m, simd::F4 east_m, simd::F4 de
   axis_weights4(north_m, origin_north_m_, spacing_xy_m_, nx_, i0, ti);
   axis_weights4(east_m, origin_east_m_, spacing_xy_m_, ny_, j0, tj);
   axis_weights4(depth_m, origin_depth_m_, spacing_z_m_, nz_, k0, tk);
-  const simd::I4 k1 = nz_ > 1 ? k0 + 1 : k0;
-  const std::int32_t nx = nx_, ny = ny_;
-  const simd::I4 q00 = (k0 * ny + j0) * nx + i0, q10 = (k0 * ny + (j0 + 1)) * nx + i0;
-  const simd::I4 q01 = (k1 * ny + j0) * nx + i0, q11 = (k1 * ny + (j0 + 1)) * nx + i0;
   const simd::F4 one = simd::splat(1.0f);
   const simd::F4 wi0 = one - ti, wj0 = one - tj, wk0 = one - tk;
   const simd::F4 c000 = wi0 * wj0 * wk0, c100 = ti * wj0 * wk0, c010 = wi0 * tj * wk0, c110 = ti * tj * wk0;
   const simd::F4 c001 = wi0 * wj0 * tk, c101 = ti * wj0 * tk, c011 = wi0 * tj * tk, c111 = ti * tj * tk;
   // Per lane, the eight corners' (u, v, w, next) as four-float loads, blended in sample()'s
   // order: each of the first three lanes of the sum is that component's blend (the fourth is
-  // unused and finite).
+  // unused and finite). The node index in scalar integers (SSE2 has no 32-bit vector multiply).
+  const std::size_t row = 3u * nx_, layer = nz_ > 1 ? 3u * nx_ * ny_ : 0u;  // k1 = k0 + 1, or k0
   for (int l = 0; l < simd::kLanes; ++l) {
-    const float* n00 = uvw_ + 3 * q00[l];
-    const float* n10 = uvw_ + 3 * q10[l];
-    const float* n01 = uvw_ + 3 * q01[l];
-    const float* n11 = uvw_ + 3 * q11[l];
+    const float* n00 = uvw_ + 3u * index(static_cast<std::size_t>(i0[l]), static_cast<std::size_t>(j0[l]),
+                                         static_cast<std::size_t>(k0[l]));
+    const float* n10 = n00 + row;
+    const float* n01 = n00 + layer;
+    const float* n11 = n01 + row;
     const simd::F4 acc = c000[l] * simd::load(n00) + c100[l] * simd::load(n00 + 3) + c010[l] * simd::load(n10) +
                          c110[l] * simd::load(n10 + 3) + c001[l] * simd::load(n01) + c101[l] * simd::load(n01 + 3) +
                          c011[l] * simd::load(n11) + c111[l] * simd::load(n11 + 3);
