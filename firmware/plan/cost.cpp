@@ -602,30 +602,19 @@ template <bool kDetail>
       for (int a = 0; a < 3; ++a)
         apart |= (cmid[a] + reach < simd::load(ch.lo4[a] + c0)) | (cmid[a] - reach > simd::load(ch.hi4[a] + c0));
     }
-    // Then with the chunk's own boundary (boundary_at(tb) per lane, >= every segment's
-    // boundary in the chunk): a chunk apart in either test is far from this obstacle.
-    const simd::F4 boundary_tb = boundary4(ob, tb);
-    const simd::F4 reach = sweep + boundary_tb + margin;
-    for (int a = 0; a < 3; ++a)
-      apart |= (cmid[a] + reach < simd::load(ch.lo4[a] + c0)) | (cmid[a] - reach > simd::load(ch.hi4[a] + c0));
     const std::size_t lanes = ch.count - c0 < simd::kLanes ? ch.count - c0 : simd::kLanes;
     for (std::size_t l = 0; l < lanes; ++l) {
       if (apart[l]) continue;
-      const std::uint16_t k0 = static_cast<std::uint16_t>((c0 + l) * kChunk);
+      const std::size_t chunk = c0 + l;
+      const std::uint16_t k0 = static_cast<std::uint16_t>(chunk * kChunk);
       const std::uint16_t k1 = static_cast<std::uint16_t>((k0 + kChunk < n - 1) ? k0 + kChunk : n - 1);
-      chunk_segments<kDetail>(s, sum, ob, k0, k1, boundary_tb[l], monotone);
+      const float boundary_tb = ob.boundary_at(tb[l]);  // >= every segment's boundary in the chunk
+      const float reach = sweep[l] + boundary_tb + margin;
+      const Vec3f c(cmid[0][l], cmid[1][l], cmid[2][l]);
+      if (box_apart(c, reach, ch.lo[chunk], ch.hi[chunk])) continue;  // far from this chunk
+      chunk_segments<kDetail>(s, sum, ob, k0, k1, boundary_tb, monotone);
     }
   }
-}
-
-// ObstacleForecast::boundary_at at four times (the same operations per lane).
-[[gnu::always_inline]] inline simd::F4 RendezvousCost::boundary4(const world::ObstacleForecast& ob, simd::F4 t) {
-  simd::F4 dt = simd::select(t > ob.t0_s, t - ob.t0_s, simd::splat(0.0f));  // elapsed()
-  dt = simd::select(dt < ob.horizon_s, dt, simd::splat(ob.horizon_s));
-  const simd::F4 sg = ob.sigma0_m + ob.sigma_v_mps * dt;
-  const simd::F4 sigma =
-      simd::sqrt(sg * sg + ob.sigma_growth_m2_per_s * dt + ob.accel_psd_m2_per_s3 * dt * dt * dt / 3.0f);
-  return ob.radius_m + 2.0f * sigma;
 }
 
 // Pass 3, obstacles (Eq. 14, 7th term, spatio-temporally; docs/model.md "Cost"): every segment still

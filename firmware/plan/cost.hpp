@@ -152,7 +152,6 @@ class RendezvousCost final : public CostFunction {
   inline void coast_depth_pass(Scratch& s, Sums& sum) const;
   static inline void pad_samples(Scratch& s);
   static inline void centre4(const world::ObstacleForecast& ob, simd::F4 t, simd::F4* c);
-  static inline simd::F4 boundary4(const world::ObstacleForecast& ob, simd::F4 t);
   inline void build_chunks(Scratch& s, PathChunks& ch) const;
   template <bool kDetail>
   inline void chunk_segments(const Scratch& s, Sums& sum, const world::ObstacleForecast& ob, std::uint16_t k0,
