@@ -231,6 +231,12 @@ struct RendezvousCost::SegmentState {
   Vec3f c = Vec3f::Zero();  // current at the midpoint
 };
 
+// Four segments' kinematics, one per lane (kinematics_lanes).
+struct RendezvousCost::SegmentLanes {
+  simd::F4 dx, dy, dz, len2, len, cx, cy, cz, dt, cos_psi, sin_psi, cos_th, sin_th, over_u, over_v;
+  simd::I4 flown, unflyable, heading, steep;
+};
+
 // Chunk boxes of the path and the chunks' time windows (mission time): they do not depend on the
 // obstacle, so they are built once per evaluation, with the whole path's box.
 struct RendezvousCost::PathChunks {
@@ -373,70 +379,81 @@ struct RendezvousCost::PathChunks {
 // segment whose heading falls back on the previous one (|water velocity| <= 1e-6) goes through
 // fly_segment itself.
 [[gnu::always_inline]] inline void RendezvousCost::kinematics_lanes(Scratch& s, Sums& sum) const {
-  using simd::F4;
-  using simd::I4;
   const std::uint16_t n = s.samples;
-  const F4 zero = simd::splat(0.0f), one = simd::splat(1.0f);
   s.t_at[0] = 0.0f;
   for (std::uint16_t k0 = 0; k0 + 1 < n; k0 = static_cast<std::uint16_t>(k0 + simd::kLanes)) {
-    const F4 ax = simd::load(s.px + k0), ay = simd::load(s.py + k0), az = simd::load(s.pz + k0);
-    const F4 bx = simd::load(s.px + k0 + 1), by = simd::load(s.py + k0 + 1), bz = simd::load(s.pz + k0 + 1);
-    const F4 dx = bx - ax, dy = by - ay, dz = bz - az;
-    const F4 len2 = dx * dx + (dy * dy + dz * dz);  // Vec3f::squaredNorm: x + (y + z)
-    const I4 flown = len2 > kTinySegmentM * kTinySegmentM;
-    const F4 len = simd::select(flown, simd::sqrt(len2), one);
-    const F4 tx = dx / len, ty = dy / len, tz = dz / len;
-    F4 cx = zero, cy = zero, cz = zero;
-    if (world_.current != nullptr)
-      world_.current->sample4(0.5f * (ax + bx), 0.5f * (ay + by), 0.5f * (az + bz), cx, cy, cz);
-    const F4 cpar = cx * tx + (cy * ty + cz * tz);  // Vec3f::dot: x + (y + z)
-    const F4 rx = cx - cpar * tx, ry = cy - cpar * ty, rz = cz - cpar * tz;
-    const F4 disc = speed2_ - (rx * rx + (ry * ry + rz * rz));
-    const I4 real = disc >= 0.0f;
-    F4 ground = simd::select(real, cpar + simd::sqrt(simd::select(real, disc, zero)), simd::splat(-1.0f));
-    const I4 unflyable = !(ground > kGroundSpeedFloorMps);
-    ground = simd::select(unflyable, simd::splat(kGroundSpeedFloorMps), ground);
-    const F4 dt = len / ground;
-    const F4 gx = ground * tx, gy = ground * ty, gz = ground * tz;
-    const F4 wx = gx - cx, wy = gy - cy;
-    const F4 wh = simd::sqrt(wx * wx + wy * wy);
-    const I4 heading = wh > 1e-6f;
-    const F4 whs = simd::select(heading, wh, one);
-    const F4 cos_psi = wx / whs, sin_psi = wy / whs;
-    const F4 horiz = simd::sqrt(dx * dx + dy * dy);
-    const F4 cos_th = horiz / len, sin_th = -dz / len;
-    const F4 u = gx * cos_psi * cos_th + gy * sin_psi * cos_th - gz * sin_th;
-    const F4 v = -gx * sin_psi + gy * cos_psi;
-    // |u| - u_max and |v| - v_max; excess_sq's square and division only where positive (below).
-    const F4 over_u = simd::abs(u) - limits_.u_max_mps, over_v = simd::abs(v) - limits_.v_max_mps;
-    const I4 steep = simd::abs(dz) > tan_theta_max_ * horiz;
+    SegmentLanes g;
+    segment_lanes(s, k0, g);
     const int lanes = n - 1 - k0 < simd::kLanes ? n - 1 - k0 : simd::kLanes;
     for (int l = 0; l < lanes; ++l) {
       const std::uint16_t k = static_cast<std::uint16_t>(k0 + l);
-      if (!flown[l]) {
+      if (!g.flown[l]) {
         s.coast_len[k] = -1.0f;
         s.t_at[k + 1] = s.t_at[k] + 0.0f;
         continue;
       }
-      s.coast_len[k] = world::CoastMap::lipschitz_length_m(dx[l], dy[l]);
+      s.coast_len[k] = world::CoastMap::lipschitz_length_m(g.dx[l], g.dy[l]);
       SegmentState st;
-      if (!heading[l]) {
-        st.c = Vec3f(cx[l], cy[l], cz[l]);
-        s.t_at[k + 1] = s.t_at[k] + fly_segment(sum, Vec3f(dx[l], dy[l], dz[l]), len2[l], false, st);
+      if (!g.heading[l]) {
+        st.c = Vec3f(g.cx[l], g.cy[l], g.cz[l]);
+        s.t_at[k + 1] = s.t_at[k] + fly_segment(sum, Vec3f(g.dx[l], g.dy[l], g.dz[l]), g.len2[l], false, st);
         continue;
       }
-      sum.length += len[l];
-      if (unflyable[l]) {
+      sum.length += g.len[l];
+      if (g.unflyable[l]) {
         ++sum.unflyable;
         sum.sum_surge += 1.0f;
       }
-      sum.sum_surge += excess_sq_of(over_u[l], limits_.u_max_mps);
-      sum.sum_sway += excess_sq_of(over_v[l], limits_.v_max_mps);
-      if (steep[l]) sum.sum_pitch += excess_sq(fm::atan2_fast(sin_th[l], cos_th[l]), limits_.theta_max_rad);
-      yaw_rate(sum, cos_psi[l], sin_psi[l], dt[l], false, st);
-      s.t_at[k + 1] = s.t_at[k] + dt[l];
+      sum.sum_surge += excess_sq_of(g.over_u[l], limits_.u_max_mps);
+      sum.sum_sway += excess_sq_of(g.over_v[l], limits_.v_max_mps);
+      if (g.steep[l]) sum.sum_pitch += excess_sq(fm::atan2_fast(g.sin_th[l], g.cos_th[l]), limits_.theta_max_rad);
+      yaw_rate(sum, g.cos_psi[l], g.sin_psi[l], g.dt[l], false, st);
+      s.t_at[k + 1] = s.t_at[k] + g.dt[l];
     }
   }
+}
+
+// fly_segment's per-segment quantities for segments k0..k0+3, one per lane (padded samples).
+[[gnu::always_inline]] inline void RendezvousCost::segment_lanes(const Scratch& s, std::uint16_t k0,
+                                                                 SegmentLanes& g) const {
+  using simd::F4;
+  const F4 zero = simd::splat(0.0f), one = simd::splat(1.0f);
+  const F4 ax = simd::load(s.px + k0), ay = simd::load(s.py + k0), az = simd::load(s.pz + k0);
+  const F4 bx = simd::load(s.px + k0 + 1), by = simd::load(s.py + k0 + 1), bz = simd::load(s.pz + k0 + 1);
+  g.dx = bx - ax;
+  g.dy = by - ay;
+  g.dz = bz - az;
+  g.len2 = g.dx * g.dx + (g.dy * g.dy + g.dz * g.dz);  // Vec3f::squaredNorm: x + (y + z)
+  g.flown = g.len2 > kTinySegmentM * kTinySegmentM;
+  g.len = simd::select(g.flown, simd::sqrt(g.len2), one);
+  const F4 tx = g.dx / g.len, ty = g.dy / g.len, tz = g.dz / g.len;
+  g.cx = g.cy = g.cz = zero;
+  if (world_.current != nullptr)
+    world_.current->sample4(0.5f * (ax + bx), 0.5f * (ay + by), 0.5f * (az + bz), g.cx, g.cy, g.cz);
+  const F4 cpar = g.cx * tx + (g.cy * ty + g.cz * tz);  // Vec3f::dot: x + (y + z)
+  const F4 rx = g.cx - cpar * tx, ry = g.cy - cpar * ty, rz = g.cz - cpar * tz;
+  const F4 disc = speed2_ - (rx * rx + (ry * ry + rz * rz));
+  const simd::I4 real = disc >= 0.0f;
+  F4 ground = simd::select(real, cpar + simd::sqrt(simd::select(real, disc, zero)), simd::splat(-1.0f));
+  g.unflyable = !(ground > kGroundSpeedFloorMps);
+  ground = simd::select(g.unflyable, simd::splat(kGroundSpeedFloorMps), ground);
+  g.dt = g.len / ground;
+  const F4 gx = ground * tx, gy = ground * ty, gz = ground * tz;
+  const F4 wx = gx - g.cx, wy = gy - g.cy;
+  const F4 wh = simd::sqrt(wx * wx + wy * wy);
+  g.heading = wh > 1e-6f;
+  const F4 whs = simd::select(g.heading, wh, one);
+  g.cos_psi = wx / whs;
+  g.sin_psi = wy / whs;
+  const F4 horiz = simd::sqrt(g.dx * g.dx + g.dy * g.dy);
+  g.cos_th = horiz / g.len;
+  g.sin_th = -g.dz / g.len;
+  const F4 u = gx * g.cos_psi * g.cos_th + gy * g.sin_psi * g.cos_th - gz * g.sin_th;
+  const F4 v = -gx * g.sin_psi + gy * g.cos_psi;
+  // |u| - u_max and |v| - v_max; excess_sq's square and division only where positive (above).
+  g.over_u = simd::abs(u) - limits_.u_max_mps;
+  g.over_v = simd::abs(v) - limits_.v_max_mps;
+  g.steep = simd::abs(g.dz) > tan_theta_max_ * horiz;
 }
 
 // Pass 2, coast and depth clearance (Eq. 14, 7th term; docs/planner.md "Clearance along whole

@@ -218,7 +218,8 @@ inline void CurrentField::sample4(simd::F4 north_m, simd::F4 east_m, simd::F4 de
   // Per lane, the eight corners' (u, v, w, next) as four-float loads, blended in sample()'s
   // order: each of the first three lanes of the sum is that component's blend (the fourth is
   // unused and finite). The node index in scalar integers (SSE2 has no 32-bit vector multiply).
-  const std::size_t row = 3u * nx_, layer = nz_ > 1 ? 3u * nx_ * ny_ : 0u;  // k1 = k0 + 1, or k0
+  const std::size_t row = std::size_t{3} * nx_;
+  const std::size_t layer = nz_ > 1 ? std::size_t{3} * nx_ * ny_ : 0u;  // k1 = k0 + 1, or k0
   for (int l = 0; l < simd::kLanes; ++l) {
     const float* n00 = uvw_ + 3u * index(static_cast<std::size_t>(i0[l]), static_cast<std::size_t>(j0[l]),
                                          static_cast<std::size_t>(k0[l]));
