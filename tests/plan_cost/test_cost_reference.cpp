@@ -219,11 +219,13 @@ TEST(CostReference, WorldLookupsGiveTheReferenceBits) {
       e[l] = 5000.0f * rng.uniform01f() - 750.0f;
       d[l] = 300.0f * rng.uniform01f() - 50.0f;
     }
-    if (q == 7) n[2] = NAN;  // a non-finite lane takes the scalar path (zero)
+    if (q == 7) n[2] = NAN;  // a non-finite lane takes the scalar path (zero current, no clearance)
     if (q == 8) e[0] = -0.0f, n[0] = 0.0f;
     simd::F4 u, v, w;
     g_current.sample4(simd::load(n), simd::load(e), simd::load(d), u, v, w);
+    const simd::F4 clear = g_coast.clearance4(simd::load(n), simd::load(e));
     for (int l = 0; l < 4; ++l) {
+      UNSIGNED_LONGS_EQUAL(bits(sil::bench::reference_coast_clearance_m(g_coast, n[l], e[l])), bits(clear[l]));
       const Vec3f r = sil::bench::reference_current_sample(g_current, n[l], e[l], d[l]);
       UNSIGNED_LONGS_EQUAL(bits(r.x()), bits(u[l]));
       UNSIGNED_LONGS_EQUAL(bits(r.y()), bits(v[l]));
