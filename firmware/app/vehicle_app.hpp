@@ -86,19 +86,21 @@ class VehicleApp {
   static void task_telemetry(VehicleApp& a);
 
   // The vehicle's timing contract, in priority order (docs/app.md, checked against this table
-  // by the app.doc_matches_code test). The budgets are not measured yet: they are first guesses
-  // that fit the loop (utilisation 556 ms/s); the speed issue's `bench_app` will set them from
-  // measurements, and a vehicle port re-measures them on its computer.
+  // by the app.doc_matches_code test). The budgets come from `bench_app` (sil/bench: scenario 4
+  // through the SIL with a CPU-timed clock, the largest run of each task over 3 missions on the
+  // 2-core host): about 4x the measured maximum, rounded up, at least 250 us; the mission task
+  // keeps 1 ms for its path checks and plan starts, the planner 25 ms for a slice of 1000
+  // evaluations (8x the measured 3.1 ms). A vehicle port re-measures them on its computer.
   // The row count sizes the scheduler (and task_count()).
   static constexpr auto kTaskTable = std::to_array<sched::Task<VehicleApp>>({
-      {"navigation", &VehicleApp::task_navigation, 20, 500, 0},
-      {"sonar", &VehicleApp::task_sonar, 5, 2000, 1},
-      {"hadcp", &VehicleApp::task_hadcp, 5, 2000, 2},
-      {"modem", &VehicleApp::task_modem, 5, 1000, 3},
-      {"mission", &VehicleApp::task_mission, 5, 3000, 4},
-      {"guidance", &VehicleApp::task_guidance, 10, 500, 5},
+      {"navigation", &VehicleApp::task_navigation, 20, 250, 0},
+      {"sonar", &VehicleApp::task_sonar, 5, 500, 1},
+      {"hadcp", &VehicleApp::task_hadcp, 5, 250, 2},
+      {"modem", &VehicleApp::task_modem, 5, 500, 3},
+      {"mission", &VehicleApp::task_mission, 5, 1000, 4},
+      {"guidance", &VehicleApp::task_guidance, 10, 250, 5},
       {"planner", &VehicleApp::task_planner, 20, 25000, 6},
-      {"telemetry", &VehicleApp::task_telemetry, 1, 1000, 7},
+      {"telemetry", &VehicleApp::task_telemetry, 1, 250, 7},
   });
 
  private:

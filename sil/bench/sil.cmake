@@ -23,6 +23,11 @@ add_executable(bench_route bench/bench_route.cpp)
 target_link_libraries(bench_route PRIVATE rdv_sil_bench rdv_fw_plan_route)
 target_compile_options(bench_route PRIVATE -Wall -Wextra)
 
+# The whole app in the SIL with a CPU-timed clock: each task's CPU time per run (docs/app.md budgets).
+add_executable(bench_app bench/bench_app.cpp)
+target_link_libraries(bench_app PRIVATE rdv_sil_run)
+target_compile_options(bench_app PRIVATE -Wall -Wextra)
+
 # pagmo2 (Debian libpagmo-dev, scripts/packages.d/bench.list): benchmark-only, optional.
 find_package(pagmo CONFIG QUIET)
 if(TARGET Pagmo::pagmo)

@@ -143,8 +143,11 @@ void read_counters(const World& w, const Scenario& s, RunSummary& sum) {
   sum.retries = lc.retried + w.leader_link->counters().retried;
   sum.given_up = lc.given_up + w.leader_link->counters().given_up;
   for (std::size_t i = 0; i < app.task_count(); ++i) {
-    sum.sched_overruns += app.task_stats(i).overruns;
-    sum.sched_skips += app.task_stats(i).skips;
+    const sched::TaskStats& ts = app.task_stats(i);
+    sum.sched_overruns += ts.overruns;
+    sum.sched_skips += ts.skips;
+    sum.tasks.push_back({app::VehicleApp::task(i).name, app::VehicleApp::task(i).budget_us, ts.runs, ts.max_us,
+                         ts.mean_us(), ts.overruns, ts.skips});
   }
   sum.frame_overruns = app.frame_overruns();
   sum.link_bad_crc = lc.corrupted();

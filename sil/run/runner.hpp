@@ -21,7 +21,10 @@ struct RunOptions {
   std::string out_dir;  // where logs go (created); empty: no files
   bool quiet = false;   // no per-event lines on stdout
   bool write_svg = true;
-  bool fp_traps = fp_traps_default();  // trap FE_INVALID/DIVBYZERO/OVERFLOW in firmware code (sil/run/fp_traps.hpp)
+  bool fp_traps = fp_traps_default();
+  // bench_app only: the clock also advances by the CPU time used within each frame, so the
+  // scheduler's task counters (RunSummary::tasks) are real CPU times (sil/sim/sim_clock.hpp).
+  bool cpu_timed_clock = false;  // trap FE_INVALID/DIVBYZERO/OVERFLOW in firmware code (sil/run/fp_traps.hpp)
 };
 
 struct PathRecord {  // one accepted plan, sampled, for plots and exports
@@ -56,6 +59,11 @@ struct RunSummary {
   std::string cancel_reason;
   std::uint64_t frames_sent = 0, frames_lost = 0, retries = 0, given_up = 0;
   std::uint32_t sched_overruns = 0, sched_skips = 0, frame_overruns = 0;
+  struct TaskTiming {  // the scheduler's counters of one task (times in us of the run's clock)
+    std::string name;
+    std::uint32_t budget_us = 0, runs = 0, max_us = 0, mean_us = 0, overruns = 0, skips = 0;
+  };
+  std::vector<TaskTiming> tasks;  // in table order; not written to files
   // How the path used the current, over the transit (mission state transit, truth): the time,
   // the distance through the water and over ground, and the mean current component along the
   // ground track (positive: the current carried the vehicle along its way; paper Sec. 6 reads

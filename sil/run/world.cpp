@@ -202,6 +202,7 @@ Eigen::Vector3d World::current_at(double north_m, double east_m, double depth_m)
 
 std::unique_ptr<World> build_world(const Scenario& s, const RunOptions& opt, std::string& error) {
   auto w = std::make_unique<World>();
+  w->clock.set_cpu_timed(opt.cpu_timed_clock);
   if (!build_map(*w, s, error)) return nullptr;
   const double extent_n = w->map.rows * w->map.meta.cell_m, extent_e = w->map.cols * w->map.meta.cell_m;
   build_leader(*w, s);

@@ -47,12 +47,12 @@ edit(app.md "| planner | 20 Hz | 25000 us |" "| planner | 20 Hz | 20000 us |")
 expect_failure("a budget changed in the doc" "doc:  | planner | 20 Hz | 20000 us |")
 
 fresh_copy()
-edit(app.md "| sonar | 5 Hz | 2000 us | 1 |" "| sonar | 10 Hz | 2000 us | 1 |")
-expect_failure("a rate changed in the doc" "code: | sonar | 5 Hz | 2000 us | 1 |")
+edit(app.md "| sonar | 5 Hz | 500 us | 1 |" "| sonar | 10 Hz | 500 us | 1 |")
+expect_failure("a rate changed in the doc" "code: | sonar | 5 Hz | 500 us | 1 |")
 
 fresh_copy()
-edit(app.md "| telemetry | 1 Hz | 1000 us | 7 | 1 ms/s | guess | one state line through the HAL log |\n" "")
-expect_failure("a row missing from the doc" "code: | telemetry | 1 Hz | 1000 us | 7 | 1 ms/s |")
+edit(app.md "| telemetry | 1 Hz | 250 us | 7 | 0.2 ms/s | bench_app: max 31 us | one state line through the HAL log |\n" "")
+expect_failure("a row missing from the doc" "code: | telemetry | 1 Hz | 250 us | 7 | 0.2 ms/s |")
 
 fresh_copy()
 edit(app.md "  t_planner -->|\"slice\"| m_planner\n" "")
