@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "firmware/core/fmath.hpp"
+#include "firmware/core/simd.hpp"
 
 namespace rdv::plan {
 namespace {
@@ -36,6 +37,8 @@ inline float excess_sq(float value, float limit) {  // max(0, |value| - limit)^2
   const float e = std::fabs(value) - limit;
   return e > 0.0f ? (e * e) / (limit * limit) : 0.0f;
 }
+// excess_sq from e = |value| - limit (computed in a lane).
+inline float excess_sq_of(float e, float limit) { return e > 0.0f ? (e * e) / (limit * limit) : 0.0f; }
 
 }  // namespace
 
@@ -196,12 +199,15 @@ CostBreakdown RendezvousCost::run(const float* x, TrajectoryHistory* history) {
 // Per-evaluation arrays (never outlive one run_controls).
 struct RendezvousCost::Scratch {
   std::uint16_t samples = 0;
-  Vec3f p[cap::kMaxSamples];        // B-spline samples
-  float t_at[cap::kMaxSamples];     // time since X0 at each sample
-  float coast_d[cap::kMaxSamples];  // coast clearance at each sample (1e30: no coast)
+  Vec3f p[cap::kMaxSamples];                       // B-spline samples
+  float t_at[cap::kMaxSamples + simd::kLanes];     // time since X0 at each sample (padded, as px)
+  float coast_d[cap::kMaxSamples + simd::kLanes];  // coast clearance at each sample (1e30: no coast; padded)
   // Per segment, CoastMap::lipschitz_length_m of its horizontal extent; -1 for a segment too
   // short to fly, which the coast test skips. Written by the kinematics pass, which has d at hand.
   float coast_len[cap::kMaxSamples];
+  // The samples again, one array per axis and padded with the last sample to whole lane groups:
+  // the kinematics pass loads four consecutive segments' ends from them.
+  float px[cap::kMaxSamples + simd::kLanes], py[cap::kMaxSamples + simd::kLanes], pz[cap::kMaxSamples + simd::kLanes];
 };
 
 // Per-evaluation running sums, apart from Scratch: the samples' address is handed to the
@@ -225,6 +231,12 @@ struct RendezvousCost::SegmentState {
   Vec3f c = Vec3f::Zero();  // current at the midpoint
 };
 
+// Four segments' kinematics, one per lane (kinematics_lanes).
+struct RendezvousCost::SegmentLanes {
+  simd::F4 dx, dy, dz, len2, len, cx, cy, cz, dt, cos_psi, sin_psi, cos_th, sin_th, over_u, over_v;
+  simd::I4 flown, unflyable, heading, steep;
+};
+
 // Chunk boxes of the path and the chunks' time windows (mission time): they do not depend on the
 // obstacle, so they are built once per evaluation, with the whole path's box.
 struct RendezvousCost::PathChunks {
@@ -232,23 +244,22 @@ struct RendezvousCost::PathChunks {
   float ta[kMaxChunks], tb[kMaxChunks];
   Vec3f path_lo, path_hi;
   std::uint16_t count = 0;
+  // The same boxes and windows one array per quantity, padded with the last chunk to whole lane
+  // groups: the first culling test runs on four chunks at a time.
+  static constexpr std::size_t kPadded = (kMaxChunks + simd::kLanes - 1) / simd::kLanes * simd::kLanes;
+  float lo4[3][kPadded], hi4[3][kPadded], ta4[kPadded], tb4[kPadded];
 };
 
 // Kinematics of one segment d = p[k+1] - p[k] of squared length len2 (Eq. 3-7; docs/planner.md
 // "Kinematics along the path"): the crab-angle ground speed in the current at the midpoint, the
 // body-frame velocities, pitch and yaw rate, and their state-bound terms (Eq. 11, Eq. 14 2nd-5th
 // terms, summed here and averaged in assemble). Returns the segment time.
-[[gnu::always_inline]] inline float RendezvousCost::fly_segment(const Scratch& s, Sums& sum, std::uint16_t k,
-                                                                const Vec3f& d, float len2, bool detail,
+[[gnu::always_inline]] inline float RendezvousCost::fly_segment(Sums& sum, const Vec3f& d, float len2, bool detail,
                                                                 SegmentState& st) const {
   const float len = fm::sqrtf(len2);
   sum.length += len;
   const Vec3f t = d / len;
-  if (world_.current != nullptr) {
-    const Vec3f mid = 0.5f * (s.p[k] + s.p[k + 1]);
-    st.c = world_.current->sample(mid.x(), mid.y(), mid.z());  // Eq. 6, current at the midpoint
-  }
-  const Vec3f& c = st.c;
+  const Vec3f& c = st.c;  // Eq. 6, the current at the midpoint (sampled by the caller)
   // Crab: choose the heading so that V h + c points along t; ground speed along t is
   // s = c.t + sqrt(V^2 - |c - (c.t) t|^2) (docs/model.md).
   const float cpar = c.dot(t);
@@ -281,8 +292,16 @@ struct RendezvousCost::PathChunks {
     st.theta = fm::atan2_fast(sin_th, cos_th);
     sum.sum_pitch += excess_sq(st.theta, limits_.theta_max_rad);
   }
-  // Yaw rate (Eq. 5): heading change between consecutive segments over the time between
-  // their midpoints, the angle wrapped to (-pi, pi] by atan2 of cross and dot products.
+  yaw_rate(sum, cos_psi, sin_psi, dt, detail, st);
+  if (detail) st.psi = fm::atan2_fast(sin_psi, cos_psi);
+  return dt;
+}
+
+// Yaw rate (Eq. 5): heading change between consecutive segments over the time between their
+// midpoints, the angle wrapped to (-pi, pi] by atan2 of cross and dot products; then this
+// segment becomes the previous one.
+[[gnu::always_inline]] inline void RendezvousCost::yaw_rate(Sums& sum, float cos_psi, float sin_psi, float dt,
+                                                            bool detail, SegmentState& st) const {
   if (sum.have_prev) {
     const float cross = sum.prev_cos_psi * sin_psi - sum.prev_sin_psi * cos_psi;
     const float dot = sum.prev_cos_psi * cos_psi + sum.prev_sin_psi * sin_psi;
@@ -295,12 +314,10 @@ struct RendezvousCost::PathChunks {
       sum.sum_yaw += excess_sq(st.r, limits_.r_max_radps);
     }
   }
-  if (detail) st.psi = fm::atan2_fast(sin_psi, cos_psi);
   sum.prev_cos_psi = cos_psi;
   sum.prev_sin_psi = sin_psi;
   sum.prev_dt = dt;
   sum.have_prev = true;
-  return dt;
 }
 
 // Pass 1, kinematics (Eq. 3-8): every segment's time (a segment shorter than a millimetre takes
@@ -317,7 +334,11 @@ struct RendezvousCost::PathChunks {
     float dt = 0.0f;
     s.coast_len[k] = -1.0f;
     if (len2 > kTinySegmentM * kTinySegmentM) {
-      dt = fly_segment(s, sum, k, d, len2, history != nullptr, st);
+      if (world_.current != nullptr) {
+        const Vec3f mid = 0.5f * (s.p[k] + s.p[k + 1]);
+        st.c = world_.current->sample(mid.x(), mid.y(), mid.z());
+      }
+      dt = fly_segment(sum, d, len2, history != nullptr, st);
       s.coast_len[k] = world::CoastMap::lipschitz_length_m(d.x(), d.y());
     }
     s.t_at[k + 1] = s.t_at[k] + dt;
@@ -334,14 +355,118 @@ struct RendezvousCost::PathChunks {
   }
 }
 
+// The samples one array per axis, padded with the last sample to whole lane groups.
+[[gnu::always_inline]] inline void RendezvousCost::pad_samples(Scratch& s) {
+  const std::uint16_t n = s.samples;
+  for (std::uint16_t k = 0; k < n; ++k) {
+    s.px[k] = s.p[k].x();
+    s.py[k] = s.p[k].y();
+    s.pz[k] = s.p[k].z();
+  }
+  for (std::uint16_t k = n; k < n + simd::kLanes; ++k) {
+    s.px[k] = s.px[n - 1];
+    s.py[k] = s.py[n - 1];
+    s.pz[k] = s.pz[n - 1];
+  }
+}
+
+// Pass 1 without a history (evaluate() and evaluate_detailed without one): the same sums, four
+// segments per step (docs/performance-planner.md, "Lanes"). Every per-segment quantity of
+// fly_segment is computed in one lane each with the same operations in the same order (sqrt and
+// / are exact per lane); lanes of segments too short to fly, and divisions and square roots the
+// scalar code skips, get harmless operands (1, 0) so that no lane traps, and their results are
+// never used. The sums are then added segment by segment in path order, exactly as before. A
+// segment whose heading falls back on the previous one (|water velocity| <= 1e-6) goes through
+// fly_segment itself.
+[[gnu::always_inline]] inline void RendezvousCost::kinematics_lanes(Scratch& s, Sums& sum) const {
+  const std::uint16_t n = s.samples;
+  s.t_at[0] = 0.0f;
+  for (std::uint16_t k0 = 0; k0 + 1 < n; k0 = static_cast<std::uint16_t>(k0 + simd::kLanes)) {
+    SegmentLanes g;
+    segment_lanes(s, k0, g);
+    const int lanes = n - 1 - k0 < simd::kLanes ? n - 1 - k0 : simd::kLanes;
+    for (int l = 0; l < lanes; ++l) {
+      const std::uint16_t k = static_cast<std::uint16_t>(k0 + l);
+      if (!g.flown[l]) {
+        s.coast_len[k] = -1.0f;
+        s.t_at[k + 1] = s.t_at[k] + 0.0f;
+        continue;
+      }
+      s.coast_len[k] = world::CoastMap::lipschitz_length_m(g.dx[l], g.dy[l]);
+      SegmentState st;
+      if (!g.heading[l]) {
+        st.c = Vec3f(g.cx[l], g.cy[l], g.cz[l]);
+        s.t_at[k + 1] = s.t_at[k] + fly_segment(sum, Vec3f(g.dx[l], g.dy[l], g.dz[l]), g.len2[l], false, st);
+        continue;
+      }
+      sum.length += g.len[l];
+      if (g.unflyable[l]) {
+        ++sum.unflyable;
+        sum.sum_surge += 1.0f;
+      }
+      sum.sum_surge += excess_sq_of(g.over_u[l], limits_.u_max_mps);
+      sum.sum_sway += excess_sq_of(g.over_v[l], limits_.v_max_mps);
+      if (g.steep[l]) sum.sum_pitch += excess_sq(fm::atan2_fast(g.sin_th[l], g.cos_th[l]), limits_.theta_max_rad);
+      yaw_rate(sum, g.cos_psi[l], g.sin_psi[l], g.dt[l], false, st);
+      s.t_at[k + 1] = s.t_at[k] + g.dt[l];
+    }
+  }
+}
+
+// fly_segment's per-segment quantities for segments k0..k0+3, one per lane (padded samples).
+[[gnu::always_inline]] inline void RendezvousCost::segment_lanes(const Scratch& s, std::uint16_t k0,
+                                                                 SegmentLanes& g) const {
+  using simd::F4;
+  const F4 zero = simd::splat(0.0f), one = simd::splat(1.0f);
+  const F4 ax = simd::load(s.px + k0), ay = simd::load(s.py + k0), az = simd::load(s.pz + k0);
+  const F4 bx = simd::load(s.px + k0 + 1), by = simd::load(s.py + k0 + 1), bz = simd::load(s.pz + k0 + 1);
+  g.dx = bx - ax;
+  g.dy = by - ay;
+  g.dz = bz - az;
+  g.len2 = g.dx * g.dx + (g.dy * g.dy + g.dz * g.dz);  // Vec3f::squaredNorm: x + (y + z)
+  g.flown = g.len2 > kTinySegmentM * kTinySegmentM;
+  g.len = simd::select(g.flown, simd::sqrt(g.len2), one);
+  const F4 tx = g.dx / g.len, ty = g.dy / g.len, tz = g.dz / g.len;
+  g.cx = g.cy = g.cz = zero;
+  if (world_.current != nullptr)
+    world_.current->sample4(0.5f * (ax + bx), 0.5f * (ay + by), 0.5f * (az + bz), g.cx, g.cy, g.cz);
+  const F4 cpar = g.cx * tx + (g.cy * ty + g.cz * tz);  // Vec3f::dot: x + (y + z)
+  const F4 rx = g.cx - cpar * tx, ry = g.cy - cpar * ty, rz = g.cz - cpar * tz;
+  const F4 disc = speed2_ - (rx * rx + (ry * ry + rz * rz));
+  const simd::I4 real = disc >= 0.0f;
+  F4 ground = simd::select(real, cpar + simd::sqrt(simd::select(real, disc, zero)), simd::splat(-1.0f));
+  g.unflyable = !(ground > kGroundSpeedFloorMps);
+  ground = simd::select(g.unflyable, simd::splat(kGroundSpeedFloorMps), ground);
+  g.dt = g.len / ground;
+  const F4 gx = ground * tx, gy = ground * ty, gz = ground * tz;
+  const F4 wx = gx - g.cx, wy = gy - g.cy;
+  const F4 wh = simd::sqrt(wx * wx + wy * wy);
+  g.heading = wh > 1e-6f;
+  const F4 whs = simd::select(g.heading, wh, one);
+  g.cos_psi = wx / whs;
+  g.sin_psi = wy / whs;
+  const F4 horiz = simd::sqrt(g.dx * g.dx + g.dy * g.dy);
+  g.cos_th = horiz / g.len;
+  g.sin_th = -g.dz / g.len;
+  const F4 u = gx * g.cos_psi * g.cos_th + gy * g.sin_psi * g.cos_th - gz * g.sin_th;
+  const F4 v = -gx * g.sin_psi + gy * g.cos_psi;
+  // |u| - u_max and |v| - v_max; excess_sq's square and division only where positive (above).
+  g.over_u = simd::abs(u) - limits_.u_max_mps;
+  g.over_v = simd::abs(v) - limits_.v_max_mps;
+  g.steep = simd::abs(g.dz) > tan_theta_max_ * horiz;
+}
+
 // Pass 2, coast and depth clearance (Eq. 14, 7th term; docs/planner.md "Clearance along whole
 // segments"): the coast along every flown segment still ahead (the Lipschitz test, bisected
 // where it fails), then the coast and the depth limits at every sample still ahead.
 [[gnu::always_inline]] inline void RendezvousCost::coast_depth_pass(Scratch& s, Sums& sum) const {
   const std::uint16_t n = s.samples;
   const float margin = weights_.coast_margin_m;
-  for (std::uint16_t k = 0; k < n; ++k)
-    s.coast_d[k] = world_.coast != nullptr ? world_.coast->clearance_m(s.p[k].x(), s.p[k].y()) : 1e30f;
+  for (std::uint16_t k = 0; k < n; k = static_cast<std::uint16_t>(k + simd::kLanes)) {  // padded samples
+    const simd::F4 d = world_.coast != nullptr ? world_.coast->clearance4(simd::load(s.px + k), simd::load(s.py + k))
+                                               : simd::splat(1e30f);
+    simd::store(s.coast_d + k, d);
+  }
   if (world_.coast != nullptr) {
     for (std::uint16_t k = 0; k + 1 < n; ++k) {
       if (s.coast_len[k] < 0.0f || !(s.t_at[k + 1] >= problem_.check_from_s)) continue;
@@ -366,7 +491,8 @@ struct RendezvousCost::PathChunks {
 }
 
 // The chunk boxes, their time windows and the whole path's box (obstacle culling below).
-[[gnu::always_inline]] inline void RendezvousCost::build_chunks(const Scratch& s, PathChunks& ch) const {
+[[gnu::always_inline]] inline void RendezvousCost::build_chunks(Scratch& s, PathChunks& ch) const {
+  for (std::uint16_t k = s.samples; k < s.samples + simd::kLanes; ++k) s.t_at[k] = s.t_at[s.samples - 1];
   const float t0 = problem_.t0_s;
   ch.path_lo = s.p[0];
   ch.path_hi = s.p[0];
@@ -385,6 +511,15 @@ struct RendezvousCost::PathChunks {
     ch.path_lo = ch.path_lo.cwiseMin(lo);
     ch.path_hi = ch.path_hi.cwiseMax(hi);
   }
+  for (std::size_t c = 0; c < PathChunks::kPadded; ++c) {
+    const std::size_t from = c < ch.count ? c : ch.count - 1u;
+    for (int a = 0; a < 3; ++a) {
+      ch.lo4[a][c] = ch.lo[from][a];
+      ch.hi4[a][c] = ch.hi[from][a];
+    }
+    ch.ta4[c] = ch.ta[from];
+    ch.tb4[c] = ch.tb[from];
+  }
 }
 
 // Segments k0..k1-1 of one chunk against obstacle ob (docs/planner.md "Obstacles,
@@ -396,32 +531,54 @@ template <bool kDetail>
                                                                   const world::ObstacleForecast& ob, std::uint16_t k0,
                                                                   std::uint16_t k1, float boundary_tb,
                                                                   bool monotone) const {
+  using simd::F4;
+  using simd::I4;
   const float t0 = problem_.t0_s;
   // A segment whose closest approach exceeds the chunk's largest boundary plus the margin
   // adds exactly 0; evaluate() skips the rest of its work (the exact minimum clearance is
   // only reported by the detailed evaluations).
   const float skip2 =
       (boundary_tb + weights_.obstacle_margin_m) * (boundary_tb + weights_.obstacle_margin_m) * kClearSkipFactor;
-  Vec3f centre_a = ob.centre_at(t0 + s.t_at[k0]);
-  for (std::uint16_t k = k0; k < k1; ++k) {
-    const float tkb = t0 + s.t_at[k + 1];
-    const Vec3f centre_b = ob.centre_at(tkb);
-    const Vec3f a = s.p[k] - centre_a;
-    centre_a = centre_b;
-    if (s.t_at[k + 1] < problem_.check_from_s) continue;  // already flown
-    const Vec3f b = s.p[k + 1] - centre_b;
-    const Vec3f ab = b - a;
-    const float ab2 = ab.squaredNorm();
-    float f = ab2 > 0.0f ? -a.dot(ab) / ab2 : 0.0f;
-    f = f < 0.0f ? 0.0f : (f > 1.0f ? 1.0f : f);
-    const float dist2 = (a + f * ab).squaredNorm();
-    if (!kDetail && monotone && dist2 > skip2) continue;
-    const float dist = fm::sqrtf(dist2);  // == (a + f * ab).norm()
-    const float clear = dist - ob.boundary_at(tkb);
-    if (clear < sum.min_obst) sum.min_obst = clear;
-    const float dd = clear - weights_.obstacle_margin_m;
-    if (dd < 0.0f) sum.collision += dd * dd * inv_margin2_;
+  const F4 zero = simd::splat(0.0f), one = simd::splat(1.0f);
+  // Four segments per step: the obstacle's centre at both ends of each (centre_at, the same
+  // operations per lane), the closest approach in the obstacle's frame and its square. Lanes past
+  // k1 read the padded samples and times and are not used.
+  for (std::uint16_t g = k0; g < k1; g = static_cast<std::uint16_t>(g + simd::kLanes)) {
+    const F4 ta = t0 + simd::load(s.t_at + g), tb = t0 + simd::load(s.t_at + g + 1);
+    F4 ca[3], cb[3];
+    centre4(ob, ta, ca);
+    centre4(ob, tb, cb);
+    const F4 ax = simd::load(s.px + g) - ca[0], ay = simd::load(s.py + g) - ca[1], az = simd::load(s.pz + g) - ca[2];
+    const F4 bx = simd::load(s.px + g + 1) - cb[0], by = simd::load(s.py + g + 1) - cb[1];
+    const F4 bz = simd::load(s.pz + g + 1) - cb[2];
+    const F4 abx = bx - ax, aby = by - ay, abz = bz - az;
+    const F4 ab2 = abx * abx + (aby * aby + abz * abz);
+    const I4 moves = ab2 > 0.0f;
+    F4 f = simd::select(moves, -(ax * abx + (ay * aby + az * abz)) / simd::select(moves, ab2, one), zero);
+    f = simd::select(f < 0.0f, zero, simd::select(f > 1.0f, one, f));
+    const F4 ex = ax + f * abx, ey = ay + f * aby, ez = az + f * abz;
+    const F4 dist2 = ex * ex + (ey * ey + ez * ez);
+    const int lanes = k1 - g < simd::kLanes ? k1 - g : simd::kLanes;
+    for (int l = 0; l < lanes; ++l) {
+      const std::uint16_t k = static_cast<std::uint16_t>(g + l);
+      if (s.t_at[k + 1] < problem_.check_from_s) continue;  // already flown
+      if (!kDetail && monotone && dist2[l] > skip2) continue;
+      const float dist = fm::sqrtf(dist2[l]);  // == (a + f * ab).norm()
+      const float clear = dist - ob.boundary_at(tb[l]);
+      if (clear < sum.min_obst) sum.min_obst = clear;
+      const float dd = clear - weights_.obstacle_margin_m;
+      if (dd < 0.0f) sum.collision += dd * dd * inv_margin2_;
+    }
   }
+}
+
+// ObstacleForecast::centre_at at four times (the same operations per lane).
+[[gnu::always_inline]] inline void RendezvousCost::centre4(const world::ObstacleForecast& ob, simd::F4 t, simd::F4* c) {
+  const simd::F4 d = t - ob.t0_s;
+  simd::F4 el = simd::select(t > ob.t0_s, d, simd::splat(0.0f));  // elapsed()
+  el = simd::select(el < ob.horizon_s, el, simd::splat(ob.horizon_s));
+  const simd::F4 dt = simd::select(t < ob.t0_s, d, el);  // before t0: plain extrapolation
+  for (int a = 0; a < 3; ++a) c[a] = ob.position_m[a] + ob.velocity_mps[a] * dt;
 }
 
 // One obstacle against the whole path: culled first by the whole path's box, then chunk by
@@ -445,28 +602,42 @@ template <bool kDetail>
     const float reach = 0.5f * vel * (tb - ta) + boundary_end + weights_.obstacle_margin_m + kCullPadM;
     if (box_apart(cmid, reach, ch.path_lo, ch.path_hi)) return;
   }
-  std::size_t chunk = 0;  // not uint16_t: GCC then steps the chunk addresses (1.6 % fewer instructions)
-  for (std::uint16_t k0 = 0; k0 + 1 < n; k0 = static_cast<std::uint16_t>(k0 + kChunk), ++chunk) {
-    const std::uint16_t k1 = static_cast<std::uint16_t>((k0 + kChunk < n - 1) ? k0 + kChunk : n - 1);
-    // Chunk box of the path and the obstacle's reach over the chunk's time window.
-    const float ta = ch.ta[chunk], tb = ch.tb[chunk];
-    const Vec3f cmid = ob.centre_at(0.5f * (ta + tb));
-    const float sweep = 0.5f * vel * (tb - ta);
-    // With the (larger) boundary at the end of the plan first: apart then means apart with
-    // the chunk's own boundary too (the same decision), and saves its square root.
-    if (monotone && box_apart(cmid, sweep + boundary_end + weights_.obstacle_margin_m, ch.lo[chunk], ch.hi[chunk]))
-      continue;
-    const float boundary_tb = ob.boundary_at(tb);  // >= every segment's boundary in the chunk
-    const float reach = sweep + boundary_tb + weights_.obstacle_margin_m;
-    if (box_apart(cmid, reach, ch.lo[chunk], ch.hi[chunk])) continue;  // far from this chunk
-    chunk_segments<kDetail>(s, sum, ob, k0, k1, boundary_tb, monotone);
+  // Chunk box of the path and the obstacle's reach over the chunk's time window, four chunks at a
+  // time (the same operations per lane as the scalar test; a box test is a decision, and equal
+  // operands give the equal decision). With the (larger) boundary at the end of the plan first:
+  // apart then means apart with the chunk's own boundary too (the same decision), and saves its
+  // square root.
+  const float margin = weights_.obstacle_margin_m;
+  for (std::size_t c0 = 0; c0 < ch.count; c0 += simd::kLanes) {
+    const simd::F4 ta = simd::load(ch.ta4 + c0), tb = simd::load(ch.tb4 + c0);
+    simd::F4 cmid[3];
+    centre4(ob, 0.5f * (ta + tb), cmid);
+    const simd::F4 sweep = 0.5f * vel * (tb - ta);
+    simd::I4 apart = simd::splat_i(0);
+    if (monotone) {
+      const simd::F4 reach = sweep + boundary_end + margin;
+      for (int a = 0; a < 3; ++a)
+        apart |= (cmid[a] + reach < simd::load(ch.lo4[a] + c0)) | (cmid[a] - reach > simd::load(ch.hi4[a] + c0));
+    }
+    const std::size_t lanes = ch.count - c0 < simd::kLanes ? ch.count - c0 : simd::kLanes;
+    for (std::size_t l = 0; l < lanes; ++l) {
+      if (apart[l]) continue;
+      const std::size_t chunk = c0 + l;
+      const std::uint16_t k0 = static_cast<std::uint16_t>(chunk * kChunk);
+      const std::uint16_t k1 = static_cast<std::uint16_t>((k0 + kChunk < n - 1) ? k0 + kChunk : n - 1);
+      const float boundary_tb = ob.boundary_at(tb[l]);  // >= every segment's boundary in the chunk
+      const float reach = sweep[l] + boundary_tb + margin;
+      const Vec3f c(cmid[0][l], cmid[1][l], cmid[2][l]);
+      if (box_apart(c, reach, ch.lo[chunk], ch.hi[chunk])) continue;  // far from this chunk
+      chunk_segments<kDetail>(s, sum, ob, k0, k1, boundary_tb, monotone);
+    }
   }
 }
 
 // Pass 3, obstacles (Eq. 14, 7th term, spatio-temporally; docs/model.md "Cost"): every segment still
 // ahead against every obstacle where it will be when the vehicle flies that segment.
 template <bool kDetail>
-[[gnu::always_inline]] inline void RendezvousCost::obstacle_pass(const Scratch& s, Sums& sum) const {
+[[gnu::always_inline]] inline void RendezvousCost::obstacle_pass(Scratch& s, Sums& sum) const {
   if (world_.obstacle_count == 0) return;
   PathChunks ch;
   build_chunks(s, ch);
@@ -537,8 +708,12 @@ CostBreakdown RendezvousCost::run_controls(const Vec3f* ctrl, TrajectoryHistory*
   Scratch s;
   s.samples = basis_->samples();
   basis_->evaluate(ctrl, s.p);
+  pad_samples(s);
   Sums sum;
-  kinematics_pass(s, sum, history);
+  if (history != nullptr)
+    kinematics_pass(s, sum, history);
+  else
+    kinematics_lanes(s, sum);
   coast_depth_pass(s, sum);
   obstacle_pass<kDetail>(s, sum);
   CostBreakdown out = assemble(s, sum);

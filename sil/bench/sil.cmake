@@ -4,7 +4,7 @@
 # with cold/warm re-plans, the route front-end on the shipped maps (docs/planner.md), and the
 # side-by-side against pagmo2 (optional, never in firmware).
 # Paths are relative to sil/.
-add_library(rdv_sil_bench STATIC bench/instances.cpp)
+add_library(rdv_sil_bench STATIC bench/instances.cpp bench/cost_reference.cpp)
 target_include_directories(rdv_sil_bench PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rdv_sil_bench PUBLIC rdv_fw_plan_cost rdv_sil_maps rdv_sil_ocean_currents
                                            rdv_sil_ocean_obstacles)
@@ -22,6 +22,11 @@ target_compile_options(bench_plan PRIVATE -Wall -Wextra)
 add_executable(bench_route bench/bench_route.cpp)
 target_link_libraries(bench_route PRIVATE rdv_sil_bench rdv_fw_plan_route)
 target_compile_options(bench_route PRIVATE -Wall -Wextra)
+
+# The whole app in the SIL with a CPU-timed clock: each task's CPU time per run (docs/app.md budgets).
+add_executable(bench_app bench/bench_app.cpp)
+target_link_libraries(bench_app PRIVATE rdv_sil_run)
+target_compile_options(bench_app PRIVATE -Wall -Wextra)
 
 # pagmo2 (Debian libpagmo-dev, scripts/packages.d/bench.list): benchmark-only, optional.
 find_package(pagmo CONFIG QUIET)
