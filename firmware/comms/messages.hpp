@@ -17,7 +17,7 @@ enum class MessageType : std::uint8_t {
 };
 inline constexpr std::uint8_t kMaxMessageType = 5;
 
-// 4 bits on the wire; 0 ("unset") and 7..15 are rejected, so a zeroed payload never decodes as
+// 4 bits on the wire; 0 ("unset") and 9..15 are rejected, so a zeroed payload never decodes as
 // a meaningful cancel.
 enum class CancelReason : std::uint8_t {
   NoFeasiblePath = 1,      // the planner found no path meeting Eq. 12 within its budget
@@ -26,8 +26,11 @@ enum class CancelReason : std::uint8_t {
   RendezvousTimePast = 4,  // Tr is already behind the mission clock (Tr + eps < now)
   ModemTimeout = 5,        // the leader went silent; the follower gives the rendezvous up
   Other = 6,
+  UnreachableInTime = 7,  // the route front-end's earliest arrival is after Tr + eps (beyond its
+                          // 3 % tolerance, confirmed at the cost's margin): no path can be in time
+  PointUnreachable = 8,   // the rendezvous point's water is not connected to the follower's
 };
-inline constexpr std::uint8_t kMaxCancelReason = 6;
+inline constexpr std::uint8_t kMaxCancelReason = 8;
 
 // Positions are in the local NED frame of the map (metres); times are mission time in seconds
 // (the shared mission clock both vehicles were synchronised to before the dive).
@@ -138,6 +141,8 @@ constexpr const char* to_string(CancelReason r) {
     case CancelReason::RendezvousTimePast: return "rendezvous_time_past";
     case CancelReason::ModemTimeout: return "modem_timeout";
     case CancelReason::Other: return "other";
+    case CancelReason::UnreachableInTime: return "unreachable_in_time";
+    case CancelReason::PointUnreachable: return "point_unreachable";
   }
   return "unknown";
 }

@@ -34,8 +34,10 @@ inline constexpr std::size_t kMaxTracks = 32;
 inline constexpr std::size_t kMaxContactsPerScan = hal::kSonarMaxContacts;
 
 // --- planner ---------------------------------------------------------------------------------
-// B-spline control points: the paper uses 7 (start, 5 free, rendezvous); 10 allows experiments.
-inline constexpr std::size_t kMaxControlPoints = 10;
+// B-spline control points: the paper uses 7 (start, 5 free, rendezvous); the planner adds one per
+// turn of the route front-end's route (PlannerConfig::max_control_points, default 12), and 16
+// leaves room for winding water and experiments (docs/planner.md "Using the route": memory).
+inline constexpr std::size_t kMaxControlPoints = 16;
 // Decision variables: three coordinates of each free (interior) control point.
 inline constexpr std::size_t kMaxDims = 3 * (kMaxControlPoints - 2);
 // Path samples: default 64; the benchmark also runs 128.

@@ -24,6 +24,16 @@ bool same_rendezvous(const comms::RendezvousRequest& a, const comms::RendezvousR
 Vec3f point_of(const comms::RendezvousRequest& r) {
   return Vec3f(static_cast<float>(r.north_m), static_cast<float>(r.east_m), static_cast<float>(r.depth_m));
 }
+// The cancel reason for an episode that ended without a feasible path: the route front-end's
+// verdicts (docs/planner.md "Using the route") are said as such, anything else is "no feasible
+// path within the budget".
+comms::CancelReason cancel_reason_of(plan::PlanOutcome o) {
+  switch (o) {
+    case plan::PlanOutcome::UnreachableInTime: return comms::CancelReason::UnreachableInTime;
+    case plan::PlanOutcome::PointUnreachable: return comms::CancelReason::PointUnreachable;
+    default: return comms::CancelReason::NoFeasiblePath;
+  }
+}
 }  // namespace
 
 Status Mission::configure(const MissionConfig& config) {
@@ -327,8 +337,9 @@ void Mission::evade(const Vec3f& pos, float now_s) {
 
 // A request that arrived since the last tick. A repeat of the request being served changes
 // nothing, nor does, when idle, a repeat of the one last refused; anything else is validated and
-// either refused (cancel with the reason), planned for (idle), or, while engaged, a new
-// rendezvous that the transit re-plans towards (Fig. 3: X_f <- X_nf).
+// either refused (cancel with the reason), planned for (idle, or waiting at the old point: there
+// is no transit to re-plan, so it is a first plan from where the vehicle holds), or, while
+// planning or in transit, a new rendezvous that the transit re-plans towards (Fig. 3: X_f <- X_nf).
 void Mission::take_request(const Vec3f& pos, float now_s) {
   has_pending_ = false;
   const comms::RendezvousRequest r = pending_;
@@ -344,7 +355,7 @@ void Mission::take_request(const Vec3f& pos, float now_s) {
     refused_request_id_ = r.request_id;
     has_request_ = true;
     if (!idle) go_loiter(pos);
-  } else if (idle) {
+  } else if (idle || state_ == MissionState::Waiting) {
     has_request_ = true;
     state_ = MissionState::Planning;
     start_plan(pos, now_s, false, config_.plan_iterations);
@@ -374,7 +385,7 @@ void Mission::tick_planning(const Vec3f& pos, float now_s) {
   } else {
     const plan::CostBreakdown& best = planner_.last_candidate().breakdown;
     emit<MissionEventType::PlanFailed>(now_s, {best.tf_s, best.total});
-    send_cancel(comms::CancelReason::NoFeasiblePath, pos, now_s);
+    send_cancel(cancel_reason_of(planner_.outcome()), pos, now_s);
     refused_request_id_ = request_.request_id;
     go_loiter(pos);
   }
@@ -404,7 +415,7 @@ bool Mission::finish_replan(const Vec3f& pos, float now_s) {
   if (collides) evade(pos, now_s);
   if (last_reason_ == plan::ReplanReason::NewRendezvous) {
     // The path being flown leads to the old point: it no longer serves the request.
-    send_cancel(comms::CancelReason::NoFeasiblePath, pos, now_s);
+    send_cancel(cancel_reason_of(planner_.outcome()), pos, now_s);
     refused_request_id_ = request_.request_id;
     go_loiter(pos);
     return false;

@@ -90,6 +90,13 @@ class Optimizer {
   // the optimizer is left finished with nothing to do.
   Status start(const OptimizerSettings& s, CostFunction& cost, const float* warm = nullptr,
                std::uint16_t warm_count = 0);
+  // Finished with nothing done (no budget, no evaluations, no records): an episode that ends
+  // before its optimizer starts (the planner's route verdicts) leaves nothing of the last one.
+  void reset() {
+    budget_ = evaluations_ = 0;
+    record_count_ = 0;
+    first_feasible_ = UINT32_MAX;
+  }
   // Runs at most max_evaluations cost evaluations; returns how many it ran (0 when finished).
   // Resumable at any evaluation boundary: any sequence of slices gives the same bits as one call.
   std::uint32_t step(std::uint32_t max_evaluations);

@@ -12,6 +12,8 @@ const char* to_string(PlanOutcome o) {
     case PlanOutcome::Planning: return "planning";
     case PlanOutcome::Feasible: return "feasible";
     case PlanOutcome::NoFeasiblePath: return "no_feasible_path";
+    case PlanOutcome::UnreachableInTime: return "unreachable_in_time";
+    case PlanOutcome::PointUnreachable: return "point_unreachable";
   }
   return "?";
 }
@@ -32,16 +34,33 @@ Status Planner::configure(const PlannerConfig& config) {
   if (config.evaluations_per_slice == 0 || !(config.warm_fraction >= 0.0f && config.warm_fraction <= 1.0f) ||
       !(config.warm_sigma >= 0.0f))
     return Status::InvalidArgument;
+  if (config.route_work_per_slice == 0 || !(config.route_fraction >= 0.0f && config.route_fraction <= 1.0f) ||
+      !(config.route_sigma >= 0.0f) || !(config.route_extra_margin_m >= 0.0f))
+    return Status::InvalidArgument;
   const Status s = basis_.init(config.control_points, config.degree, config.samples);
   if (s != Status::Ok) return s;
   if (config.control_points < 3) return Status::InvalidArgument;
+  if (config.max_control_points > cap::kMaxControlPoints) return Status::OutOfRange;
+  if (config.route) {
+    // The route keeps the cost's coast margin at its ends and 10 m more between them (room for
+    // the B-spline, which cuts the corners of the route it is seeded from; plan/route.hpp).
+    RouteConfig rc;
+    rc.speed_mps = config.limits.speed_mps;
+    rc.end_margin_m = config.weights.coast_margin_m;
+    rc.margin_m = config.weights.coast_margin_m + config.route_extra_margin_m;
+    const Status r = route_.configure(rc);
+    if (r != Status::Ok) return r;
+  }
   config_ = config;
   config_.optimizer.dims = static_cast<std::uint16_t>(3 * (config.control_points - 2));
   if (config_.optimizer.population > cap::kMaxPopulation || config_.optimizer.population < 4) return Status::OutOfRange;
+  flown_basis_ = basis_;
   configured_ = true;
   current_ = Plan{};
   candidate_ = Plan{};
   outcome_ = PlanOutcome::None;
+  phase_ = Phase::Idle;
+  route_path_.count = 0;
   episode_ = 0;  // episode seeds restart: a reconfigured planner repeats itself exactly
   rejected_ = 0;
   return Status::Ok;
@@ -94,20 +113,48 @@ void Planner::shift_current_to(const Vec3f& start, Vec3f* control_out) const {
 
 Status Planner::begin(const PlanProblem& problem, const WorldView& world, bool warm, std::uint16_t iterations) {
   if (!configured_) return Status::NotReady;
-  Status s = cost_.configure(basis_, problem, config_.limits, config_.weights, world);
+  episode_warm_ = warm && current_.valid;
+  // A warm start keeps the flown path's control points; a cold one starts from the configured
+  // number (the route may raise it).
+  if (episode_warm_) {
+    basis_ = flown_basis_;
+  } else if (basis_.control_points() != config_.control_points) {
+    const Status b = basis_.init(config_.control_points, config_.degree, config_.samples);
+    if (b != Status::Ok) return b;
+  }
+  const Status s = cost_.configure(basis_, problem, config_.limits, config_.weights, world);
   if (s != Status::Ok) return s;
   problem_ = problem;
+  world_ = world;
+  iterations_ = iterations;
   ++episode_;
+  route_path_.count = 0;
+  route_time_s_ = 0.0f;
+  route_confirmed_ = route_confirming_ = false;
+  route_seeds_ = 0;
+  warm_started_ = false;
+  // The route phase: every cold episode, and a warm one whose rendezvous point is not the flown
+  // path's (a new rendezvous: the flown path says nothing about the way there).
+  const bool new_goal = episode_warm_ && current_.problem.goal_m != problem.goal_m;
+  if (config_.route && world.coast != nullptr && (!episode_warm_ || new_goal)) {
+    optimizer_.reset();
+    phase_ = Phase::RouteBegin;
+    outcome_ = PlanOutcome::Planning;
+    return Status::Ok;
+  }
+  return start_optimizer(episode_warm_, false);
+}
+
+Status Planner::start_optimizer(bool warm, bool seed_route) {
   OptimizerSettings settings = config_.optimizer;
   settings.dims = cost_.dims();
   settings.seed = splitmix64(config_.optimizer.seed ^ splitmix64(episode_));
-  if (iterations != 0) settings.iterations = iterations;
+  if (iterations_ != 0) settings.iterations = iterations_;
   rng_ = derive_rng(config_.optimizer.seed, 0x9000u + episode_);
   std::uint16_t warm_count = 0;
-  warm_started_ = false;
-  if (warm && current_.valid) {
+  if (warm) {
     Vec3f shifted[cap::kMaxControlPoints];
-    shift_current_to(problem.start_m, shifted);
+    shift_current_to(problem_.start_m, shifted);
     const std::uint16_t dims = settings.dims;
     cost_.normalise(shifted, warm_);
     warm_count = static_cast<std::uint16_t>(config_.warm_fraction * static_cast<float>(settings.population));
@@ -120,18 +167,148 @@ Status Planner::begin(const PlanProblem& problem, const WorldView& world, bool w
       }
     }
     warm_started_ = true;
+  } else if (seed_route) {
+    warm_count = seed_from_route(settings.population);
+    route_seeds_ = warm_count;
   }
-  s = optimizer_.start(settings, cost_, warm_count > 0 ? warm_ : nullptr, warm_count);
+  const Status s = optimizer_.start(settings, cost_, warm_count > 0 ? warm_ : nullptr, warm_count);
   if (s != Status::Ok) return s;
+  phase_ = Phase::Optimize;
   outcome_ = PlanOutcome::Planning;
   return Status::Ok;
 }
 
+// The route's seeds (docs/planner.md "Using the route"): the interior control points at equal
+// time steps along the traced route (the B-spline's control polygon then follows the route), as
+// the first member; route_fraction of the population in all, the others perturbed around it
+// with a normalised std-dev rising linearly from 0 to route_sigma (near copies and wider
+// variations, for the optimizer to bend the path to the time window). Our own stream (rng_).
+std::uint16_t Planner::seed_from_route(std::uint16_t population) {
+  const std::uint8_t n = basis_.control_points();
+  Vec3f ctrl[cap::kMaxControlPoints];
+  ctrl[0] = problem_.start_m;
+  ctrl[n - 1] = problem_.goal_m;
+  const float total = route_path_.time_s();
+  for (std::uint8_t i = 1; i + 1 < n; ++i) {
+    const Result<Vec3f> p = route_path_.at_time(total * static_cast<float>(i) / static_cast<float>(n - 1));
+    ctrl[i] = p.ok() ? p.value() : problem_.start_m;
+  }
+  const std::uint16_t dims = cost_.dims();
+  cost_.normalise(ctrl, warm_);
+  std::uint16_t count = static_cast<std::uint16_t>(config_.route_fraction * static_cast<float>(population));
+  if (count < 1) count = 1;
+  for (std::uint16_t j = 1; j < count; ++j) {
+    const float sigma = config_.route_sigma * static_cast<float>(j) / static_cast<float>(count > 1 ? count - 1 : 1);
+    for (std::uint16_t d = 0; d < dims; ++d) {
+      float v = warm_[d] + sigma * static_cast<float>(rng_.normal());
+      v = v < 0.0f ? 0.0f : (v > 1.0f ? 1.0f : v);
+      warm_[j * dims + d] = v;
+    }
+  }
+  return count;
+}
+
 std::uint32_t Planner::slice() {
   if (outcome_ != PlanOutcome::Planning) return 0;
+  if (phase_ != Phase::Optimize) return route_slice();
   const std::uint32_t done = optimizer_.step(config_.evaluations_per_slice);
   if (optimizer_.finished()) finish();
   return done;
+}
+
+// The route phase, one step per slice: begin() (its O(nodes) reset), then the search in slices
+// of route_work_per_slice node operations, then the verdict (arrival, trace, the optimizer's
+// start). A goal the route cannot take (too close to the coast for its margin, a pocket, a
+// current too strong) leaves the episode to the paper's planner alone.
+std::uint32_t Planner::route_slice() {
+  if (phase_ == Phase::RouteBegin) {
+    const float depth = 0.5f * (problem_.start_m.z() + problem_.goal_m.z());
+    if (route_.begin(problem_.goal_m, depth, *world_.coast, world_.current) != Status::Ok) {
+      (void)restore_route_margin();
+      if (start_optimizer(episode_warm_, false) != Status::Ok) end_impossible(PlanOutcome::NoFeasiblePath);
+      return 1;
+    }
+    phase_ = Phase::RouteStep;
+    return 1;
+  }
+  if (phase_ == Phase::RouteStep) {
+    const std::uint32_t done = route_.step(config_.route_work_per_slice);
+    if (route_.finished()) phase_ = Phase::RouteVerdict;
+    return done;
+  }
+  route_verdict();
+  return 1;
+}
+
+// What the finished search says of the start. Not connected, or too late beyond the tolerance:
+// confirmed by a second search at the cost's own margin (a passage between 2 and 3 route margins
+// wide is closed to the first search and open to the optimizers) before the episode ends with
+// the verdict. Otherwise the route is traced, sets the number of control points and seeds a cold
+// population.
+void Planner::route_verdict() {
+  const bool ready = route_.outcome() == RouteOutcome::Ready;
+  const RouteArrival a = ready ? route_.arrival(problem_.start_m) : RouteArrival{};
+  const bool not_connected = ready && a.error == RouteError::NotConnected;
+  const bool late =
+      ready && a.error == RouteError::None && unreachable_in_time(a.time_s, problem_.time_to_go_s + problem_.eps_s);
+  if (not_connected || late) {
+    const RouteConfig rc = route_.config();
+    if (!route_confirming_ && rc.margin_m > rc.end_margin_m) {
+      RouteConfig narrow = rc;
+      narrow.margin_m = rc.end_margin_m;
+      if (route_.configure(narrow) == Status::Ok) {
+        route_confirming_ = true;
+        phase_ = Phase::RouteBegin;
+        return;
+      }
+    }
+    route_time_s_ = late ? a.time_s : 0.0f;  // 0: not connected, no time
+    route_confirmed_ = route_confirming_;
+    (void)restore_route_margin();
+    end_impossible(late ? PlanOutcome::UnreachableInTime : PlanOutcome::PointUnreachable);
+    return;
+  }
+  bool seeded = false;
+  if (ready && a.error == RouteError::None) route_time_s_ = a.time_s;
+  if (ready && a.error == RouteError::None && route_.trace(problem_.start_m, route_path_) == Status::Ok) {
+    if (!episode_warm_) {
+      // One more control point per turn of the route, up to max_control_points.
+      const std::uint32_t turns = route_path_.count > 2 ? route_path_.count - 2u : 0u;
+      std::uint32_t n = config_.control_points + turns;
+      const std::uint32_t most =
+          config_.max_control_points > config_.control_points ? config_.max_control_points : config_.control_points;
+      if (n > most) n = most;
+      const bool rebased = n == basis_.control_points() ||
+                           (basis_.init(static_cast<std::uint8_t>(n), config_.degree, config_.samples) == Status::Ok &&
+                            cost_.configure(basis_, problem_, config_.limits, config_.weights, world_) == Status::Ok);
+      seeded = rebased;
+    }
+  } else {
+    route_path_.count = 0;
+  }
+  (void)restore_route_margin();
+  if (start_optimizer(episode_warm_, seeded) != Status::Ok) end_impossible(PlanOutcome::NoFeasiblePath);
+}
+
+// After a confirming search the route goes back to its own margin (the grid is rebuilt by the
+// next search: only after an impossible verdict or a confirmation that overturned one).
+bool Planner::restore_route_margin() {
+  if (!route_confirming_) return true;
+  RouteConfig rc = route_.config();
+  rc.margin_m = config_.weights.coast_margin_m + config_.route_extra_margin_m;
+  return route_.configure(rc) == Status::Ok;
+}
+
+// The episode ends without running (the rest of) the optimizer: the path being flown stays.
+void Planner::end_impossible(PlanOutcome why) {
+  candidate_ = Plan{};
+  candidate_.problem = problem_;
+  candidate_.t0_s = problem_.t0_s;
+  candidate_.episode = episode_;
+  candidate_.breakdown.tf_s = route_time_s_;  // the route's earliest arrival (0: none)
+  ++rejected_;
+  phase_ = Phase::Idle;
+  outcome_ = why;
 }
 
 void Planner::finish() {
@@ -148,8 +325,10 @@ void Planner::finish() {
   candidate_.valid = candidate_.breakdown.feasible;
   // Fig. 3: follow the new path only if it satisfies the optimality conditions; otherwise keep
   // following the previous one.
+  phase_ = Phase::Idle;
   if (candidate_.valid) {
     current_ = candidate_;
+    flown_basis_ = basis_;
     outcome_ = PlanOutcome::Feasible;
   } else {
     ++rejected_;
@@ -166,6 +345,7 @@ Status Planner::accept_candidate_for_safety() {
     return Status::Infeasible;
   current_ = candidate_;
   current_.valid = true;
+  flown_basis_ = basis_;
   return Status::Ok;
 }
 
@@ -176,7 +356,7 @@ Result<CostBreakdown> Planner::check_current(float now_s, const WorldView& world
   if (!std::isfinite(now_s)) return Status::NotFinite;
   PlanProblem p = current_.problem;
   p.check_from_s = now_s - current_.t0_s;
-  const Status s = cost_.configure(basis_, p, config_.limits, config_.weights, world);
+  const Status s = cost_.configure(flown_basis_, p, config_.limits, config_.weights, world);
   if (s != Status::Ok) return s;
   return cost_.evaluate_controls(current_.control_m, nullptr);
 }
@@ -184,7 +364,7 @@ Result<CostBreakdown> Planner::check_current(float now_s, const WorldView& world
 Result<CostBreakdown> Planner::sample_current(const WorldView& world, TrajectoryHistory& out) {
   if (!current_.valid) return Status::Empty;
   if (planning()) return Status::NotReady;  // the cost object belongs to the running episode
-  const Status s = cost_.configure(basis_, current_.problem, config_.limits, config_.weights, world);
+  const Status s = cost_.configure(flown_basis_, current_.problem, config_.limits, config_.weights, world);
   if (s != Status::Ok) return s;
   return cost_.evaluate_controls(current_.control_m, &out);
 }

@@ -2,8 +2,13 @@
 // slices of cost evaluations (anytime), warm-starts re-plans from the path being flown shifted
 // to the current state, and accepts a new path only if it is feasible; otherwise the previous
 // path stays. Also the re-planning triggers of docs/model.md.
-// Owns: the B-spline basis, the cost, the optimizer and the accepted path. Never: allocates,
-// reads the clock or sensors, or runs more than `evaluations_per_slice` evaluations per slice.
+// With a coast map, a cold episode first searches a route (plan/route.hpp, docs/planner.md
+// "Using the route"), in slices of `route_work_per_slice` node operations: it seeds part of the
+// initial population, chooses the number of control points, and gives an honest "impossible"
+// (the point cannot be reached by water, or not by Tr + eps) without spending the budget.
+// Owns: the B-spline bases (the episode's and the flown path's), the cost, the optimizer, the
+// route search and the accepted path. Never: allocates, reads the clock or sensors, or runs more
+// than `evaluations_per_slice` evaluations (or `route_work_per_slice` route operations) per slice.
 #pragma once
 #include <cstdint>
 
@@ -14,6 +19,7 @@
 #include "firmware/plan/bspline.hpp"
 #include "firmware/plan/cost.hpp"
 #include "firmware/plan/optimizer.hpp"
+#include "firmware/plan/route.hpp"
 
 namespace rdv::plan {
 
@@ -27,9 +33,29 @@ struct PlannerConfig {
   std::uint32_t evaluations_per_slice = 250;  // the fixed budget of one scheduler slice
   float warm_fraction = 0.3f;                 // share of the population seeded from the flown path
   float warm_sigma = 0.03f;                   // normalised std-dev of the perturbations around it
+  // The route front-end (docs/planner.md "Using the route"). Used by cold episodes when the world
+  // has a coast map; false (or no map) is the paper's planner alone.
+  bool route = true;
+  std::uint32_t route_work_per_slice = 4096;  // route node operations per slice (route phase)
+  float route_fraction = 0.5f;                // share of a cold population seeded from the route
+  float route_sigma = 0.02f;                  // normalised std-dev of the seeds' perturbations (largest)
+  // The route keeps the cost's coast margin at its ends and this much more between them: room for
+  // the B-spline, which cuts the corners of the route it is seeded from (plan/route.hpp).
+  float route_extra_margin_m = 30.0f;
+  // Control points from the route: control_points plus one per turn of the traced route, at most
+  // this (<= cap::kMaxControlPoints). At or below control_points (the default, 7: measured, more
+  // points help DE and BBO and hurt FA; docs/planner.md "Using the route") the number stays fixed.
+  std::uint8_t max_control_points = 7;
 };
 
-enum class PlanOutcome : std::uint8_t { None, Planning, Feasible, NoFeasiblePath };
+enum class PlanOutcome : std::uint8_t {
+  None,
+  Planning,
+  Feasible,
+  NoFeasiblePath,     // the budget ran out without a feasible path
+  UnreachableInTime,  // the route's earliest arrival is after Tr + eps (beyond kRouteTimeTolerance)
+  PointUnreachable,   // the start's water does not reach the rendezvous point's
+};
 const char* to_string(PlanOutcome o);
 
 // A path: its control points (metres), when it starts, and what the cost said of it.
@@ -53,11 +79,16 @@ class Planner {
 
   // Starts a planning episode for `problem` in `world`. With `warm` and a valid current path,
   // the initial population holds the current path shifted to problem.start_m plus
-  // perturbations of it (Fig. 3); otherwise it is uniform in the bounds (Eq. 25).
+  // perturbations of it (Fig. 3); otherwise it is uniform in the bounds (Eq. 25), except for
+  // route_fraction of it seeded from the route when the route phase ran (docs/planner.md).
+  // `world`'s objects must outlive the episode (the route phase reads them in later slices).
   // `iterations` (0 = the configured number) sets this episode's budget: population x iterations.
   Status begin(const PlanProblem& problem, const WorldView& world, bool warm, std::uint16_t iterations = 0);
-  // One scheduler slice: at most evaluations_per_slice cost evaluations. At the end of the
-  // budget the best solution is accepted if feasible; outcome() then says which.
+  // One scheduler slice: in the route phase at most route_work_per_slice node operations (the
+  // route search's begin() and trace() run in their own slices), then at most
+  // evaluations_per_slice cost evaluations. At the end of the budget the best solution is
+  // accepted if feasible; outcome() then says which. Returns the evaluations (or route
+  // operations) done.
   std::uint32_t slice();
   bool planning() const { return outcome_ == PlanOutcome::Planning; }
   PlanOutcome outcome() const { return outcome_; }
@@ -65,7 +96,16 @@ class Planner {
   const Plan& current() const { return current_; }           // the accepted path (being flown)
   const Plan& last_candidate() const { return candidate_; }  // the episode's best, accepted or not
   const Optimizer& optimizer() const { return optimizer_; }
-  const BSplineBasis& basis() const { return basis_; }
+  const BSplineBasis& basis() const { return flown_basis_; }  // the accepted path's basis
+  const BSplineBasis& episode_basis() const { return basis_; }
+  // The route front-end: the last search, and what the last route phase found (count == 0: none).
+  const RouteSearch& route_search() const { return route_; }
+  const Route& route() const { return route_path_; }
+  // The route search's earliest arrival (s from the episode's start; RouteSearch::arrival), the
+  // time behind a verdict; 0 when the route phase did not run or found no time.
+  float route_time_s() const { return route_time_s_; }
+  bool route_confirmed() const { return route_confirmed_; }   // the verdict came from the 2nd search
+  std::uint16_t route_seeds() const { return route_seeds_; }  // members seeded from the route
   RendezvousCost& cost() { return cost_; }
   std::uint32_t episodes() const { return episode_; }
   std::uint32_t rejected_plans() const { return rejected_; }
@@ -84,16 +124,34 @@ class Planner {
   void clear_current() { current_.valid = false; }
 
  private:
+  enum class Phase : std::uint8_t { Idle, RouteBegin, RouteStep, RouteVerdict, Optimize };
   void shift_current_to(const Vec3f& start, Vec3f* control_out) const;
+  std::uint16_t seed_from_route(std::uint16_t population);
+  std::uint32_t route_slice();
+  void route_verdict();
+  bool restore_route_margin();
+  void end_impossible(PlanOutcome why);
+  Status start_optimizer(bool warm, bool seed_route);
   void finish();
 
   PlannerConfig config_{};
-  BSplineBasis basis_{};
+  BSplineBasis basis_{};        // this episode's
+  BSplineBasis flown_basis_{};  // the accepted path's (current_.control_count points)
   RendezvousCost cost_{};
   Optimizer optimizer_{};
   Plan current_{};
   Plan candidate_{};
   PlanProblem problem_{};
+  WorldView world_{};
+  std::uint16_t iterations_ = 0;
+  Phase phase_ = Phase::Idle;
+  RouteSearch route_{};
+  Route route_path_{};
+  float route_time_s_ = 0.0f;
+  bool route_confirmed_ = false;
+  std::uint16_t route_seeds_ = 0;
+  bool route_confirming_ = false;  // the second search, at the end margin, is running
+  bool episode_warm_ = false;      // this episode starts from the flown path
   Pcg32 rng_{};
   float warm_[cap::kMaxPopulation * cap::kMaxDims] = {};
   PlanOutcome outcome_ = PlanOutcome::None;

@@ -84,6 +84,8 @@ void ReportLogs::open(const std::string& dir, const run::Scenario& s, const maps
   m["planner"] = {{"population", pc.optimizer.population},
                   {"iterations", pc.optimizer.iterations},
                   {"control_points", pc.control_points},
+                  {"route", pc.route},
+                  {"max_control_points", pc.max_control_points},
                   {"samples", pc.samples},
                   {"evaluations_per_slice", pc.evaluations_per_slice}};
   m["start"] = {s.follower.start[0], s.follower.start[1], s.follower.start[2]};

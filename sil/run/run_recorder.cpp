@@ -171,6 +171,9 @@ void RunRecorder::plans(double t, double first_plan_wall_s, RunSummary& sum) {
   pr.tf_s = cur.breakdown.tf_s;
   pr.cost = cur.breakdown.total;
   pr.first_feasible_eval = cur.first_feasible_evaluation;
+  // The route front-end chooses the number of control points per cold episode: the plan's own.
+  if (cur.control_count != basis_.control_points())
+    (void)basis_.init(cur.control_count, w_.config.planner.degree, w_.config.planner.samples);
   Vec3f pts[cap::kMaxSamples];
   basis_.evaluate(cur.control_m, pts);
   for (std::uint16_t k = 0; k < basis_.samples(); ++k) {

@@ -74,7 +74,11 @@ void read_planner(Fields f, Scenario& s) {
   s.firmware.mission.plan_iterations = p.optimizer.iterations;
   s.firmware.mission.replan_iterations =
       static_cast<std::uint16_t>(f.integer("replan_iterations", s.firmware.mission.replan_iterations, 1, 1000));
-  p.control_points = static_cast<std::uint8_t>(f.integer("control_points", p.control_points, 3, 10));
+  p.control_points = static_cast<std::uint8_t>(
+      f.integer("control_points", p.control_points, 3, static_cast<int>(cap::kMaxControlPoints)));
+  p.route = f.boolean("route", p.route);
+  p.max_control_points = static_cast<std::uint8_t>(
+      f.integer("max_control_points", p.max_control_points, 3, static_cast<int>(cap::kMaxControlPoints)));
   p.samples = static_cast<std::uint16_t>(f.integer("samples", p.samples, 8, 128));
   p.evaluations_per_slice = static_cast<std::uint32_t>(
       f.integer("evaluations_per_slice", static_cast<int>(p.evaluations_per_slice), 1, 100000));

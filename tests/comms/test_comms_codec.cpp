@@ -461,7 +461,8 @@ TEST(CodecRoundTrip, CancelEveryFieldAtItsBounds) {
   }
   const CancelReason reasons[] = {CancelReason::NoFeasiblePath,     CancelReason::PointOnLand,
                                   CancelReason::PointOutsideVolume, CancelReason::RendezvousTimePast,
-                                  CancelReason::ModemTimeout,       CancelReason::Other};
+                                  CancelReason::ModemTimeout,       CancelReason::Other,
+                                  CancelReason::UnreachableInTime,  CancelReason::PointUnreachable};
   for (CancelReason r : reasons) {
     Cancel m = b;
     m.reason = r;
@@ -621,7 +622,7 @@ TEST(CodecEncodeRefuses, EveryFieldOutsideItsRange) {
   Cancel c = base_cancel();
   c.reason = static_cast<CancelReason>(0);
   CHECK(encode_status(Message::of(c)) == Status::OutOfRange);
-  c.reason = static_cast<CancelReason>(7);
+  c.reason = static_cast<CancelReason>(kMaxCancelReason + 1);
   CHECK(encode_status(Message::of(c)) == Status::OutOfRange);
 }
 
@@ -740,7 +741,7 @@ TEST(CodecRejects, FieldCodesOutsideTheirRangeWithAValidCrc) {
       {kGoldenRequest, 77, 10, 1001},                                       // leader speed 10.01 m/s
       {kGoldenRequest, 77, 10, 1023},      {kGoldenProceed, 94, 13, 8001},  // follower depth
       {kGoldenCancel, 12, 4, 0},                                            // reason unset
-      {kGoldenCancel, 12, 4, 7},                                            // reason unassigned
+      {kGoldenCancel, 12, 4, 9},                                            // reason unassigned
       {kGoldenCancel, 12, 4, 15},          {kGoldenCancel, 56, 13, 8100},   // follower depth
       {kGoldenLeaderStatus, 40, 13, 8001},                                  // depth
       {kGoldenLeaderStatus, 65, 10, 1001},                                  // speed

@@ -1,1 +1,4 @@
 rdv_add_cpputest(test_planner SOURCES test_planner.cpp LIBS rdv_fw_plan_cost LABELS plan)
+# The planner with the route front-end on crafted maps (point_unreachable, unreachable_in_time,
+# the tolerance, the confirming search, seeding and the number of control points).
+rdv_add_cpputest(test_planner_route SOURCES test_planner_route.cpp LIBS rdv_fw_plan_cost LABELS plan route)

@@ -189,3 +189,34 @@ TEST(MissionWindow, ANewTransitDoesNotTakeUpTheLastOnesReplan) {
   CHECK_FALSE(has(ev, MissionEventType::ReplanRejected));
   LONGS_EQUAL(0, w.sent.size());  // no second proceed
 }
+
+TEST(MissionWindow, ANewRendezvousWhileWaitingIsPlannedFor) {
+  Window w;
+  w.start_transit();
+  w.mission.tick(at(kPoint), 100.0f);  // early at the point: waiting for the window
+  CHECK(w.mission.state() == MissionState::Waiting);
+  w.drain();
+  // The leader moves the rendezvous: another point, later. There is no transit to re-plan: the
+  // follower plans from where it holds, proceeds and flies there.
+  const Vec3f moved(1000.0f, 1000.0f, 50.0f);
+  w.mission.on_request(request(2, moved, 700.0f), 110.0f);
+  w.mission.tick(at(kPoint), 110.0f);
+  CHECK(w.mission.state() == MissionState::Planning);
+  while (g_planner.planning()) (void)g_planner.slice();
+  w.mission.tick(at(kPoint), 111.0f);
+  CHECK(w.mission.state() == MissionState::Transit);
+  const std::vector<MissionEventType> ev = w.drain();
+  CHECK_TRUE(has(ev, MissionEventType::PlanAccepted));
+  LONGS_EQUAL(1, w.sent.size());
+  CHECK(w.sent[0].type == comms::MessageType::Proceed);
+  LONGS_EQUAL(2, w.sent[0].proceed.request_id);
+  // The old window opening (Tr - eps = 200 s) is no rendezvous any more.
+  w.mission.tick(at(kPoint), kTr - kEps);
+  CHECK(w.mission.state() == MissionState::Transit);
+  // And a repeat of the new request while at its point changes nothing.
+  w.mission.tick(at(moved), 300.0f);
+  CHECK(w.mission.state() == MissionState::Waiting);
+  w.mission.on_request(request(2, moved, 700.0f), 310.0f);
+  w.mission.tick(at(moved), 310.0f);
+  CHECK(w.mission.state() == MissionState::Waiting);
+}

@@ -1,0 +1,230 @@
+// The planner with its route front-end (docs/planner.md "Using the route") on crafted rasters:
+// the route phase runs in bounded slices before the optimizer; a start in a closed lagoon ends
+// the episode as point_unreachable and a deadline shorter than the only detour as
+// unreachable_in_time, both confirmed by the second search at the cost's margin and without a
+// single cost evaluation; an earliest arrival within the 3 % tolerance of Tr + eps is not
+// cancelled; a passage open only at the cost's margin is not called closed; a reachable point
+// gets a route, one control point more per turn, and seeded members in the initial population;
+// route = false is the paper's planner alone.
+#include <cstdint>
+#include <cstring>
+
+#include "firmware/plan/planner.hpp"
+#include "firmware/world/coast_map.hpp"
+
+#include <CppUTest/TestHarness.h>
+
+using namespace rdv;
+using namespace rdv::plan;
+
+namespace {
+
+// Static storage, as on the vehicle (the map and the route search are ~0.4 MB each).
+Planner g_planner;
+world::CoastMap g_map;
+std::uint8_t g_raster[350 * 350];
+constexpr int kRows = 350, kCols = 350;
+constexpr float kCell = 10.0f;
+
+void water_everywhere() { std::memset(g_raster, 255, sizeof g_raster); }
+void land(int r0, int c0, int r1, int c1) {
+  for (int r = r0; r < r1; ++r)
+    for (int c = c0; c < c1; ++c) g_raster[r * kCols + c] = 0;
+}
+void water(int r0, int c0, int r1, int c1) {
+  for (int r = r0; r < r1; ++r)
+    for (int c = c0; c < c1; ++c) g_raster[r * kCols + c] = 255;
+}
+void init_map() {
+  hal::MapView v;
+  v.water = g_raster;
+  v.rows = kRows;
+  v.cols = kCols;
+  v.cell_m = kCell;
+  v.origin_north_m = kRows * kCell;  // south-west corner at (0, 0)
+  v.origin_east_m = 0.0;
+  CHECK(g_map.init(v) == Status::Ok);
+}
+// North of the centre of row r (row 0 is the northern edge).
+float north_of_row(float r) { return (static_cast<float>(kRows) - r - 0.5f) * kCell; }
+float east_of_col(float c) { return (c + 0.5f) * kCell; }
+
+PlannerConfig config(Algorithm a = Algorithm::De, std::uint64_t seed = 5) {
+  PlannerConfig c;
+  c.optimizer.algorithm = a;
+  c.optimizer.population = 30;
+  c.optimizer.iterations = 40;
+  c.optimizer.seed = seed;
+  c.samples = 32;
+  c.evaluations_per_slice = 50;
+  c.route_work_per_slice = 2000;
+  return c;
+}
+
+PlanProblem problem(const Vec3f& start, const Vec3f& goal, float tr_s, float eps_s = 300.0f) {
+  PlanProblem p;
+  p.start_m = start;
+  p.goal_m = goal;
+  p.time_to_go_s = tr_s;
+  p.eps_s = eps_s;
+  p.volume_min_m = Vec3f(0.0f, 0.0f, 0.0f);
+  p.volume_max_m = Vec3f(kRows * kCell, kCols * kCell, 200.0f);
+  return p;
+}
+
+WorldView map_view() {
+  WorldView w;
+  w.coast = &g_map;
+  return w;
+}
+
+// Runs the episode to its end; every slice within its budget. Returns the cost evaluations.
+std::uint32_t run_episode(Planner& pl, const PlannerConfig& c) {
+  const std::uint32_t most =
+      c.route_work_per_slice > c.evaluations_per_slice ? c.route_work_per_slice : c.evaluations_per_slice;
+  int slices = 0;
+  while (pl.planning() && slices < 100000) {
+    CHECK(pl.slice() <= most);
+    ++slices;
+  }
+  CHECK_FALSE(pl.planning());
+  return pl.optimizer().evaluations();
+}
+
+// A wall across the map (rows 170-180) with one gap at its eastern end (cols 330-350).
+void wall_with_far_gap() {
+  water_everywhere();
+  land(170, 0, 180, 330);
+  init_map();
+}
+const Vec3f kSouth(north_of_row(250), east_of_col(50), 50.0f);  // 1.0 km north, 0.5 km east
+const Vec3f kNorth(north_of_row(100), east_of_col(50), 50.0f);  // 2.5 km north: 1.5 km across the wall
+
+}  // namespace
+
+TEST_GROUP(PlannerRoute){};
+
+TEST(PlannerRoute, AStartInAClosedLagoonIsPointUnreachableWithoutSpendingTheBudget) {
+  water_everywhere();
+  land(100, 100, 250, 250);
+  water(120, 120, 230, 230);  // a lagoon ringed by 200 m of land
+  init_map();
+  const PlannerConfig c = config();
+  CHECK(g_planner.configure(c) == Status::Ok);
+  const Vec3f in_lagoon(north_of_row(175), east_of_col(175), 50.0f);
+  const Vec3f outside(north_of_row(50), east_of_col(300), 50.0f);
+  CHECK(g_planner.begin(problem(in_lagoon, outside, 20000.0f), map_view(), false) == Status::Ok);
+  CHECK_TRUE(g_planner.planning());
+  run_episode(g_planner, c);
+  CHECK(g_planner.outcome() == PlanOutcome::PointUnreachable);
+  CHECK_TRUE(g_planner.route_confirmed());  // the second search, at the cost's 20 m, agreed
+  LONGS_EQUAL(0, g_planner.optimizer().evaluations());
+  CHECK_FALSE(g_planner.last_candidate().valid);
+  CHECK_FALSE(g_planner.current().valid);
+  // The route is back at its own margin for the next search.
+  DOUBLES_EQUAL(c.weights.coast_margin_m + c.route_extra_margin_m, g_planner.route_search().config().margin_m, 0.0);
+  STRCMP_EQUAL("point_unreachable", to_string(PlanOutcome::PointUnreachable));
+}
+
+TEST(PlannerRoute, ADeadlineShorterThanTheOnlyDetourIsUnreachableInTime) {
+  wall_with_far_gap();
+  const PlannerConfig c = config();
+  CHECK(g_planner.configure(c) == Status::Ok);
+  // 1.5 km straight (600 s) but ~6 km round the wall's end (~2400 s); Tr + eps = 1200 s.
+  CHECK(g_planner.begin(problem(kSouth, kNorth, 900.0f), map_view(), false) == Status::Ok);
+  run_episode(g_planner, c);
+  CHECK(g_planner.outcome() == PlanOutcome::UnreachableInTime);
+  CHECK_TRUE(g_planner.route_confirmed());
+  LONGS_EQUAL(0, g_planner.optimizer().evaluations());
+  CHECK(g_planner.route_time_s() > 2000.0f);
+  DOUBLES_EQUAL(g_planner.route_time_s(), g_planner.last_candidate().breakdown.tf_s, 0.0);
+  // Without the front-end the same request spends the whole budget and finds nothing.
+  PlannerConfig paper = c;
+  paper.route = false;
+  CHECK(g_planner.configure(paper) == Status::Ok);
+  CHECK(g_planner.begin(problem(kSouth, kNorth, 900.0f), map_view(), false) == Status::Ok);
+  LONGS_EQUAL(30 * 40, run_episode(g_planner, paper));
+  CHECK(g_planner.outcome() == PlanOutcome::NoFeasiblePath);
+}
+
+TEST(PlannerRoute, AnEarliestArrivalWithinTheToleranceIsNotCancelled) {
+  wall_with_far_gap();
+  PlannerConfig c = config();
+  c.route_extra_margin_m = 0.0f;  // one margin: no confirming search, the tolerance alone decides
+  CHECK(g_planner.configure(c) == Status::Ok);
+  CHECK(g_planner.begin(problem(kSouth, kNorth, 5000.0f), map_view(), false) == Status::Ok);
+  run_episode(g_planner, c);
+  const float earliest = g_planner.route_time_s();
+  CHECK(earliest > 2000.0f);
+  // Tr + eps 2 % below the route's time: within kRouteTimeTolerance (3 %), the optimizers decide.
+  const float eps = 100.0f;
+  CHECK(g_planner.begin(problem(kSouth, kNorth, earliest / 1.02f - eps, eps), map_view(), false) == Status::Ok);
+  run_episode(g_planner, c);
+  CHECK(g_planner.outcome() != PlanOutcome::UnreachableInTime);
+  LONGS_EQUAL(30 * 40, g_planner.optimizer().evaluations());
+  // 4 % below: beyond it, cancelled.
+  CHECK(g_planner.begin(problem(kSouth, kNorth, earliest / 1.04f - eps, eps), map_view(), false) == Status::Ok);
+  run_episode(g_planner, c);
+  CHECK(g_planner.outcome() == PlanOutcome::UnreachableInTime);
+}
+
+TEST(PlannerRoute, APassageOpenOnlyAtTheCostsMarginIsNotCalledClosed) {
+  // The wall's only gap is 50 m wide: its centre clears the coast by ~25 m, under the route's
+  // 30 m and over the cost's 20 m. The first search finds no way; the confirming one does.
+  water_everywhere();
+  land(170, 0, 180, kCols);
+  water(170, 200, 180, 205);
+  init_map();
+  const PlannerConfig c = config();
+  CHECK(g_planner.configure(c) == Status::Ok);
+  CHECK(g_planner.begin(problem(kSouth, kNorth, 5000.0f), map_view(), false) == Status::Ok);
+  run_episode(g_planner, c);
+  CHECK(g_planner.outcome() != PlanOutcome::PointUnreachable);
+  CHECK(g_planner.route().count >= 2);  // traced at the end margin
+  LONGS_EQUAL(30 * 40, g_planner.optimizer().evaluations());
+  DOUBLES_EQUAL(c.weights.coast_margin_m + c.route_extra_margin_m, g_planner.route_search().config().margin_m, 0.0);
+}
+
+TEST(PlannerRoute, AReachablePointIsSeededFromTheRouteWithAPointPerTurn) {
+  wall_with_far_gap();
+  PlannerConfig c = config();
+  c.max_control_points = 12;  // the route's turns choose the number (the default keeps 7)
+  CHECK(g_planner.configure(c) == Status::Ok);
+  CHECK(g_planner.begin(problem(kSouth, kNorth, 2700.0f), map_view(), false) == Status::Ok);
+  run_episode(g_planner, c);
+  const Route& r = g_planner.route();
+  CHECK(r.count >= 3);  // round the wall's end: at least one turn
+  const std::uint32_t n = c.control_points + (r.count - 2u) < c.max_control_points ? c.control_points + (r.count - 2u)
+                                                                                   : c.max_control_points;
+  LONGS_EQUAL(n, g_planner.episode_basis().control_points());
+  LONGS_EQUAL(n, g_planner.last_candidate().control_count);
+  // route_fraction of the 30 members came from the route.
+  LONGS_EQUAL(static_cast<int>(c.route_fraction * 30.0f), g_planner.route_seeds());
+  // The flown path's basis follows the accepted path's number of points.
+  if (g_planner.current().valid) LONGS_EQUAL(n, g_planner.basis().control_points());
+  // A later cold episode on open water starts again from the configured number.
+  CHECK(g_planner.begin(problem(kSouth, Vec3f(kSouth.x() + 100.0f, kSouth.y() + 1000.0f, 50.0f), 600.0f), map_view(),
+                        false) == Status::Ok);
+  run_episode(g_planner, c);
+  CHECK(g_planner.route().count == 2);
+  LONGS_EQUAL(c.control_points, g_planner.episode_basis().control_points());
+}
+
+TEST(PlannerRoute, WithoutTheFrontEndTheEpisodeIsThePapersAlone) {
+  wall_with_far_gap();
+  PlannerConfig c = config();
+  c.route = false;
+  CHECK(g_planner.configure(c) == Status::Ok);
+  CHECK(g_planner.begin(problem(kSouth, kNorth, 2700.0f), map_view(), false) == Status::Ok);
+  LONGS_EQUAL(30 * 40 / 50, [&] {
+    int slices = 0;
+    while (g_planner.planning()) {
+      CHECK(g_planner.slice() <= c.evaluations_per_slice);
+      ++slices;
+    }
+    return slices;
+  }());
+  LONGS_EQUAL(0, g_planner.route().count);
+  LONGS_EQUAL(0, g_planner.route_seeds());
+  LONGS_EQUAL(c.control_points, g_planner.episode_basis().control_points());
+}
