@@ -130,6 +130,7 @@ Status Planner::begin(const PlanProblem& problem, const WorldView& world, bool w
   ++episode_;
   route_path_.count = 0;
   route_time_s_ = 0.0f;
+  (void)restore_route_margin();  // an episode interrupted during its confirming search
   route_confirmed_ = route_confirming_ = false;
   route_seeds_ = 0;
   warm_started_ = false;

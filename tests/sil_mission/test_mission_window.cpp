@@ -2,10 +2,12 @@
 // point after Tr + eps has missed it -- failsafe and a cancel, never Arrived, Waiting or Met --
 // while one at the point by Tr + eps meets the leader even if the tick that says so comes later.
 // And Transit's sub-state lives in Transit: a re-plan still in flight when a transit ended is not
-// taken up by the next one.
-// The real Mission, planner and guidance in open water (no map, current or tracks); the vehicle is
-// placed by the navigation estimate the test gives each tick.
+// taken up by the next one. A new rendezvous while Waiting is planned for; a point the route
+// front-end finds unreachable by water is cancelled with that reason.
+// The real Mission, planner and guidance in open water (no map, current or tracks; one test has a
+// crafted lagoon map); the vehicle is placed by the navigation estimate the test gives each tick.
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "firmware/mission/guidance.hpp"
@@ -55,9 +57,10 @@ comms::RendezvousRequest request(std::uint16_t id, const Vec3f& point, float tr_
 }
 
 struct Window {
-  Mission mission{g_planner, g_guidance, g_coast, g_current, g_tracker};
+  Mission mission;
 
-  Window() {
+  explicit Window(const world::CoastMap& coast = g_coast)
+      : mission(g_planner, g_guidance, coast, g_current, g_tracker) {
     plan::PlannerConfig pc;
     pc.optimizer.algorithm = plan::Algorithm::De;
     pc.optimizer.population = 30;
@@ -219,4 +222,36 @@ TEST(MissionWindow, ANewRendezvousWhileWaitingIsPlannedFor) {
   w.mission.on_request(request(2, moved, 700.0f), 310.0f);
   w.mission.tick(at(moved), 310.0f);
   CHECK(w.mission.state() == MissionState::Waiting);
+}
+
+// A start in a closed lagoon (the route front-end's verdict, docs/planner.md "Using the route"):
+// cancelled at once with the reason point_unreachable, back to loitering.
+world::CoastMap g_lagoon;
+std::uint8_t g_lagoon_raster[150 * 150];
+
+TEST(MissionWindow, APointThatCannotBeReachedByWaterIsCancelledWithThatReason) {
+  std::memset(g_lagoon_raster, 255, sizeof g_lagoon_raster);
+  for (int r = 40; r < 110; ++r)
+    for (int c = 40; c < 110; ++c)
+      if (r < 55 || r >= 95 || c < 55 || c >= 95) g_lagoon_raster[r * 150 + c] = 0;
+  hal::MapView v;
+  v.water = g_lagoon_raster;
+  v.rows = v.cols = 150;
+  v.cell_m = 10.0f;
+  v.origin_north_m = 1500.0;
+  CHECK(g_lagoon.init(v) == Status::Ok);
+  Window w(g_lagoon);
+  const Vec3f in_lagoon(745.0f, 755.0f, 50.0f);
+  w.mission.on_request(request(1, Vec3f(1300.0f, 750.0f, 50.0f), 1000.0f), 0.0f);
+  w.mission.tick(at(in_lagoon), 0.0f);
+  CHECK(w.mission.state() == MissionState::Planning);
+  while (g_planner.planning()) (void)g_planner.slice();
+  w.mission.tick(at(in_lagoon), 1.0f);
+  CHECK(w.mission.state() == MissionState::Loiter);
+  const std::vector<MissionEventType> ev = w.drain();
+  CHECK_TRUE(has(ev, MissionEventType::PlanFailed));
+  LONGS_EQUAL(1, w.sent.size());
+  CHECK(w.sent[0].type == comms::MessageType::Cancel);
+  CHECK(w.sent[0].cancel.reason == comms::CancelReason::PointUnreachable);
+  LONGS_EQUAL(0, g_planner.optimizer().evaluations());
 }
