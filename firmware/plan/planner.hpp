@@ -34,8 +34,11 @@ struct PlannerConfig {
   float warm_fraction = 0.3f;                 // share of the population seeded from the flown path
   float warm_sigma = 0.03f;                   // normalised std-dev of the perturbations around it
   // The route front-end (docs/planner.md "Using the route"). Used by cold episodes when the world
-  // has a coast map; false (or no map) is the paper's planner alone.
-  bool route = true;
+  // has a coast map; false (or no map) is the paper's planner alone. Off by default until its
+  // whole-mission results are no worse than the paper's: with it on, scenario 2 / PSO at its
+  // default seed ends in a failsafe after a long evasion (docs/planner.md "Why it is off by
+  // default"). A scenario turns it on with "planner": {"route": true}.
+  bool route = false;
   std::uint32_t route_work_per_slice = 4096;  // route node operations per slice (route phase)
   float route_fraction = 0.5f;                // share of a cold population seeded from the route
   float route_sigma = 0.02f;                  // normalised std-dev of the seeds' perturbations (largest)

@@ -51,6 +51,7 @@ float east_of_col(float c) { return (c + 0.5f) * kCell; }
 
 PlannerConfig config(Algorithm a = Algorithm::De, std::uint64_t seed = 5) {
   PlannerConfig c;
+  c.route = true;  // the front-end under test (off by default)
   c.optimizer.algorithm = a;
   c.optimizer.population = 30;
   c.optimizer.iterations = 40;
