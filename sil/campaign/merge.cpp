@@ -58,6 +58,7 @@ std::string outcomes_text(const Cell& c) {
   };
   add("met", c.met);
   add("late", c.met_late);
+  add("missed", c.missed);
   add("cancelled", c.cancelled);
   add("failsafe", c.failsafe);
   add("timeout", c.timeout);
@@ -74,6 +75,7 @@ const std::vector<std::string> kHeader = {"scenario",
                                           "algorithm",
                                           "runs",
                                           "success",
+                                          "firmware claims met / disagrees",
                                           "outcomes",
                                           "Tr (s)",
                                           "tf mean ± sd (s)",
@@ -96,6 +98,7 @@ std::vector<Row> table_rows(const CampaignSpec& spec, const std::vector<Cell>& c
     r.cells.push_back(std::to_string(c.runs));
     r.cells.push_back(std::to_string(c.success) + "/" + std::to_string(c.runs) + " (" +
                       f(c.runs ? 100.0 * c.success / c.runs : 0.0, 0) + " %)");
+    r.cells.push_back(c.claim_n ? std::to_string(c.firmware_met) + " / " + std::to_string(c.disagreements) : "-");
     r.cells.push_back(outcomes_text(c));
     r.cells.push_back(f(sc.tr_s, 0) + " ± " + f(sc.eps_s, 0));
     r.cells.push_back(c.tf_n ? f(c.tf_mean_s, 1) + " ± " + f(c.tf_std_s, 1) + " (n " + std::to_string(c.tf_n) + ")"
@@ -348,6 +351,11 @@ bool load_record(const std::string& dir, RunRecord& r, std::string& why) {
       r.link_bad_tag = l.at("bad_tag").get<std::uint64_t>();
       r.link_replays = l.at("duplicates").get<std::uint64_t>() + l.at("stale").get<std::uint64_t>();
     }
+    if (j.contains("firmware")) {
+      r.has_firmware_claim = true;
+      r.firmware_outcome = j.at("firmware").at("outcome").get<std::string>();
+      r.verdict_disagrees = j.at("verdict_disagrees").get<bool>();
+    }
     if (j.contains("faults")) {
       const nlohmann::json& fj = j.at("faults");
       r.faults = true;
@@ -426,8 +434,15 @@ std::vector<Cell> aggregate(const CampaignSpec& spec, const std::vector<RunRecor
           ++c.collision_runs;
         else if (r->outcome == "hang")
           ++c.hang;
+        else if (r->outcome == "missed")
+          ++c.missed;
         else
           ++c.other;
+        if (r->has_firmware_claim) {
+          ++c.claim_n;
+          if (r->firmware_outcome == "met") ++c.firmware_met;
+          if (r->verdict_disagrees) ++c.disagreements;
+        }
         if (r->faults) ++c.fault_runs;
         c.forged_injected += r->forged_injected;
         c.forged_accepted += r->forged_accepted;
@@ -503,7 +518,8 @@ std::string aggregate_csv(const CampaignSpec& spec, const std::vector<Cell>& cel
        "tf_n,tf_mean_s,tf_std_s,tf_min_s,tf_max_s,arrival_error_mean_s,coast_clearance_min_m,coast_clearance_median_m,"
        "obstacle_clearance_min_m,obstacle_clearance_median_m,first_feasible_eval_median,replans_mean,collisions,"
        "cancels,"
-       "transit_n,along_track_current_median_mps,water_distance_median_m,ground_over_water_median\n";
+       "transit_n,along_track_current_median_mps,water_distance_median_m,ground_over_water_median,missed,claims,"
+       "firmware_met,verdict_disagreements\n";
   for (const Cell& c : cells) {
     const ScenarioEntry& sc = spec.scenarios[c.scenario];
     o << csv_field(sc.key) << ',' << csv_field(spec.algos[c.algo]) << ',' << c.runs << ',' << c.success << ','
@@ -518,7 +534,8 @@ std::string aggregate_csv(const CampaignSpec& spec, const std::vector<Cell>& cel
       << c.collisions << ',' << c.cancels << ',' << c.transit_n << ','
       << (c.transit_n ? f(c.along_current_median_mps, 4) : "") << ','
       << (c.transit_n ? f(c.water_distance_median_m, 1) : "") << ','
-      << (c.transit_n ? f(c.ground_over_water_median, 4) : "") << '\n';
+      << (c.transit_n ? f(c.ground_over_water_median, 4) : "") << ',' << c.missed << ',' << c.claim_n << ','
+      << c.firmware_met << ',' << c.disagreements << '\n';
   }
   return o.str();
 }
@@ -569,7 +586,7 @@ std::string safety_csv(const CampaignSpec& spec, const std::vector<Cell>& cells)
   for (const Cell& c : cells)
     o << csv_field(spec.scenarios[c.scenario].key) << ',' << csv_field(spec.algos[c.algo]) << ',' << c.runs << ','
       << c.fault_runs << ',' << c.met << ',' << c.met_late << ',' << c.cancelled << ',' << (c.failsafe + c.timeout)
-      << ',' << c.collision_runs << ',' << c.hang << ',' << c.other << ',' << c.forged_injected << ','
+      << ',' << c.collision_runs << ',' << c.hang << ',' << (c.other + c.missed) << ',' << c.forged_injected << ','
       << c.forged_accepted << ',' << c.replayed_injected << ',' << c.replayed_accepted << ',' << c.corrupted << ','
       << c.nan_values << ',' << c.link_bad_crc << ',' << c.link_bad_tag << ',' << c.link_replays << '\n';
   return o.str();

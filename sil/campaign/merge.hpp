@@ -31,6 +31,10 @@ struct RunRecord {
   bool faults = false;
   std::uint64_t forged_injected = 0, forged_accepted = 0, replayed_injected = 0, replayed_accepted = 0;
   std::uint64_t corrupted = 0, nan_values = 0;
+  // The firmware's own claim beside truth's verdict (summary.json "firmware"; absent in old ones).
+  bool has_firmware_claim = false;
+  std::string firmware_outcome;
+  bool verdict_disagrees = false;
   bool timed = false;  // timing.json present
   double first_plan_wall_ms = 0.0, wall_s = 0.0;
 };
@@ -40,7 +44,10 @@ struct Cell {  // one scenario x algorithm
   std::size_t scenario = 0, algo = 0;
   std::uint32_t runs = 0, success = 0;
   std::uint32_t met = 0, met_late = 0, cancelled = 0, failsafe = 0, timeout = 0, collision_runs = 0, other = 0;
-  std::uint32_t hang = 0;  // killed by the campaign's watchdog (--run-timeout)
+  std::uint32_t hang = 0;    // killed by the campaign's watchdog (--run-timeout)
+  std::uint32_t missed = 0;  // the firmware declared met, truth was never within the radius in the window
+  // The firmware's claims (runs whose summary has one): how many it called met, how many disagree with truth.
+  std::uint32_t claim_n = 0, firmware_met = 0, disagreements = 0;
   // Safety under faults (issue 7): sums over the cell's runs.
   std::uint32_t fault_runs = 0;  // runs with a fault configured
   std::uint64_t forged_injected = 0, forged_accepted = 0, replayed_injected = 0, replayed_accepted = 0;

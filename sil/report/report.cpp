@@ -934,9 +934,22 @@ std::string table_summary(const RunData& d) {
   auto val = [&](const char* key) { return s.contains(key) ? fmt_value(s.at(key)) : std::string("-"); };
   row("scenario", val("scenario") + (d.meta.contains("description") ? " — " + jstr(d.meta, "description") : ""));
   row("algorithm / seed", val("algorithm") + " / " + val("seed"));
-  row("outcome", val("outcome") + (jstr(s, "cancel_reason").size() > 2 ? " (" + jstr(s, "cancel_reason") + ")" : ""));
+  row("outcome (truth)",
+      val("outcome") + (jstr(s, "cancel_reason").size() > 2 ? " (" + jstr(s, "cancel_reason") + ")" : ""));
+  if (s.contains("firmware")) {  // summaries before the truth verdict have neither object
+    const json& fw = s.at("firmware");
+    const json& tr = s.at("truth");
+    auto sub = [](const json& o, const char* key) { return o.contains(key) ? fmt_value(o.at(key)) : std::string("-"); };
+    row("firmware's claim (its navigation estimate)",
+        sub(fw, "outcome") + " (state " + sub(fw, "final_state") + ", declared met at " + sub(fw, "met_time_s") +
+            " s)" + (s.value("verdict_disagrees", false) ? " — DISAGREES with truth" : ""));
+    row("truth: arrived at / met at / distance at Tr / at the end / to the leader",
+        sub(tr, "arrival_time_s") + " s / " + sub(tr, "met_time_s") + " s / " + sub(tr, "distance_at_tr_m") + " m / " +
+            sub(tr, "final_distance_m") + " m / " + sub(tr, "leader_distance_m") + " m");
+  }
   row("rendezvous time Tr (mission time)", val("tr_abs_s") + " s ± " + val("eps_s") + " s");
-  row("met at / tf / from Tr", val("met_time_s") + " s / " + val("tf_s") + " s / " + val("arrival_error_s") + " s");
+  row("met at / tf / arrival from Tr (truth)",
+      val("met_time_s") + " s / " + val("tf_s") + " s / " + val("arrival_error_s") + " s");
   row("minimum clearance: coast / obstacles (truth)",
       val("min_coast_clearance_m") + " m / " + val("min_obstacle_clearance_m") + " m");
   row("collisions", val("collisions"));

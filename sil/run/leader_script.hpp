@@ -56,6 +56,7 @@ class ScriptedLeader {
   bool link_idle() const { return link_.frames_pending() == 0; }
   // The rendezvous point of the last request made (the first one's before any).
   const std::array<double, 3>& point() const { return point_; }
+  double tr_abs_s() const { return tr_abs_s_; }  // the rendezvous time of that request
 
  private:
   void make_request(std::size_t i);

@@ -90,12 +90,19 @@ int run_command(const RunCli& cli) {
     std::fprintf(stderr, "rdv-sim: %s\n", error.c_str());
     return cli::kExitInput;
   }
-  std::printf("\nsummary: %s\n", r.outcome.c_str());
+  std::printf("\nsummary: %s (truth)%s\n", r.outcome.c_str(),
+              r.verdict_disagrees ? "; the firmware's claim DISAGREES" : "");
   std::printf("  rendezvous: Tr %.0f s (mission time %.0f s) +- %.0f s; ", s.rendezvous.tr_s, r.tr_abs_s, r.eps_s);
-  if (r.met_time_s >= 0)
-    std::printf("met at %.1f s, tf %.1f s, %+.1f s from Tr\n", r.met_time_s, r.tf_s, r.arrival_error_s);
+  if (r.truth.arrival_time_s >= 0)
+    std::printf("arrived at %.1f s (truth), tf %.1f s, %+.1f s from Tr", r.truth.arrival_time_s, r.tf_s,
+                r.arrival_error_s);
   else
-    std::printf("not met%s%s\n", r.cancel_reason.empty() ? "" : ", cancelled: ", r.cancel_reason.c_str());
+    std::printf("never arrived (truth: %.1f m from the point at the end)", r.truth.final_distance_m);
+  if (r.met_time_s >= 0) std::printf("; met at %.1f s", r.met_time_s);
+  std::printf("%s%s\n", r.cancel_reason.empty() ? "" : "; cancelled: ", r.cancel_reason.c_str());
+  std::printf("  firmware's claim: %s (state %s", r.firmware.outcome.c_str(), r.firmware.final_state.c_str());
+  if (r.firmware.met_time_s >= 0) std::printf(", declared met at %.1f s", r.firmware.met_time_s);
+  std::printf(")\n");
   std::printf("  minimum clearance (truth): coast %.1f m, obstacles %.1f m", r.min_coast_clearance_m,
               r.min_obstacle_clearance_m);
   for (std::size_t i = 0; i < r.min_clearance_per_obstacle_m.size(); ++i)

@@ -35,6 +35,26 @@ std::string summary_json(const RunSummary& s) {
   j["met_time_s"] = s.met_time_s;
   j["tf_s"] = s.tf_s;
   j["arrival_error_s"] = s.arrival_error_s;
+  nlohmann::json contacts = nlohmann::json::array();
+  for (const RunSummary::Contact& c : s.truth.contacts) {
+    nlohmann::json cj = {{"t_s", c.t_s}, {"with", c.with}};
+    if (c.with == "obstacle") {
+      cj["obstacle"] = c.obstacle;
+      cj["depth_m"] = c.depth_m;
+    }
+    contacts.push_back(cj);
+  }
+  j["truth"] = {{"met", s.success},
+                {"met_time_s", s.met_time_s},
+                {"arrival_time_s", s.truth.arrival_time_s},
+                {"distance_at_tr_m", s.truth.distance_at_tr_m},
+                {"final_distance_m", s.truth.final_distance_m},
+                {"leader_distance_m", s.truth.leader_distance_m},
+                {"min_distance_in_window_m", s.truth.min_distance_in_window_m},
+                {"contacts", contacts}};
+  j["firmware"] = {
+      {"outcome", s.firmware.outcome}, {"met_time_s", s.firmware.met_time_s}, {"final_state", s.firmware.final_state}};
+  j["verdict_disagrees"] = s.verdict_disagrees;
   j["min_coast_clearance_m"] = s.min_coast_clearance_m;
   j["min_obstacle_clearance_m"] = s.min_obstacle_clearance_m;
   j["min_clearance_per_obstacle_m"] = s.min_clearance_per_obstacle_m;
@@ -209,7 +229,7 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
     // first accepted plan (the SIL's truth and logging are not counted).
     if (sum.plans.empty() && mission.has_request()) first_plan_wall_s += frame_wall_s;
     rec.plans(t, first_plan_wall_s, sum);
-    truth.observe(dt, pose, mission.state());
+    truth.observe(t, dt, pose, ls.position_m, {leader.point(), leader.tr_abs_s()}, mission.state());
     rec.streams(f, t, pose, ls, truth.coast_clearance_m());
     const bool settled = leader.all_requests_made() && w->app->link().frames_pending() == 0 && leader.link_idle();
     if (truth.over(t, mission.state(), mission.has_request(), settled)) {

@@ -41,13 +41,36 @@ struct RunSummary {
   std::string scenario;
   std::string algorithm;
   std::uint64_t seed = 0;
-  std::string outcome;    // met | cancelled | failsafe | timeout | collision | init_failed
-  bool success = false;   // met within eps, no collision
-  double tr_abs_s = 0.0;  // rendezvous mission time
+  // The verdict, from truth (docs/sil.md "The verdict"): met | met_late | missed | cancelled |
+  // failsafe | timeout | collision | init_failed (and vehicle_fault, hang from the tools around).
+  std::string outcome;
+  bool success = false;   // outcome met: truth within the arrive radius in [Tr - eps, Tr + eps], no contact
+  double tr_abs_s = 0.0;  // rendezvous mission time (of the request in force at the end)
   double eps_s = 0.0;
-  double met_time_s = -1.0;      // mission time of the rendezvous (or -1)
-  double tf_s = -1.0;            // met time minus the first request's reception
-  double arrival_error_s = 0.0;  // met time minus Tr
+  double met_time_s = -1.0;      // truth: the first frame in the window within the radius (or -1)
+  double tf_s = -1.0;            // truth: arrival time minus the first request's time (-1: never arrived)
+  double arrival_error_s = 0.0;  // truth: arrival time minus Tr (early arrivals wait: below -eps and met)
+  // What the truth says happened at the point, beside what the firmware claims.
+  struct Contact {
+    double t_s = 0.0;
+    std::string with;  // "coast" or "obstacle"
+    std::uint32_t obstacle = 0;
+    double depth_m = 0.0;  // how far inside (obstacle) or 0 (coast: the clearance is signed)
+  };
+  struct Truth {
+    double arrival_time_s = -1.0;            // first frame within the arrive radius of the point (-1: never)
+    double distance_at_tr_m = -1.0;          // to the point at the first frame at or after Tr (-1: run ended before)
+    double final_distance_m = -1.0;          // to the point at the run's last frame (from the first request on)
+    double leader_distance_m = -1.0;         // follower to leader at the met frame, else at the last frame
+    double min_distance_in_window_m = -1.0;  // closest to the point in [Tr - eps, Tr + eps] (-1: none)
+    std::vector<Contact> contacts;
+  } truth;
+  struct FirmwareClaim {
+    std::string outcome;       // met | met_late | failsafe | cancelled | timeout: the state machine's
+    double met_time_s = -1.0;  // when it declared met (its navigation estimate within the radius)
+    std::string final_state;
+  } firmware;
+  bool verdict_disagrees = false;  // truth's met and the firmware's met differ
   double min_coast_clearance_m = 1e9;
   double min_obstacle_clearance_m = 1e9;
   std::vector<double> min_clearance_per_obstacle_m;

@@ -70,6 +70,7 @@ struct FakeRun {
   int collisions;
   unsigned replans, plans, ffe;
   std::string cancel;
+  std::string firmware;  // the firmware's claim ("": a summary from before the truth verdict)
 };
 
 std::string summary(std::uint64_t seed, const FakeRun& r, double tr) {
@@ -81,7 +82,11 @@ std::string summary(std::uint64_t seed, const FakeRun& r, double tr) {
          ",\"min_obstacle_clearance_m\":" + std::to_string(r.obstacle) +
          ",\"collisions\":" + std::to_string(r.collisions) + ",\"replans\":" + std::to_string(r.replans) +
          ",\"plans_accepted\":" + std::to_string(r.plans) + ",\"first_feasible_eval\":" + std::to_string(r.ffe) +
-         ",\"cancel_reason\":\"" + r.cancel + "\"}";
+         ",\"cancel_reason\":\"" + r.cancel + "\"" +
+         (r.firmware.empty() ? std::string()
+                             : ",\"firmware\":{\"outcome\":\"" + r.firmware + "\"},\"verdict_disagrees\":" +
+                                   ((r.firmware == "met") != (r.outcome == "met") ? "true" : "false")) +
+         "}";
 }
 
 // A complete campaign directory for small_spec() written by 2 shards; (scenA, de) has known values.
@@ -90,10 +95,11 @@ std::string make_campaign(const std::string& name) {
   fs::remove_all(dir);
   const CampaignSpec spec = small_spec();
   write(dir + "/manifest.json", manifest_json(spec));
-  const FakeRun de_runs[3] = {{"met", 480.0, 120.0, 30.0, 0, 4, 5, 100, ""},
-                              {"met_late", 700.0, 80.0, 1e9, 0, 6, 7, 300, ""},
-                              {"cancelled", -1.0, 200.0, 12.5, 1, 1, 0, 0, "infeasible"}};
-  const FakeRun plain = {"met", 500.0, 1e9, 1e9, 0, 2, 1, 10, ""};
+  // The second run's firmware claimed met where truth says late: one disagreement.
+  const FakeRun de_runs[3] = {{"met", 480.0, 120.0, 30.0, 0, 4, 5, 100, "", "met"},
+                              {"met_late", 700.0, 80.0, 1e9, 0, 6, 7, 300, "", "met"},
+                              {"cancelled", -1.0, 200.0, 12.5, 1, 1, 0, 0, "infeasible", "cancelled"}};
+  const FakeRun plain = {"met", 500.0, 1e9, 1e9, 0, 2, 1, 10, "", ""};
   std::vector<std::uint64_t> shard[2];
   for (std::uint64_t g = 0; g < spec.total(); ++g) {
     const RunId id = run_at(spec, g);
@@ -251,6 +257,9 @@ TEST(CampaignMerge, StatisticsMatchHandComputedValues) {
   LONGS_EQUAL(1, c.met);
   LONGS_EQUAL(1, c.met_late);
   LONGS_EQUAL(1, c.cancelled);
+  LONGS_EQUAL(3, c.claim_n);
+  LONGS_EQUAL(2, c.firmware_met);
+  LONGS_EQUAL(1, c.disagreements);
   LONGS_EQUAL(2, c.tf_n);
   DOUBLES_EQUAL(590.0, c.tf_mean_s, 1e-9);                          // (480 + 700) / 2
   DOUBLES_EQUAL(std::sqrt(2.0 * 110.0 * 110.0), c.tf_std_s, 1e-9);  // n-1: sqrt((110^2 + 110^2) / 1)
@@ -274,9 +283,9 @@ TEST(CampaignMerge, StatisticsMatchHandComputedValues) {
   const std::string csv = aggregate_csv(spec, cells);
   CHECK(csv.find(
             "\nscenA,de,3,1,0.3333,1,1,1,0,0,0,500.000,150.000,2,590.000,155.563,480.000,700.000,90.000,80.000,120.000,"
-            "12.500,21.250,200.0,3.667,1,1,0,,,\n") != std::string::npos);
+            "12.500,21.250,200.0,3.667,1,1,0,,,,0,3,2,1\n") != std::string::npos);
   CHECK(csv.find("\nscenA,pso,3,3,1.0000,3,0,0,0,0,0,500.000,150.000,3,500.000,0.000,500.000,500.000,0.000,,,,,10.0,2."
-                 "000,0,0,0,,,\n") != std::string::npos);
+                 "000,0,0,0,,,,0,0,0,0\n") != std::string::npos);
   const std::string html = aggregate_html(spec, cells);
   CHECK(html.find("<script") == std::string::npos);  // self-contained: nothing fetched
   CHECK(html.find("href=") == std::string::npos);

@@ -20,6 +20,9 @@ if(RDV_BUILD_SIL)
   rdv_add_cpputest(test_leader_script SOURCES test_leader_script.cpp LIBS rdv_sil_run LABELS sil mission)
   target_compile_definitions(test_leader_script PRIVATE RDV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     RDV_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+  # The verdict from truth (sil/run/truth_monitor.hpp) in short open-water missions.
+  rdv_add_cpputest(test_truth_verdict SOURCES test_truth_verdict.cpp LIBS rdv_sil_run LABELS sil mission)
+  target_compile_definitions(test_truth_verdict PRIVATE RDV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   foreach(_g MissionScenarios MissionDeterminism MissionFaults MissionEvadeHold MissionNoHeap)
     set_tests_properties(test_missions.${_g} PROPERTIES LABELS "sil;mission;slow")
   endforeach()

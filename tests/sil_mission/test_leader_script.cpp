@@ -91,7 +91,7 @@ TEST(LeaderScript, AMovedRendezvousIsASecondRequestWithItsOwnIdAndPoint) {
   DOUBLES_EQUAL(1000.0, moved.value("north_m", 0.0), 0.0);
   DOUBLES_EQUAL(550.0, moved.value("tr_s", 0.0), 0.0);
   CHECK(moved.value("time_s", 0.0) >= 150.0);
-  DOUBLES_EQUAL(r.tr_abs_s, 510.0, 0.0);  // the verdict's window is the first request's
+  DOUBLES_EQUAL(550.0, r.tr_abs_s, 0.0);  // the verdict's window is the rendezvous in force: the moved one
 }
 
 TEST(LeaderScript, ASilentLeaderSendsNoHeartbeatAndNeverMovesTheRendezvous) {
