@@ -35,7 +35,8 @@ Status Planner::configure(const PlannerConfig& config) {
       !(config.warm_sigma >= 0.0f))
     return Status::InvalidArgument;
   if (config.route_work_per_slice == 0 || !(config.route_fraction >= 0.0f && config.route_fraction <= 1.0f) ||
-      !(config.route_sigma >= 0.0f) || !(config.route_extra_margin_m >= 0.0f))
+      !(config.route_sigma >= 0.0f) || !(config.route_extra_margin_m >= 0.0f) ||
+      !(config.route_obstacle_extra_m >= 0.0f))
     return Status::InvalidArgument;
   const Status s = basis_.init(config.control_points, config.degree, config.samples);
   if (s != Status::Ok) return s;
@@ -132,6 +133,7 @@ Status Planner::begin(const PlanProblem& problem, const WorldView& world, bool w
   route_time_s_ = 0.0f;
   (void)restore_route_margin();  // an episode interrupted during its confirming search
   route_confirmed_ = route_confirming_ = false;
+  route_no_obstacles_ = false;
   route_seeds_ = 0;
   warm_started_ = false;
   // The route phase: every cold episode, and a warm one whose rendezvous point is not the flown
@@ -229,6 +231,16 @@ std::uint32_t Planner::route_slice() {
       if (start_optimizer(episode_warm_, false) != Status::Ok) end_impossible(PlanOutcome::NoFeasiblePath);
       return 1;
     }
+    if (config_.route_obstacles && !route_no_obstacles_ && world_.obstacle_count > 0) {
+      RouteObstacles ob;
+      ob.forecasts = world_.obstacles;
+      ob.count = static_cast<std::uint32_t>(world_.obstacle_count);
+      ob.t0_s = problem_.t0_s;
+      ob.t1_s = problem_.t0_s + problem_.time_to_go_s + problem_.eps_s;
+      ob.margin_m = config_.weights.obstacle_margin_m + config_.route_obstacle_extra_m;
+      ob.start_m = problem_.start_m;
+      (void)route_.avoid(ob);  // a refusal leaves the search coast-only
+    }
     phase_ = Phase::RouteStep;
     return 1;
   }
@@ -249,6 +261,14 @@ std::uint32_t Planner::route_slice() {
 void Planner::route_verdict() {
   const bool ready = route_.outcome() == RouteOutcome::Ready;
   const RouteArrival a = ready ? route_.arrival(problem_.start_m) : RouteArrival{};
+  // Obstacles only shape the seeds: a search they leave without a timely route is redone
+  // without them (the grid is kept), and only a coast-only search gives a verdict.
+  if (route_.obstacles_avoided() > 0 && (!ready || a.error != RouteError::None ||
+                                         unreachable_in_time(a.time_s, problem_.time_to_go_s + problem_.eps_s))) {
+    route_no_obstacles_ = true;
+    phase_ = Phase::RouteBegin;
+    return;
+  }
   const bool not_connected = ready && a.error == RouteError::NotConnected;
   const bool late =
       ready && a.error == RouteError::None && unreachable_in_time(a.time_s, problem_.time_to_go_s + problem_.eps_s);

@@ -4,8 +4,9 @@
 // path stays. Also the re-planning triggers of docs/model.md.
 // With a coast map, a cold episode first searches a route (plan/route.hpp, docs/planner.md
 // "Using the route"), in slices of `route_work_per_slice` node operations: it seeds part of the
-// initial population, chooses the number of control points, and gives an honest "impossible"
-// (the point cannot be reached by water, or not by Tr + eps) without spending the budget.
+// initial population (going round the coast and the tracked obstacles), chooses the number of
+// control points, and gives an honest "impossible" (the point cannot be reached by water, or not
+// by Tr + eps; from the coast alone) without spending the budget.
 // Owns: the B-spline bases (the episode's and the flown path's), the cost, the optimizer, the
 // route search and the accepted path. Never: allocates, reads the clock or sensors, or runs more
 // than `evaluations_per_slice` evaluations (or `route_work_per_slice` route operations) per slice.
@@ -34,17 +35,21 @@ struct PlannerConfig {
   float warm_fraction = 0.3f;                 // share of the population seeded from the flown path
   float warm_sigma = 0.03f;                   // normalised std-dev of the perturbations around it
   // The route front-end (docs/planner.md "Using the route"). Used by cold episodes when the world
-  // has a coast map; false (or no map) is the paper's planner alone. Off by default until its
-  // whole-mission results are no worse than the paper's: with it on, scenario 2 / PSO at its
-  // default seed ends in a failsafe after a long evasion (docs/planner.md "Why it is off by
-  // default"). A scenario turns it on with "planner": {"route": true}.
-  bool route = false;
+  // has a coast map; false (or no map) is the paper's planner alone. A scenario turns it off with
+  // "planner": {"route": false}.
+  bool route = true;
   std::uint32_t route_work_per_slice = 4096;  // route node operations per slice (route phase)
   float route_fraction = 0.5f;                // share of a cold population seeded from the route
   float route_sigma = 0.02f;                  // normalised std-dev of the seeds' perturbations (largest)
   // The route keeps the cost's coast margin at its ends and this much more between them: room for
   // the B-spline, which cuts the corners of the route it is seeded from (plan/route.hpp).
   float route_extra_margin_m = 30.0f;
+  // The route keeps clear of the tracked obstacles (RouteSearch::avoid): each forecast's capsule
+  // over [t0, t0 + Tr + eps] with its 2-sigma boundary plus the cost's obstacle margin plus this.
+  // Obstacles only shape the seeds: a search they make fail or late is redone without them, and
+  // only that one can give a verdict.
+  bool route_obstacles = true;
+  float route_obstacle_extra_m = 30.0f;
   // Control points from the route: control_points plus one per turn of the traced route, at most
   // this (<= cap::kMaxControlPoints). At or below control_points (the default, 7: measured, more
   // points help DE and BBO and hurt FA; docs/planner.md "Using the route") the number stays fixed.
@@ -153,8 +158,9 @@ class Planner {
   float route_time_s_ = 0.0f;
   bool route_confirmed_ = false;
   std::uint16_t route_seeds_ = 0;
-  bool route_confirming_ = false;  // the second search, at the end margin, is running
-  bool episode_warm_ = false;      // this episode starts from the flown path
+  bool route_confirming_ = false;    // the second search, at the end margin, is running
+  bool route_no_obstacles_ = false;  // the search is redone without the obstacles
+  bool episode_warm_ = false;        // this episode starts from the flown path
   Pcg32 rng_{};
   float warm_[cap::kMaxPopulation * cap::kMaxDims] = {};
   PlanOutcome outcome_ = PlanOutcome::None;

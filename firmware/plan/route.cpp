@@ -44,6 +44,7 @@ constexpr std::uint8_t kClosed = 0x80u;
 constexpr std::uint8_t kParentMask = 0x1fu;
 constexpr std::uint8_t kParentGoal = 16u;  // the node's connector leads to the goal itself
 constexpr std::uint8_t kParentNone = 0x1fu;
+constexpr std::uint8_t kBlocked = 0x40u;  // inside an obstacle's capsule (avoid()): never labelled
 
 // The 16 edge directions in blocks: 8 neighbours and the 8 knight moves. 0..7 point forward in
 // row-major order (a later node), k + 8 is the opposite of k (so k ^ 8 reverses a direction).
@@ -70,6 +71,36 @@ bool clear_rec(const world::CoastMap& coast, float an, float ae, float da, float
   const float dm = coast.clearance_m(mn, me) - margin;
   return clear_rec(coast, an, ae, da, mn, me, dm, margin, depth - 1) &&
          clear_rec(coast, mn, me, dm, bn, be, db, margin, depth - 1);
+}
+
+// Squared distance from p to the segment a-b (horizontal).
+float dist2_point_segment(float pn, float pe, float an, float ae, float bn, float be) {
+  const float dn = bn - an, de = be - ae;
+  const float l2 = dn * dn + de * de;
+  float f = l2 > 0.0f ? ((pn - an) * dn + (pe - ae) * de) / l2 : 0.0f;
+  f = f < 0.0f ? 0.0f : (f > 1.0f ? 1.0f : f);
+  const float qn = an + f * dn - pn, qe = ae + f * de - pe;
+  return qn * qn + qe * qe;
+}
+
+float cross(float an, float ae, float bn, float be, float cn, float ce) {
+  return (bn - an) * (ce - ae) - (be - ae) * (cn - an);
+}
+
+// Squared distance between the segments p-q and a-b: 0 when they cross, else the nearest of the
+// four end-to-segment distances.
+float dist2_segments(float pn, float pe, float qn, float qe, float an, float ae, float bn, float be) {
+  const float d1 = cross(an, ae, bn, be, pn, pe), d2 = cross(an, ae, bn, be, qn, qe);
+  const float d3 = cross(pn, pe, qn, qe, an, ae), d4 = cross(pn, pe, qn, qe, bn, be);
+  if (((d1 > 0.0f && d2 < 0.0f) || (d1 < 0.0f && d2 > 0.0f)) && ((d3 > 0.0f && d4 < 0.0f) || (d3 < 0.0f && d4 > 0.0f)))
+    return 0.0f;
+  float m = dist2_point_segment(pn, pe, an, ae, bn, be);
+  const float m2 = dist2_point_segment(qn, qe, an, ae, bn, be);
+  const float m3 = dist2_point_segment(an, ae, pn, pe, qn, qe);
+  const float m4 = dist2_point_segment(bn, be, pn, pe, qn, qe);
+  m = m2 < m ? m2 : m;
+  m = m3 < m ? m3 : m;
+  return m4 < m ? m4 : m;
 }
 
 }  // namespace
@@ -215,6 +246,9 @@ bool RouteSearch::same_grid(const world::CoastMap& coast) const {
 
 Status RouteSearch::begin(const Vec3f& goal_m, float depth_m, const world::CoastMap& coast,
                           const world::CurrentField* current) {
+  capsules_ = 0;
+  blocked_ = 0;
+  after_grid_ = Phase::Seed;
   heap_size_ = 0;
   labelled_ = 0;
   expansions_ = 0;
@@ -312,9 +346,10 @@ std::uint32_t RouteSearch::step(std::uint32_t max_work) {
         if (cursor_ == nodes()) {
           cursor_ = 0;
           grid_ready_ = true;
-          phase_ = Phase::Seed;
+          phase_ = after_grid_;
         }
         break;
+      case Phase::Block: block_row(); break;
       case Phase::Seed: seed_goal(); break;
       case Phase::Expand: expand(); break;
       case Phase::Idle:
@@ -398,9 +433,9 @@ void RouteSearch::seed_goal() {
       const std::int32_t rr = static_cast<std::int32_t>(gbr) + dr, cc = static_cast<std::int32_t>(gbc) + dc;
       if (rr < 0 || cc < 0 || rr >= grid_rows_ || cc >= grid_cols_) continue;
       const std::uint32_t j = static_cast<std::uint32_t>(rr) * grid_cols_ + static_cast<std::uint32_t>(cc);
-      if (rep_[j] == kNoRep) continue;
+      if (rep_[j] == kNoRep || (parent_[j] & kBlocked) != 0) continue;
       const Point2 p = rep_point(j);
-      if (!clear(p, goal_, end_margin_m_)) continue;
+      if (!clear(p, goal_, end_margin_m_) || hits_obstacle(p, goal_)) continue;
       clear_seen = true;
       const float t = leg_time_s(p, goal_);
       if (!(t < time_[j])) continue;  // unflyable (+inf) never enters
@@ -431,7 +466,7 @@ void RouteSearch::expand() {
     if ((m & (1u << k)) == 0) continue;
     const std::int32_t off = static_cast<std::int32_t>(kDir[k].dr) * grid_cols_ + kDir[k].dc;
     const std::uint32_t u = static_cast<std::uint32_t>(static_cast<std::int32_t>(v) + off);
-    if ((parent_[u] & kClosed) != 0) continue;
+    if ((parent_[u] & (kClosed | kBlocked)) != 0) continue;
     const float t = leg_time_s(rep_point(u), pv);
     if (!(t < kInf)) continue;
     const float cand = tv + t;
@@ -445,6 +480,99 @@ void RouteSearch::expand() {
     phase_ = Phase::Done;
     outcome_ = RouteOutcome::Ready;
   }
+}
+
+// --- obstacles ----------------------------------------------------------------------------
+
+namespace {
+// Half the longest grid edge between two nodes' points (a knight move between the far corners of
+// its blocks): a grid edge that passes within r of a capsule's axis has an end within r + this.
+float half_longest_edge_m(std::uint32_t b, float cell_m) {
+  const float dr = static_cast<float>(3 * b - 1), dc = static_cast<float>(2 * b - 1);
+  return 0.5f * cell_m * fm::sqrtf(dr * dr + dc * dc);
+}
+}  // namespace
+
+Status RouteSearch::avoid(const RouteObstacles& ob) {
+  if (ob.count > 0 && ob.forecasts == nullptr) return Status::InvalidArgument;
+  const bool fresh =
+      outcome_ == RouteOutcome::Searching && ((phase_ == Phase::Represent && cursor_ == 0) || phase_ == Phase::Seed);
+  if (!fresh || capsules_ != 0) return Status::NotReady;
+  if (!finite(ob.t0_s) || !finite(ob.t1_s) || !finite(ob.margin_m) || !finite(ob.start_m.x()) ||
+      !finite(ob.start_m.y()))
+    return Status::NotFinite;
+  const float spacing = static_cast<float>(block_) * map_cell_m_;
+  const float inflate = half_longest_edge_m(block_, map_cell_m_);
+  const std::uint32_t n = ob.count < cap::kMaxTracks ? ob.count : static_cast<std::uint32_t>(cap::kMaxTracks);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const world::ObstacleForecast& f = ob.forecasts[i];
+    const Vec3f a = f.centre_at(ob.t0_s), b = f.centre_at(ob.t1_s);
+    float r = f.boundary_at(ob.t1_s) + ob.margin_m;  // the boundary grows with time
+    if (!finite(a.x()) || !finite(a.y()) || !finite(b.x()) || !finite(b.y()) || !finite(r)) continue;
+    // Leave the start, the goal and their next nodes outside the closed nodes.
+    const float ds = fm::sqrtf(dist2_point_segment(ob.start_m.x(), ob.start_m.y(), a.x(), a.y(), b.x(), b.y()));
+    const float dg = fm::sqrtf(dist2_point_segment(goal_.n, goal_.e, a.x(), a.y(), b.x(), b.y()));
+    const float room_s = ds - inflate - spacing, room_g = dg - inflate - spacing;
+    r = room_s < r ? room_s : r;
+    r = room_g < r ? room_g : r;
+    if (!(r > 0.0f)) continue;
+    capsule_[capsules_++] = Capsule{a.x(), a.y(), b.x(), b.y(), r};
+  }
+  if (capsules_ > 0) {
+    block_capsule_ = 0;
+    block_row_ = 0xffffffffu;  // the first block_row() finds the capsule's first row
+    after_grid_ = Phase::Block;
+    if (phase_ == Phase::Seed) phase_ = Phase::Block;
+  }
+  return Status::Ok;
+}
+
+// One grid row of one capsule's bounding box: its nodes within the capsule's radius plus half the
+// longest edge are closed (no edge into them is taken, no connector reaches them).
+void RouteSearch::block_row() {
+  const Capsule& c = capsule_[block_capsule_];
+  const float reach = c.r + half_longest_edge_m(block_, map_cell_m_);
+  const float bm = static_cast<float>(block_) * map_cell_m_;
+  const float north = coast_->north_m(), west = coast_->west_m();
+  const float n_hi = (c.an > c.bn ? c.an : c.bn) + reach, n_lo = (c.an < c.bn ? c.an : c.bn) - reach;
+  const float e_lo = (c.ae < c.be ? c.ae : c.be) - reach, e_hi = (c.ae > c.be ? c.ae : c.be) + reach;
+  const float fr0 = (north - n_hi) / bm, fr1 = (north - n_lo) / bm;
+  const float fc0 = (e_lo - west) / bm, fc1 = (e_hi - west) / bm;
+  const std::int32_t last_row = grid_rows_ - 1, last_col = grid_cols_ - 1;
+  auto to_index = [](float f, std::int32_t hi) {
+    if (!(f > 0.0f)) return std::int32_t{0};
+    if (f >= static_cast<float>(hi)) return hi;
+    return static_cast<std::int32_t>(f);
+  };
+  const std::int32_t r0 = to_index(fr0, last_row), r1 = to_index(fr1, last_row);
+  const std::int32_t c0 = to_index(fc0, last_col), c1 = to_index(fc1, last_col);
+  if (block_row_ == 0xffffffffu) block_row_ = static_cast<std::uint32_t>(r0);
+  const bool inside_map =
+      fr1 >= 0.0f && fr0 <= static_cast<float>(grid_rows_) && fc1 >= 0.0f && fc0 <= static_cast<float>(grid_cols_);
+  if (inside_map) {
+    const float reach2 = reach * reach;
+    for (std::int32_t col = c0; col <= c1; ++col) {
+      const std::uint32_t j = block_row_ * grid_cols_ + static_cast<std::uint32_t>(col);
+      if (rep_[j] == kNoRep || (parent_[j] & kBlocked) != 0) continue;
+      const Point2 p = rep_point(j);
+      if (dist2_point_segment(p.n, p.e, c.an, c.ae, c.bn, c.be) >= reach2) continue;
+      parent_[j] = static_cast<std::uint8_t>(parent_[j] | kBlocked);
+      ++blocked_;
+    }
+  }
+  if (!inside_map || static_cast<std::int32_t>(++block_row_) > r1) {
+    block_row_ = 0xffffffffu;
+    if (++block_capsule_ == capsules_) phase_ = Phase::Seed;
+  }
+}
+
+// A segment (connector or shortcut) that comes within a capsule's radius of its axis.
+bool RouteSearch::hits_obstacle(Point2 a, Point2 b) const {
+  for (std::uint32_t i = 0; i < capsules_; ++i) {
+    const Capsule& c = capsule_[i];
+    if (dist2_segments(a.n, a.e, b.n, b.e, c.an, c.ae, c.bn, c.be) < c.r * c.r) return true;
+  }
+  return false;
 }
 
 // --- geometry and time of one leg ------------------------------------------------------------
@@ -575,9 +703,9 @@ RouteSearch::Best RouteSearch::connect(const Vec3f& from_m) const {
       const std::int32_t rr = static_cast<std::int32_t>(br) + dr, cc = static_cast<std::int32_t>(bc) + dc;
       if (rr < 0 || cc < 0 || rr >= grid_rows_ || cc >= grid_cols_) continue;
       const std::uint32_t j = static_cast<std::uint32_t>(rr) * grid_cols_ + static_cast<std::uint32_t>(cc);
-      if (rep_[j] == kNoRep) continue;
+      if (rep_[j] == kNoRep || (parent_[j] & kBlocked) != 0) continue;
       const Point2 q = rep_point(j);
-      if (!clear(p, q, end_margin_m_)) continue;
+      if (!clear(p, q, end_margin_m_) || hits_obstacle(p, q)) continue;
       node_seen = true;
       if (!(time_[j] < kInf)) continue;
       labelled_seen = true;
@@ -588,7 +716,7 @@ RouteSearch::Best RouteSearch::connect(const Vec3f& from_m) const {
       }
     }
   }
-  const bool line_clear = clear(p, goal_, end_margin_m_);
+  const bool line_clear = clear(p, goal_, end_margin_m_) && !hits_obstacle(p, goal_);
   const float line_s = line_clear ? leg_time_s(p, goal_) : kInf;
   best.direct = line_s <= best.grid_time_s && line_s < kInf;
   best.time_s = best.direct ? line_s : best.grid_time_s;
@@ -662,7 +790,7 @@ RouteError RouteSearch::shortcut(const Vec3f& from_m, const Best& best, Route& o
     const Point2 q = cand == kNoNode ? goal_ : rep_point(cand);
     const float q_togo = cand == kNoNode ? 0.0f : time_[cand];
     const float m = (anchor_is_start || cand == kNoNode) ? end_margin_m_ : margin_m_;
-    if (steps < kShortcutWindow && clear(anchor, q, m) &&
+    if (steps < kShortcutWindow && clear(anchor, q, m) && !hits_obstacle(anchor, q) &&
         leg_time_s(anchor, q) <= anchor_togo - q_togo + kShortcutSlack * anchor_togo) {
       prev = cand;
       ++steps;

@@ -2,15 +2,18 @@
 // time-optimal search over the coast distance field, in the current estimate and with a margin
 // to the coast, that gives every point of the rendezvous point's water its earliest arrival time
 // and the route from there, for seeding the optimizers and for an honest "impossible".
+// With avoid(), the search also keeps clear of the tracked obstacles (capsules over the mission's
+// window; docs/planner.md "Obstacles in the route").
 // Owns: a block grid of the coast map (one node per block of b x b cells, at the block's clearest
 // water cell), its static edge mask (built once per map), and a backward Dijkstra from the
 // rendezvous point (time to go and parent of every node), all in member arrays sized by
-// cap::kRouteMaxNodes. Never: allocates, reads the clock, changes the world, or does more than
-// the given number of node operations per step().
+// cap::kRouteMaxNodes, and the obstacle capsules (cap::kMaxTracks). Never: allocates, reads the
+// clock, changes the world, or does more than the given number of node operations per step().
 //
-// Use: configure() once; begin(goal, ...) per rendezvous point or current update; step() in
-// scheduler slices until finished(); then arrival() and trace() from any position, as often as
-// wanted (they read the finished search and do not change it).
+// Use: configure() once; begin(goal, ...) per rendezvous point or current update; optionally
+// avoid(obstacles, ...) right after begin(); step() in scheduler slices until finished(); then
+// arrival() and trace() from any position, as often as wanted (they read the finished search and
+// do not change it).
 #pragma once
 #include <cstdint>
 
@@ -19,6 +22,7 @@
 #include "firmware/core/status.hpp"
 #include "firmware/world/coast_map.hpp"
 #include "firmware/world/current_field.hpp"
+#include "firmware/world/obstacle_forecast.hpp"
 
 namespace rdv::plan {
 
@@ -72,6 +76,19 @@ Status to_status(RouteError e);
 enum class RouteOutcome : std::uint8_t { None, Searching, Ready, Failed };
 const char* to_string(RouteOutcome o);
 
+// The tracked obstacles as the route sees them (avoid()): each forecast over the mission's
+// window [t0_s, t1_s] is a capsule, the segment its centre sweeps (a forecast holds its centre
+// beyond its horizon, so a quasi-static track is a disc and a moving one a short sweep) with
+// radius its largest 2-sigma boundary on the window plus margin_m.
+struct RouteObstacles {
+  const world::ObstacleForecast* forecasts = nullptr;
+  std::uint32_t count = 0;        // at most cap::kMaxTracks are used
+  float t0_s = 0.0f;              // mission time of the start
+  float t1_s = 0.0f;              // latest arrival (t0 + Tr + eps)
+  float margin_m = 0.0f;          // added to each boundary
+  Vec3f start_m = Vec3f::Zero();  // a capsule is shrunk to leave the start and the goal outside it
+};
+
 // The earliest arrival at the rendezvous point from one position.
 struct RouteArrival {
   RouteError error = RouteError::NotSearched;  // None: the times below hold
@@ -118,6 +135,16 @@ class RouteSearch {
   // not change during it (a current update is a new begin()). The grid of `coast` is prepared by
   // the first steps, unless it is already prepared for this map and configuration.
   Status begin(const Vec3f& goal_m, float depth_m, const world::CoastMap& coast, const world::CurrentField* current);
+  // Makes the search begun last keep clear of the obstacles (docs/planner.md "Obstacles in the
+  // route"): nodes within a capsule's radius plus half the longest grid edge are closed (so no
+  // grid edge crosses a capsule), and connectors and shortcuts must clear the capsules. A capsule
+  // that would hold the start or the goal (or the nodes next to them) is shrunk to leave them out,
+  // and dropped when nothing is left. O(count) here; the closing is sliced (one obstacle row of
+  // nodes per node operation). InvalidArgument for a null array with a count, NotReady unless a
+  // search was just begun; a non-finite forecast is skipped.
+  Status avoid(const RouteObstacles& obstacles);
+  std::uint32_t obstacles_avoided() const { return capsules_; }
+  std::uint32_t blocked_nodes() const { return blocked_; }
   // At most max_work node operations: one grid node prepared (representative, then edge mask) or
   // one node expanded (Dijkstra), plus one for connecting the goal. Returns how many it did
   // (0 when finished). Any sequence of slice sizes gives the same bits as one call.
@@ -158,7 +185,7 @@ class RouteSearch {
   Result<Vec3f> node_point(std::uint32_t i) const;
 
  private:
-  enum class Phase : std::uint8_t { Idle, Represent, Link, Seed, Expand, Done };
+  enum class Phase : std::uint8_t { Idle, Represent, Link, Block, Seed, Expand, Done };
   struct Point2 {
     float n, e;
   };
@@ -168,6 +195,8 @@ class RouteSearch {
 
   void prepare_node(std::uint32_t i);
   void link_node(std::uint32_t i);
+  void block_row();
+  bool hits_obstacle(Point2 a, Point2 b) const;
   void seed_goal();
   void expand();
   void fail(RouteError e);
@@ -220,8 +249,21 @@ class RouteSearch {
   std::uint32_t labelled_ = 0;
   std::uint32_t expansions_ = 0;
 
+  // The capsules of avoid() (a -> b, radius r) and the sliced closing of nodes: capsule
+  // block_capsule_, grid row block_row_ of its bounding box.
+  struct Capsule {
+    float an, ae, bn, be, r;
+  };
+  Capsule capsule_[cap::kMaxTracks] = {};
+  std::uint32_t capsules_ = 0;
+  std::uint32_t blocked_ = 0;
+  std::uint32_t block_capsule_ = 0;
+  std::uint32_t block_row_ = 0;
+  Phase after_grid_ = Phase::Seed;  // Block when there are capsules
+
   // Per node: representative cell offset in its block (row << 4 | col; 0xff = no node), edge mask
-  // (bit k: the edge in direction k is clear), time to go, parent (direction code | closed flag),
+  // (bit k: the edge in direction k is clear), time to go, parent (direction code | closed flag |
+  // blocked-by-an-obstacle flag),
   // and the binary heap with each node's place in it. 12 bytes per node.
   std::uint8_t rep_[kN] = {};
   std::uint16_t mask_[kN] = {};

@@ -4,7 +4,7 @@
 //   rdv-maptool compare --a mask.pgm --b reference.pgm [--min-agreement 0.95]
 //   rdv-maptool info --map X.pgm
 //   rdv-maptool import --input coast.gpkg --centre LON,LAT --size-m 3500 --cell-m 10 --out X.pgm
-//   rdv-maptool scenario --map X.pgm --start LON,LAT --point LON,LAT --out site.json
+//   rdv-maptool scenario --map X.pgm --start LON,LAT --point LON,LAT --out site.json [--tr-route-factor 1.05]
 // Exit codes (README.md, "Exit codes"; sil/common/exit_codes.hpp): 0 done, 1 compare below
 // --min-agreement, 2 a usage or input error (a refused import, position or file: nothing
 // written), 3 an internal error (a file that cannot be written).
@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "firmware/plan/planner.hpp"
+#include "firmware/plan/route.hpp"
 #include "firmware/world/coast_map.hpp"
 #include "sil/common/cli.hpp"
 #include "sil/maps/kmeans.hpp"
@@ -34,7 +36,8 @@ namespace cli = rdv::sil::cli;
 
 namespace {
 
-rdv::world::CoastMap g_map;  // ~620 KB: static, never on the stack
+rdv::world::CoastMap g_map;      // ~620 KB: static, never on the stack
+rdv::plan::RouteSearch g_route;  // ~390 KB: static too
 
 bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
@@ -330,6 +333,7 @@ struct ScenarioCli {
   maps::SiteScenarioOptions opt;
   std::string map, start, point, out;
   bool no_currents = false, no_obstacles = false;
+  double tr_route_factor = 0.0;  // > 0: Tr = this x the route front-end's earliest arrival
 };
 
 void add_scenario_command(CLI::App& app, CLI::App*& cmd, ScenarioCli& c) {
@@ -355,6 +359,9 @@ void add_scenario_command(CLI::App& app, CLI::App*& cmd, ScenarioCli& c) {
   cmd->add_option("--leader-width-m", o.leader_width_m, "the leader's rectangle, second leg")->capture_default_str();
   cmd->add_option("--leader-speed-mps", o.leader_speed_mps, "the leader's speed")->capture_default_str();
   cmd->add_option("--loiter-radius-m", o.loiter_radius_m, "the follower's loiter circle")->capture_default_str();
+  cmd->add_option("--tr-route-factor", c.tr_route_factor,
+                  "Tr = this x the earliest arrival of the planner's route search in still water, from the "
+                  "start to the point at the planner's default margins (e.g. 1.05: a tight window; overrides --tr-s)");
   cmd->add_flag("--no-currents", c.no_currents, "no current field (default: scenario 4's Lamb vortices)");
   cmd->add_flag("--no-obstacles", c.no_obstacles, "no obstacles (default: scenario 4's groups)");
   cmd->add_option("--link-key", o.link_key_hex,
@@ -370,6 +377,35 @@ std::string random_key_hex() {
     hex += b;
   }
   return hex;
+}
+
+// The planner's own route search (firmware/plan/route.hpp, its default margins: the cost's coast
+// margin at the ends, 30 m more between them) from the start to the point in still water; where it
+// says no, the same search at the cost's margin alone (as the planner confirms a verdict).
+maps::Loaded<double> route_time_s(const maps::SiteScenario& sc, const maps::SiteScenarioOptions& o) {
+  const rdv::plan::PlannerConfig pc;
+  rdv::plan::RouteConfig rc;
+  rc.speed_mps = static_cast<float>(o.speed_mps);
+  rc.end_margin_m = pc.weights.coast_margin_m;
+  const float margins[2] = {pc.weights.coast_margin_m + pc.route_extra_margin_m, pc.weights.coast_margin_m};
+  const rdv::Vec3f start(static_cast<float>(sc.start_north_m), static_cast<float>(sc.start_east_m),
+                         static_cast<float>(o.depth_m));
+  const rdv::Vec3f point(static_cast<float>(sc.point_north_m), static_cast<float>(sc.point_east_m),
+                         static_cast<float>(o.depth_m));
+  std::string why;
+  for (const float m : margins) {
+    rc.margin_m = m;
+    if (g_route.configure(rc) != rdv::Status::Ok)
+      return maps::Loaded<double>::failure("--tr-route-factor: bad route configuration");
+    if (g_route.begin(point, point.z(), g_map, nullptr) != rdv::Status::Ok)
+      return maps::Loaded<double>::failure(std::string("--tr-route-factor: the point: ") +
+                                           rdv::plan::to_string(g_route.error()));
+    while (!g_route.finished()) g_route.step(1u << 20);
+    const rdv::plan::RouteArrival a = g_route.arrival(start);
+    if (a.error == rdv::plan::RouteError::None) return maps::Loaded<double>::success(static_cast<double>(a.time_s));
+    why = rdv::plan::to_string(a.error);
+  }
+  return maps::Loaded<double>::failure("--tr-route-factor: no route from the start: " + why);
 }
 
 int run_scenario(ScenarioCli& c) {
@@ -399,10 +435,27 @@ int run_scenario(ScenarioCli& c) {
     std::fprintf(stderr, "rdv-maptool scenario: %s: CoastMap::init refused the map\n", c.map.c_str());
     return cli::kExitInput;
   }
+  // With --tr-route-factor, the first pass only places the positions (Tr comes from the route).
+  if (c.tr_route_factor > 0.0) o.tr_s = 1e7;
   auto s = maps::make_site_scenario(m.value(), g_map, o);
   if (!s.ok()) {
     std::fprintf(stderr, "rdv-maptool scenario: %s\n", s.error().c_str());
     return cli::kExitInput;
+  }
+  if (c.tr_route_factor > 0.0) {
+    const auto t = route_time_s(s.value(), o);
+    if (!t.ok()) {
+      std::fprintf(stderr, "rdv-maptool scenario: %s\n", t.error().c_str());
+      return cli::kExitInput;
+    }
+    o.tr_s = std::ceil(c.tr_route_factor * t.value());
+    std::printf("scenario: route search's earliest arrival %.1f s (still water), Tr = %.3f x = %.0f s\n", t.value(),
+                c.tr_route_factor, o.tr_s);
+    s = maps::make_site_scenario(m.value(), g_map, o);
+    if (!s.ok()) {
+      std::fprintf(stderr, "rdv-maptool scenario: %s\n", s.error().c_str());
+      return cli::kExitInput;
+    }
   }
   std::ofstream f(c.out);
   f << s.value().json.dump(2) << '\n';

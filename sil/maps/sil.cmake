@@ -29,7 +29,7 @@ target_compile_options(rdv_sil_mapimport PRIVATE -Wall -Wextra)
 # rdv-maptool kmeans|render|compare|info|import|scenario (sil/maps/maptool_main.cpp,
 # docs/ocean-map.md, docs/maps.md).
 add_executable(rdv-maptool maps/maptool_main.cpp)
-target_link_libraries(rdv-maptool PRIVATE rdv_sil_mapimport rdv_sil_maps CLI11::CLI11)
+target_link_libraries(rdv-maptool PRIVATE rdv_sil_mapimport rdv_sil_maps rdv_fw_plan_cost CLI11::CLI11)
 target_compile_options(rdv-maptool PRIVATE -Wall -Wextra)
 
 # Benchmark (not a test): distance-field init time and clearance_m cost on the default map.

@@ -85,6 +85,7 @@ void ReportLogs::open(const std::string& dir, const run::Scenario& s, const maps
                   {"iterations", pc.optimizer.iterations},
                   {"control_points", pc.control_points},
                   {"route", pc.route},
+                  {"route_obstacles", pc.route_obstacles},
                   {"max_control_points", pc.max_control_points},
                   {"samples", pc.samples},
                   {"evaluations_per_slice", pc.evaluations_per_slice}};

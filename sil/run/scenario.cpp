@@ -78,6 +78,7 @@ void read_planner(Fields f, Scenario& s) {
   p.control_points = static_cast<std::uint8_t>(
       f.integer("control_points", p.control_points, 3, static_cast<int>(cap::kMaxControlPoints)));
   p.route = f.boolean("route", p.route);
+  p.route_obstacles = f.boolean("route_obstacles", p.route_obstacles);
   p.max_control_points = static_cast<std::uint8_t>(
       f.integer("max_control_points", p.max_control_points, 3, static_cast<int>(cap::kMaxControlPoints)));
   p.samples = static_cast<std::uint16_t>(f.integer("samples", p.samples, 8, 128));

@@ -5,7 +5,8 @@
 // single cost evaluation; an earliest arrival within the 3 % tolerance of Tr + eps is not
 // cancelled; a passage open only at the cost's margin is not called closed; a reachable point
 // gets a route, one control point more per turn, and seeded members in the initial population;
-// route = false is the paper's planner alone.
+// tracked obstacles shape the route but never give a verdict; route = false is the paper's planner
+// alone.
 #include <cstdint>
 #include <cstring>
 
@@ -51,7 +52,7 @@ float east_of_col(float c) { return (c + 0.5f) * kCell; }
 
 PlannerConfig config(Algorithm a = Algorithm::De, std::uint64_t seed = 5) {
   PlannerConfig c;
-  c.route = true;  // the front-end under test (off by default)
+  c.route = true;  // the front-end under test (the default)
   c.optimizer.algorithm = a;
   c.optimizer.population = 30;
   c.optimizer.iterations = 40;
@@ -228,4 +229,51 @@ TEST(PlannerRoute, WithoutTheFrontEndTheEpisodeIsThePapersAlone) {
   LONGS_EQUAL(0, g_planner.route().count);
   LONGS_EQUAL(0, g_planner.route_seeds());
   LONGS_EQUAL(c.control_points, g_planner.episode_basis().control_points());
+}
+
+namespace {
+world::ObstacleForecast g_obstacles[2];
+}  // namespace
+
+TEST(PlannerRoute, TheRouteGoesRoundATrackedObstacleAndObstaclesNeverGiveAVerdict) {
+  water_everywhere();
+  init_map();
+  PlannerConfig c = config();
+  CHECK(g_planner.configure(c) == Status::Ok);
+  const Vec3f start(north_of_row(175), east_of_col(50), 50.0f), goal(north_of_row(175), east_of_col(300), 50.0f);
+  // A static obstacle on the straight line, half-way.
+  g_obstacles[0].position_m = Vec3f(start.x() + 10.0f, 0.5f * (start.y() + goal.y()), 50.0f);
+  g_obstacles[0].radius_m = 60.0f;
+  WorldView w = map_view();
+  w.obstacles = g_obstacles;
+  w.obstacle_count = 1;
+  CHECK(g_planner.begin(problem(start, goal, 1200.0f), w, false) == Status::Ok);
+  run_episode(g_planner, c);
+  CHECK(g_planner.route_search().obstacles_avoided() == 1);
+  CHECK(g_planner.route().count >= 3);  // round it, not the straight line
+  CHECK(g_planner.route_seeds() > 0);
+  // With route_obstacles off, the same request's route is the straight line.
+  c.route_obstacles = false;
+  CHECK(g_planner.configure(c) == Status::Ok);
+  CHECK(g_planner.begin(problem(start, goal, 1200.0f), w, false) == Status::Ok);
+  run_episode(g_planner, c);
+  LONGS_EQUAL(0, g_planner.route_search().obstacles_avoided());
+  LONGS_EQUAL(2, g_planner.route().count);
+
+  // A moving track that sweeps across the whole map: the obstacle-aware search does not connect
+  // the start, so it is redone without obstacles and the episode is seeded, not cancelled.
+  c.route_obstacles = true;
+  CHECK(g_planner.configure(c) == Status::Ok);
+  g_obstacles[1].position_m = Vec3f(-200.0f, 0.5f * (start.y() + goal.y()), 50.0f);
+  g_obstacles[1].velocity_mps = Vec3f(40.0f, 0.0f, 0.0f);
+  g_obstacles[1].radius_m = 40.0f;
+  g_obstacles[1].horizon_s = 120.0f;
+  w.obstacles = &g_obstacles[1];
+  CHECK(g_planner.begin(problem(start, goal, 1200.0f), w, false) == Status::Ok);
+  run_episode(g_planner, c);
+  CHECK(g_planner.outcome() != PlanOutcome::PointUnreachable);
+  LONGS_EQUAL(0, g_planner.route_search().obstacles_avoided());  // the search that was kept
+  LONGS_EQUAL(2, g_planner.route().count);
+  CHECK(g_planner.route_seeds() > 0);
+  LONGS_EQUAL(30 * 40, g_planner.optimizer().evaluations());
 }

@@ -2,7 +2,8 @@
 // against kRouteTimeTolerance, uniform currents (following, head, cross, too strong), a wall with
 // one gap (the route goes through it and clears the coast by the margin), a closed lagoon
 // (not connected by water), a long detour against a deadline (unreachable in time), a narrow
-// winding channel at block factors 2 and 3, slicing invariance, bad input, and no heap.
+// winding channel at block factors 2 and 3, tracked obstacles (static discs, swept capsules,
+// shrunk at the ends), slicing invariance, bad input, and no heap.
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -558,6 +559,175 @@ TEST(RouteSlicing, ACurrentUpdateRedoesOnlyTheTimes) {
   configure(g_route, cap::kRouteMaxNodes, 40.0f);
   CHECK(g_route.begin(goal, 50.0f, g_map, &g_current) == Status::Ok);
   CHECK_FALSE(g_route.grid_ready());
+}
+
+// --- obstacles: static discs and swept capsules ---------------------------------------------
+
+namespace {
+world::ObstacleForecast g_obs[3];
+
+world::ObstacleForecast disc(float n, float e, float radius_m, float vn = 0.0f, float ve = 0.0f) {
+  world::ObstacleForecast f;
+  f.position_m = Vec3f(n, e, 50.0f);
+  f.velocity_mps = Vec3f(vn, ve, 0.0f);
+  f.radius_m = radius_m;
+  f.horizon_s = 120.0f;
+  return f;
+}
+
+RouteObstacles obstacles(std::uint32_t count, const Vec3f& start, float margin_m = 10.0f) {
+  RouteObstacles o;
+  o.forecasts = g_obs;
+  o.count = count;
+  o.t0_s = 0.0f;
+  o.t1_s = 2000.0f;
+  o.margin_m = margin_m;
+  o.start_m = start;
+  return o;
+}
+
+// Every segment of the route stays at least `clear_m` from the segment a-b (sampled every 0.5 m).
+void check_clears_capsule(const Route& r, const Vec3f& a, const Vec3f& b, float clear_m) {
+  for (std::uint16_t i = 0; i + 1 < r.count; ++i) {
+    const Vec3f& p = r.vertex_m[i];
+    const Vec3f& q = r.vertex_m[i + 1];
+    const int n = static_cast<int>(dist2d(p, q) / 0.5f) + 1;
+    for (int k = 0; k <= n; ++k) {
+      const float f = static_cast<float>(k) / static_cast<float>(n);
+      const Vec3f x = p + f * (q - p);
+      float best = 1e30f;
+      for (int m = 0; m <= 200; ++m) {
+        const Vec3f y = a + (static_cast<float>(m) / 200.0f) * (b - a);
+        best = std::fmin(best, dist2d(x, y));
+      }
+      if (best < clear_m) {
+        char msg[160];
+        std::snprintf(msg, sizeof msg, "segment %u at %.3f: %.2f m from the obstacle, below %.1f m", i, f, best,
+                      clear_m);
+        FAIL(msg);
+      }
+    }
+  }
+}
+}  // namespace
+
+TEST_GROUP(RouteObstacles){};
+
+TEST(RouteObstacles, AStaticDiscOnTheStraightLineIsGoneAroundAndOnlyShapesTheRoute) {
+  water_everywhere(200, 200, 10.0f);
+  init_map();
+  configure(g_route);
+  const Vec3f goal(1000.0f, 1700.0f, 50.0f), start(1000.0f, 300.0f, 50.0f);
+  search(g_route, goal);
+  CHECK(g_route.trace(start, g_path) == Status::Ok);
+  LONGS_EQUAL(2, g_path.count);  // without the obstacle: the straight line
+  const float straight = g_path.time_s();
+
+  g_obs[0] = disc(1010.0f, 1000.0f, 80.0f);
+  CHECK(g_route.begin(goal, 50.0f, g_map, nullptr) == Status::Ok);
+  CHECK(g_route.avoid(obstacles(1, start)) == Status::Ok);
+  LONGS_EQUAL(1, g_route.obstacles_avoided());
+  run_to_end(g_route, 5);
+  CHECK(g_route.outcome() == RouteOutcome::Ready);
+  CHECK(g_route.blocked_nodes() > 0);
+  CHECK(g_route.trace(start, g_path) == Status::Ok);
+  CHECK(g_path.count >= 3);
+  CHECK(g_path.time_s() > straight);
+  check_clears_capsule(g_path, g_obs[0].position_m, g_obs[0].position_m, 80.0f + 10.0f - 1e-3f);
+  check_clears_the_coast(g_path, 30.0f, 20.0f);
+  // Not a wall: the detour costs little.
+  CHECK(g_path.time_s() < straight * 1.1f);
+}
+
+TEST(RouteObstacles, AMovingTrackIsSweptOverItsForecastAndTheBoundaryGrows) {
+  water_everywhere(200, 200, 10.0f);
+  init_map();
+  configure(g_route);
+  const Vec3f goal(1000.0f, 1700.0f, 50.0f), start(1000.0f, 300.0f, 50.0f);
+  // 1 m/s north for the 120 s horizon: the centre sweeps (900, 1000) -> (1020, 1000) across the
+  // straight line (north 1000); sigma grows.
+  g_obs[0] = disc(900.0f, 1000.0f, 30.0f, 1.0f, 0.0f);
+  g_obs[0].sigma0_m = 5.0f;
+  g_obs[0].sigma_growth_m2_per_s = 1.0f;
+  const float r = g_obs[0].boundary_at(2000.0f) + 10.0f;
+  CHECK(r > 30.0f + 2.0f * 5.0f + 10.0f);
+  CHECK(g_route.begin(goal, 50.0f, g_map, nullptr) == Status::Ok);
+  CHECK(g_route.avoid(obstacles(1, start)) == Status::Ok);
+  run_to_end(g_route, 3);
+  CHECK(g_route.outcome() == RouteOutcome::Ready);
+  CHECK(g_route.trace(start, g_path) == Status::Ok);
+  CHECK(g_path.count >= 3);
+  check_clears_capsule(g_path, Vec3f(900.0f, 1000.0f, 50.0f), Vec3f(1020.0f, 1000.0f, 50.0f), r - 1e-3f);
+  // The disc alone at its first position would be passed on the north side at ~1000 m: the sweep
+  // pushes the route further.
+}
+
+TEST(RouteObstacles, ACapsuleIsShrunkToLeaveTheStartAndTheGoalOutAndDroppedWhenTheyAreInside) {
+  water_everywhere(200, 200, 10.0f);
+  init_map();
+  configure(g_route);
+  const Vec3f goal(1000.0f, 1700.0f, 50.0f), start(1000.0f, 300.0f, 50.0f);
+  g_obs[0] = disc(1000.0f, 340.0f, 60.0f);   // holds the start
+  g_obs[1] = disc(1000.0f, 1000.0f, 60.0f);  // on the way
+  g_obs[2] = disc(1000.0f, 1600.0f, 60.0f);  // 100 m from the goal: shrunk
+  CHECK(g_route.begin(goal, 50.0f, g_map, nullptr) == Status::Ok);
+  CHECK(g_route.avoid(obstacles(3, start)) == Status::Ok);
+  LONGS_EQUAL(2, g_route.obstacles_avoided());
+  run_to_end(g_route);
+  CHECK(g_route.outcome() == RouteOutcome::Ready);
+  const RouteArrival a = g_route.arrival(start);
+  CHECK(a.error == RouteError::None);
+  CHECK(g_route.trace(start, g_path) == Status::Ok);
+  check_clears_capsule(g_path, g_obs[1].position_m, g_obs[1].position_m, 70.0f - 1e-3f);
+}
+
+TEST(RouteObstacles, AWallOfObstaclesDisconnectsAndTheSlicingDoesNotMatter) {
+  water_everywhere(200, 200, 10.0f);
+  init_map();
+  configure(g_route);
+  const Vec3f goal(1000.0f, 1700.0f, 50.0f), start(1000.0f, 300.0f, 50.0f);
+  // A moving track that sweeps the whole width of the map's water.
+  g_obs[0] = disc(-100.0f, 1000.0f, 60.0f, 20.0f, 0.0f);
+  CHECK(g_route.begin(goal, 50.0f, g_map, nullptr) == Status::Ok);
+  CHECK(g_route.avoid(obstacles(1, start)) == Status::Ok);
+  const std::uint64_t work = run_to_end(g_route, 1);
+  CHECK(g_route.outcome() == RouteOutcome::Ready);
+  CHECK(g_route.arrival(start).error == RouteError::NotConnected);
+  // Closing the nodes is one grid row of the capsule's box per node operation.
+  const std::uint64_t rows_of_box = g_route.grid_rows();
+  CHECK(work >= 1 + g_route.expansions() + rows_of_box);
+  // The same search in one call gives the same times.
+  configure(g_route2);
+  CHECK(g_route2.begin(goal, 50.0f, g_map, nullptr) == Status::Ok);
+  CHECK(g_route2.avoid(obstacles(1, start)) == Status::Ok);
+  run_to_end(g_route2);
+  CHECK_TRUE(same_bits(g_route, g_route2));
+  LONGS_EQUAL(g_route.blocked_nodes(), g_route2.blocked_nodes());
+}
+
+TEST(RouteObstacles, AvoidIsRefusedOutsideAFreshSearchAndForBadInput) {
+  water_everywhere(100, 100, 10.0f);
+  init_map();
+  configure(g_route);
+  const Vec3f goal(500.0f, 800.0f, 50.0f), start(500.0f, 200.0f, 50.0f);
+  g_obs[0] = disc(500.0f, 500.0f, 40.0f);
+  RouteObstacles bad = obstacles(1, start);
+  bad.forecasts = nullptr;
+  CHECK(g_route.begin(goal, 50.0f, g_map, nullptr) == Status::Ok);
+  CHECK(g_route.avoid(bad) == Status::InvalidArgument);
+  RouteObstacles nan = obstacles(1, start);
+  nan.t1_s = std::numeric_limits<float>::quiet_NaN();
+  CHECK(g_route.avoid(nan) == Status::NotFinite);
+  g_route.step(1);
+  CHECK(g_route.avoid(obstacles(1, start)) == Status::NotReady);  // the search has started
+  run_to_end(g_route);
+  CHECK(g_route.avoid(obstacles(1, start)) == Status::NotReady);
+  LONGS_EQUAL(0, g_route.obstacles_avoided());
+  // A non-finite forecast is skipped.
+  g_obs[0].position_m.x() = std::numeric_limits<float>::quiet_NaN();
+  CHECK(g_route.begin(goal, 50.0f, g_map, nullptr) == Status::Ok);
+  CHECK(g_route.avoid(obstacles(1, start)) == Status::Ok);
+  LONGS_EQUAL(0, g_route.obstacles_avoided());
 }
 
 // --- bad input -------------------------------------------------------------------------------------

@@ -36,6 +36,12 @@ if(RDV_BUILD_SIL)
     COMMAND sh -c "mkdir -p ${_tmp} && ${_maptool} import --input ${_data}/coast/sa_sjb_reevesby_gshhg_f.gpkg --centre 136.272,-34.535 --size-m 3500 --out ${_tmp}/site_map.pgm && ${_maptool} scenario --map ${_tmp}/site_map.pgm --start 136.2600,-34.5400 --point 136.2660,-34.5260 --tr-s 900 --no-obstacles --link-key 00112233445566778899aabbccddeeff --out ${_site} && $<TARGET_FILE:rdv-sim> run --scenario ${_site} --quiet --out ${_tmp}/cli_site_run")
   set_tests_properties(sil_mapimport.cli_site_scenario_flies PROPERTIES LABELS "sil;map;mapimport")
 
+  # --tr-route-factor: Tr is the factor times the planner's route search's earliest arrival (still
+  # water; scripts/tight-window.sh): the printed route time, and the scenario's Tr = ceil(factor x it).
+  add_test(NAME sil_mapimport.cli_site_scenario_tr_from_route
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tr_from_route.sh ${_maptool} ${_data} ${_tmp})
+  set_tests_properties(sil_mapimport.cli_site_scenario_tr_from_route PROPERTIES LABELS "sil;map;mapimport")
+
   # The shipped extract is what scripts/gshhg_extract.sh makes, byte for byte (only where GMT,
   # the full-resolution GSHHG and ogr2ogr are installed: the other tests never need GMT).
   find_program(RDV_GMT gmt)

@@ -78,7 +78,7 @@ struct Window {
     pc.optimizer.seed = 7;
     pc.samples = 32;
     pc.evaluations_per_slice = 400;
-    pc.route = true;  // the route front-end (off by default): the lagoon test needs its verdict
+    pc.route = true;  // the route front-end (the default): the lagoon test needs its verdict
     CHECK(g_planner.configure(pc) == Status::Ok);
     MissionConfig mc;
     mc.volume_max_m = Vec3f(1500.0f, 1500.0f, 200.0f);

@@ -191,14 +191,18 @@ TEST(ScenarioFiles, ShippedScenariosLoad) {
 
 TEST_GROUP_BASE(MissionEvadeHold, SilGroup){};
 
-// The paper campaign's scenario 2, FA, run 18 (seed from out/campaign): every re-plan from
-// t = 1880 s on was refused and none avoided the tracked static obstacle, and the follower flew
-// its colliding path into it. With the evade hold (docs/mission.md) it holds clear and gives the
-// rendezvous up safely; with the rule off (-1) the same seed still collides, so this run does
-// exercise the rule.
+// The paper campaign's scenario 2, FA, run 18 (seed from out/campaign), with the paper's planner
+// alone (the route front-end off): every re-plan from t = 1880 s on was refused and none avoided
+// the tracked static obstacle, and the follower flew its colliding path into it. With the evade
+// hold (docs/mission.md) it holds clear and gives the rendezvous up safely; with the rule off (-1)
+// the same seed still collides, so this run does exercise the rule. With the front-end on (the
+// default) the route keeps the seeds clear of the obstacles and this run meets without the hold;
+// no run of scenario 2 found with it on both reaches the hold and collides without it (docs/
+// planner.md "On by default"), so the test keeps the situation the rule exists for.
 TEST(MissionEvadeHold, RefusedReplansNearAnObstacleHoldClearInsteadOfColliding) {
   Scenario s = must_load(src("scenarios/scenario2.json"));
   reseed(s, 9742345789206738137ull);
+  s.firmware.planner.route = false;
   const RunSummary on = run_sil(s, tmp("evade_on"), "fa");
   const std::string events = slurp(tmp("evade_on") + "/events.jsonl");
   CHECK_TEXT(events.find("\"type\":\"evade_hold\"") != std::string::npos,
