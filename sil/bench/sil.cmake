@@ -28,6 +28,12 @@ add_executable(bench_app bench/bench_app.cpp)
 target_link_libraries(bench_app PRIVATE rdv_sil_run)
 target_compile_options(bench_app PRIVATE -Wall -Wextra)
 
+# The fixed problem of the cross-target plan check (firmware/port/plan_check, docs/vehicle.md):
+# writes problem_data.cpp from instance 0; its output is committed.
+add_executable(make_plan_check_data bench/make_plan_check_data.cpp)
+target_link_libraries(make_plan_check_data PRIVATE rdv_sil_bench)
+target_compile_options(make_plan_check_data PRIVATE -Wall -Wextra)
+
 # pagmo2 (Debian libpagmo-dev, scripts/packages.d/bench.list): benchmark-only, optional.
 find_package(pagmo CONFIG QUIET)
 if(TARGET Pagmo::pagmo)

@@ -1,10 +1,15 @@
 // port/cortex_m7/board_hal.hpp — the smallest HAL backend for the link-check image: a clock
-// from the DWT cycle counter and a log kept in a RAM ring. A vehicle port replaces this with its
-// real drivers. Never: allocates or blocks.
+// from the DWT cycle counter, a log kept in a RAM ring, and the record store (firmware/store) in
+// the linker script's STORE region. A vehicle port replaces this with its real drivers. Never:
+// allocates or blocks.
 #pragma once
 #include <cstdint>
 
+#include "firmware/store/record_store.hpp"
 #include "hal/interfaces.hpp"
+
+// The STORE region of the linker script (cortex_m7_sections.ld): two slots, never zeroed at start.
+extern "C" std::uint8_t _sstore[];
 
 namespace rdv::port {
 
@@ -76,8 +81,17 @@ class BoardAutopilot final : public hal::Autopilot {
 
 // Mission data from flash: a vehicle port links its map and forecast as const arrays (or reads
 // them from its file system at init); here a small open-water raster and a still-water grid.
+// The records (the link's counter reservation and replay windows) live in the two-slot store:
+// a reset or a power cut in the middle of a write keeps the last committed reservation
+// (docs/vehicle.md "The persistent store"). Here the STORE region is written like RAM
+// (store::MappedMedium); a vehicle port whose STORE is in flash gives the store a medium that
+// drives its flash controller (erase a sector, program bytes) instead.
 class FlashMissionData final : public hal::MissionData {
  public:
+  static constexpr std::size_t kSlotBytes = 4096;  // one flash sector per slot (STORE is 8 KiB)
+  FlashMissionData() : medium_(_sstore, kSlotBytes), records_(medium_) {}
+  // Reads the store; call once at start, before the app's init (which loads the link's record).
+  store::RecordStore::MountResult mount() { return records_.mount(); }
   hal::MapView map() const override {
     hal::MapView m;
     m.water = kWater;
@@ -99,10 +113,16 @@ class FlashMissionData final : public hal::MissionData {
     f.spacing_z_m = 1000.0f;
     return f;
   }
-  std::size_t load(std::uint16_t, std::uint8_t*, std::size_t) override { return 0; }
-  bool store(std::uint16_t, const std::uint8_t*, std::size_t) override { return true; }
+  std::size_t load(std::uint16_t key, std::uint8_t* out, std::size_t capacity) override {
+    return records_.load(key, out, capacity);
+  }
+  bool store(std::uint16_t key, const std::uint8_t* data, std::size_t length) override {
+    return records_.store(key, data, length);
+  }
 
  private:
+  store::MappedMedium medium_;
+  store::RecordStore records_;
   static constexpr std::uint16_t kSide = 36;
   static constexpr std::uint8_t kWater[kSide * kSide] = {255};
   static constexpr float kZero[8] = {};

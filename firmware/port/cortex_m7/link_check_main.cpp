@@ -30,6 +30,7 @@ extern "C" int rdv_vehicle_main() {
   heap_canary_allocate();
 #endif
   g_clock.start();
+  (void)g_data.mount();  // no good slot: a fresh vehicle, the link starts from its first counter
   rdv::app::AppConfig config;
   config.mission.volume_max_m = rdv::Vec3f(3600.0f, 3600.0f, 1000.0f);
   if (g_app.init(config) != rdv::Status::Ok) {

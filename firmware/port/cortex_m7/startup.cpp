@@ -14,7 +14,8 @@ int rdv_vehicle_main();  // the image's entry point (ISO C++ forbids calling mai
 [[noreturn]] void Default_Handler();
 }
 
-extern "C" [[noreturn]] void Default_Handler() {
+// Weak: an image that can report a fault (the QEMU plan check) defines its own.
+extern "C" [[noreturn]] __attribute__((weak)) void Default_Handler() {
   for (;;) {}
 }
 
