@@ -29,6 +29,16 @@ void add_run_command(CLI::App& app, RunCli& cli, CLI::App*& cmd) {
   cmd->add_option("--fault", cli.faults,
                   "inject a fault, KEY=VALUE, repeatable: the fields of the scenario's \"faults\" object, e.g. "
                   "modem_loss=0.6, sonar_dropout=[600,120], forged_period_s=30 (docs/reliability.md)");
+  cmd->add_option("--cpu-profile", cli.cpu_profile,
+                  "charge each task modelled time for its work on this computer: host, a53 or m7 (docs/vehicle.md); "
+                  "default: tasks take no time");
+  cmd->add_option_function<double>(
+      "--cpu-scale",
+      [&cli](double k) {
+        cli.cpu_scale = k;
+        cli.cpu_scale_given = true;
+      },
+      "the task-time model at K (> 0) times the profile's costs (alone: the host's)");
   cmd->add_flag("--fail-on-unmet", cli.fail_on_unmet,
                 "exit 1 when the mission was not met (summary.json \"success\" false); default: 0 for any outcome");
 }
@@ -82,6 +92,10 @@ int run_command(const RunCli& cli) {
   opt.out_dir = cli.out;
   opt.quiet = cli.quiet;
   opt.fp_traps = cli.fp_traps;
+  if (!cli.cpu_profile.empty() || cli.cpu_scale_given) {
+    opt.cpu_profile = cli.cpu_profile.empty() ? "host" : cli.cpu_profile;
+    opt.cpu_scale = cli.cpu_scale;
+  }
   std::printf("rdv-sim run: scenario %s (%s), algorithm %s, seed %llu, output %s/\n", s.name.c_str(), s.file.c_str(),
               s.algorithm.c_str(), static_cast<unsigned long long>(s.seed), cli.out.c_str());
   std::string error;
@@ -121,6 +135,10 @@ int run_command(const RunCli& cli) {
   }
   std::printf("  scheduler: overruns %u, skips %u, frame overruns %u (lockstep: task time is simulated)\n",
               r.sched_overruns, r.sched_skips, r.frame_overruns);
+  if (!r.cpu_profile.empty())
+    std::printf("  task-time model: %s x %g, firmware frames missed %llu, first plan %.2f s after the request\n",
+                r.cpu_profile.c_str(), r.cpu_scale, static_cast<unsigned long long>(r.firmware_frames_missed),
+                r.first_plan_latency_s);
   std::printf("  %.0f s simulated in %.2f s wall: %.0fx real time\n", r.sim_time_s, r.wall_s,
               r.wall_s > 0 ? r.sim_time_s / r.wall_s : 0.0);
   std::printf("  logs: %s/ (summary.json, events.jsonl, *.csv, map.svg, log.txt)\n", cli.out.c_str());

@@ -23,6 +23,9 @@ struct RunCli {
   bool fp_traps = fp_traps_default();  // --fp-traps / --no-fp-traps; default on in Debug builds
   std::vector<std::string> faults;     // --fault KEY=VALUE items (issue 7)
   bool fail_on_unmet = false;          // exit 1 when the mission was not met (summary.json "success")
+  std::string cpu_profile;             // the task-time model (sil/run/cpu_model.hpp); empty: off
+  double cpu_scale = 1.0;
+  bool cpu_scale_given = false;
 };
 
 void add_run_command(CLI::App& app, RunCli& cli, CLI::App*& cmd);

@@ -1,10 +1,13 @@
 #include "sil/run/runner.hpp"
 
+#include "sil/run/cpu_model.hpp"
+
 #include <chrono>
 #include <filesystem>
 #include <memory>
 #include <thread>
 
+#include "sil/run/cpu_model.hpp"
 #include "sil/run/firmware_scope.hpp"
 #include "sil/run/leader_script.hpp"
 #include "sil/run/run_recorder.hpp"
@@ -50,6 +53,13 @@ std::string summary_json(const RunSummary& s) {
   j["sched_overruns"] = s.sched_overruns;
   j["sched_skips"] = s.sched_skips;
   j["frame_overruns"] = s.frame_overruns;
+  if (!s.cpu_profile.empty()) {  // the task-time model: absent otherwise (output unchanged)
+    j["cpu_model"] = {{"profile", s.cpu_profile},
+                      {"scale", s.cpu_scale},
+                      {"calibration", s.cpu_calibration},
+                      {"firmware_frames_missed", s.firmware_frames_missed},
+                      {"first_plan_latency_s", s.first_plan_latency_s}};
+  }
   j["sim_time_s"] = s.sim_time_s;
   j["transit_s"] = s.transit_s;
   j["water_distance_m"] = s.water_distance_m;
@@ -171,6 +181,17 @@ void log_summary(RunLog& log, const RunSummary& sum, const Scenario& s) {
                     {"replans", sum.replans}});
 }
 
+// The task-time model (sil/run/cpu_model.hpp): the clock charges the firmware's work.
+bool start_cpu_model(World& w, const RunOptions& opt, RunSummary& sum, std::string& error) {
+  CpuProfile p;
+  if (!cpu_profile(opt.cpu_profile, opt.cpu_scale, p, error)) return false;
+  w.clock.set_work_meter(work_meter(*w.app, p));
+  sum.cpu_profile = p.name;
+  sum.cpu_scale = p.scale;
+  sum.cpu_calibration = p.calibration;
+  return true;
+}
+
 }  // namespace
 
 RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& error) {
@@ -183,6 +204,7 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
   if (!opt.out_dir.empty()) std::filesystem::create_directories(opt.out_dir);
   const std::unique_ptr<World> w = build_world(s, opt, error);
   if (!w) return sum;
+  if (!opt.cpu_profile.empty() && !start_cpu_model(*w, opt, sum, error)) return sum;
   RunRecorder rec(opt, s, *w);
   TruthMonitor truth(*w, s, *w->log);
   ScriptedLeader leader(leader_script(s, w->rendezvous_point, w->tr_abs_s), *w->leader_link, *w->leader, w->clock,
@@ -193,6 +215,7 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
   const auto frames = static_cast<std::uint64_t>(s.duration_s / dt);
   bool stalled = false;
   double first_plan_wall_s = 0.0;
+  double first_request_s = -1.0;
   std::uint64_t f = 0;
   for (; f < frames; ++f) {  // the lockstep loop: truth, channel, leader, firmware, then the records
     const hal::TimeUs t_us = f * frame_us;
@@ -203,8 +226,17 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
     exchange_frames(*w, t_us, pose, ls, rec, sum);
     leader.step(t, t_us, ls);
     host_stall_if_due(*w, s.faults, t, stalled);
-    const double frame_wall_s = firmware_frame(*w, t_us, opt.fp_traps);
+    // The task-time model: a frame still running at this boundary leaves the firmware out.
+    const bool busy = w->clock.busy_at(t_us);
+    const double frame_wall_s = busy ? 0.0 : firmware_frame(*w, t_us, opt.fp_traps);
+    if (busy) {
+      ++sum.firmware_frames_missed;
+      w->faulty_modem->end_of_frame();
+    }
     const mission::Mission& mission = w->app->mission();
+    if (first_request_s < 0.0 && mission.has_request()) first_request_s = t;
+    if (sum.first_plan_latency_s < 0.0 && first_request_s >= 0.0 && w->app->planner().current().valid)
+      sum.first_plan_latency_s = t - first_request_s;
     // Wall time to the first plan: the firmware's own frames from the request's arrival to the
     // first accepted plan (the SIL's truth and logging are not counted).
     if (sum.plans.empty() && mission.has_request()) first_plan_wall_s += frame_wall_s;

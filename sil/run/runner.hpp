@@ -25,6 +25,10 @@ struct RunOptions {
   // bench_app only: the clock also advances by the CPU time used within each frame, so the
   // scheduler's task counters (RunSummary::tasks) are real CPU times (sil/sim/sim_clock.hpp).
   bool cpu_timed_clock = false;  // trap FE_INVALID/DIVBYZERO/OVERFLOW in firmware code (sil/run/fp_traps.hpp)
+  // The task-time model (sil/run/cpu_model.hpp; --cpu-profile / --cpu-scale): empty name = off,
+  // the lockstep clock (tasks take no time) and output as without it.
+  std::string cpu_profile;
+  double cpu_scale = 1.0;
 };
 
 struct PathRecord {  // one accepted plan, sampled, for plots and exports
@@ -74,6 +78,14 @@ struct RunSummary {
   std::uint32_t sensor_rejections = 0;  // NaN navigation estimates the app refused
   bool faults_configured = false;
   sim::FaultCounters faults{};  // what was injected, and what the link accepted of it
+  // With the task-time model only (written to summary.json then): the profile, the frames the
+  // firmware could not start because the previous one was still running, and the mission time
+  // from the first request's arrival to the first accepted plan.
+  std::string cpu_profile;
+  double cpu_scale = 1.0;
+  std::string cpu_calibration;
+  std::uint64_t firmware_frames_missed = 0;
+  double first_plan_latency_s = -1.0;
   double sim_time_s = 0.0;
   double wall_s = 0.0;  // not written to files (not reproducible)
   std::vector<PathRecord> plans;

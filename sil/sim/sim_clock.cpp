@@ -13,6 +13,10 @@ hal::TimeUs thread_cpu_us() {
 }  // namespace
 
 void SimClock::set_frame_start(hal::TimeUs t_us) {
+  if (meter_) {
+    work_at_frame_ns_ = meter_();
+    if (last_us_ > now_us_) now_us_ = last_us_;  // a frame longer than its period ends late
+  }
   if (cpu_timed_) {
     cpu_at_frame_us_ = thread_cpu_us();
     if (last_us_ > now_us_) now_us_ = last_us_;  // a frame longer than its period ends late
@@ -22,6 +26,12 @@ void SimClock::set_frame_start(hal::TimeUs t_us) {
 
 hal::TimeUs SimClock::cpu_timed_now() const {
   const hal::TimeUs t = now_us_ + (thread_cpu_us() - cpu_at_frame_us_);
+  if (t > last_us_) last_us_ = t;
+  return last_us_;
+}
+
+hal::TimeUs SimClock::modelled_now() const {
+  const hal::TimeUs t = now_us_ + (meter_() - work_at_frame_ns_) / 1000u;
   if (t > last_us_) last_us_ = t;
   return last_us_;
 }

@@ -16,6 +16,11 @@ if(RDV_BUILD_SIL)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_exit_codes.sh $<TARGET_FILE:rdv-sim> ${PROJECT_SOURCE_DIR}
             ${CMAKE_CURRENT_BINARY_DIR}/tmp/cli)
   set_tests_properties(sil_mission.cli_exit_codes PROPERTIES LABELS "sil;mission" TIMEOUT 120)
+  # The task-time model: reproducible, and the scheduler's rules act (three scenario 4 runs, ~3 s).
+  add_test(NAME sil_mission.cpu_model
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cpu_model.sh $<TARGET_FILE:rdv-sim> ${PROJECT_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/cpu_model)
+  set_tests_properties(sil_mission.cpu_model PROPERTIES LABELS "sil;mission" TIMEOUT 300)
   # The leader's script (sil/run/leader_script.hpp) in short open-water missions.
   rdv_add_cpputest(test_leader_script SOURCES test_leader_script.cpp LIBS rdv_sil_run LABELS sil mission)
   target_compile_definitions(test_leader_script PRIVATE RDV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -36,6 +36,9 @@ expect 2 "'-1' is not a seed" "$sim" run --quiet --scenario "$tmp/minimal.json" 
 expect 2 "'abc' is not a seed" "$sim" run --quiet --scenario "$tmp/minimal.json" --seed abc --out "$tmp/r1"
 expect 2 "--algo" "$sim" run --quiet --scenario "$tmp/minimal.json" --algo xyz --out "$tmp/r1"
 expect 2 "" "$sim" run --quiet --scenario "$tmp/minimal.json" --no-such-option
+# The task-time model (docs/vehicle.md): an unknown profile or a scale <= 0 is refused by name.
+expect 2 "unknown --cpu-profile 'z80' (known: host, a53, m7)" "$sim" run --quiet --scenario "$tmp/minimal.json" --cpu-profile z80 --out "$tmp/r1"
+expect 2 "--cpu-scale must be a finite number > 0" "$sim" run --quiet --scenario "$tmp/minimal.json" --cpu-scale 0 --out "$tmp/r1"
 expect 2 "" "$sim"
 expect 0 "" "$sim" run --quiet --scenario "$data/request_on_land.json" --out "$tmp/land"
 grep -q '"outcome": "cancelled"' "$tmp/land/summary.json" || { echo "FAIL: the outcome is not in summary.json"; fails=$((fails + 1)); }

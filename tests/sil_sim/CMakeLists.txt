@@ -5,6 +5,7 @@ if(RDV_BUILD_SIL)
   rdv_add_cpputest(test_sil_sensors SOURCES test_sil_sensors.cpp LIBS rdv_sil_sim LABELS sil sim determinism)
   rdv_add_cpputest(test_sil_modem SOURCES test_sil_modem.cpp LIBS rdv_sil_sim LABELS sil sim determinism)
   rdv_add_cpputest(test_sil_hal SOURCES test_sil_hal.cpp LIBS rdv_sil_sim LABELS sil sim)
+  rdv_add_cpputest(test_sil_clock SOURCES test_sil_clock.cpp LIBS rdv_sil_sim LABELS sil sim)
   target_compile_definitions(test_sil_hal PRIVATE RDV_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}")
   # The firmware-facing hal/ calls into the backends allocate nothing (the counter of tests/heap).
   rdv_add_cpputest(test_sil_hal_noheap SOURCES test_sil_hal_noheap.cpp
