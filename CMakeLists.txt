@@ -34,9 +34,11 @@ enable_testing()
 add_subdirectory(hal)
 add_subdirectory(firmware)
 
-# The plan check (firmware/port/plan_check): the same fixed plans on host, aarch64 and Cortex-M7.
+# The plan check (firmware/port/plan_check): the same fixed plans on host, aarch64 and Cortex-M7;
+# the record store's power-loss sweep (firmware/port/store_check) on the host and the Cortex-M7.
 if(NOT RDV_BUILD_FUZZ OR RDV_BUILD_TESTS)
   add_subdirectory(firmware/port/plan_check)
+  add_subdirectory(firmware/port/store_check)
 endif()
 if(RDV_BAREMETAL)
   add_subdirectory(firmware/port/cortex_m7)

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstring>
 
+#include "firmware/port/store_check/power_loss.hpp"
 #include "firmware/store/record_store.hpp"
 
 #include <CppUTest/TestHarness.h>
@@ -247,4 +248,16 @@ TEST(RecordStore, PowerLossAtEveryByteKeepsTheOldOrTheNewValue) {
       }
     }
   }
+}
+
+// The same sweep the Cortex-M7 image runs under QEMU (firmware/port/store_check), here on a
+// region in RAM with the image's slot size.
+TEST(RecordStore, TheSharedSweepFindsNoFailure) {
+  static std::uint8_t region[2 * 256];
+  const rdv::store_check::SweepResult r = rdv::store_check::sweep(region, 256);
+  LONGS_EQUAL(0, r.failures);
+  LONGS_EQUAL(-1, r.first_failure_cut);
+  CHECK_TRUE(r.cuts > 800u);  // 3 histories x (256 + ~30 + 1) cuts x 3 patterns
+  CHECK_TRUE(r.kept_old > 0u && r.got_new > 0u);
+  LONGS_EQUAL(r.cuts, r.kept_old + r.got_new);
 }

@@ -50,6 +50,10 @@ rdv_m7_image(rdv_plan_check_full plan_check_main.cpp startup.cpp)
 target_link_libraries(rdv_plan_check_full PRIVATE rdv_plan_check_lib)
 target_compile_definitions(rdv_plan_check_full PRIVATE RDV_PLAN_CHECK_FULL)
 set_target_properties(rdv_plan_check_full PROPERTIES EXCLUDE_FROM_ALL ON)
+# The record store's power-loss sweep on the M7 (firmware/port/store_check), over the STORE region.
+rdv_m7_image(rdv_store_check store_check_main.cpp startup.cpp)
+target_link_libraries(rdv_store_check PRIVATE rdv_store_check_lib)
+rdv_strict_warnings(rdv_store_check)
 unset(RDV_M7_LD)
 
 find_program(RDV_QEMU_SYSTEM_ARM qemu-system-arm)
@@ -58,6 +62,11 @@ if(RDV_QEMU_SYSTEM_ARM)
     COMMAND ${CMAKE_COMMAND} -DQEMU=${RDV_QEMU_SYSTEM_ARM} -DELF=$<TARGET_FILE:rdv_plan_check>
             -DEXPECTED=${RDV_PLAN_CHECK_EXPECTED} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_plan_check.cmake)
   set_tests_properties(cortex_m7.plan_check_same_bits PROPERTIES TIMEOUT 300)
+  add_test(NAME cortex_m7.store_power_loss
+    COMMAND ${RDV_QEMU_SYSTEM_ARM} -M mps2-an500 -nographic -monitor none -serial none
+            -semihosting-config enable=on,target=native -kernel $<TARGET_FILE:rdv_store_check>)
+  set_tests_properties(cortex_m7.store_power_loss PROPERTIES TIMEOUT 120
+    PASS_REGULAR_EXPRESSION "store_check ok: [0-9]+ cut writes" FAIL_REGULAR_EXPRESSION "store_check error")
 else()
   message(WARNING "qemu-system-arm not found (scripts/setup.sh installs it): cortex_m7.plan_check_same_bits not added")
 endif()
