@@ -36,6 +36,8 @@ add_subdirectory(firmware)
 
 if(RDV_BAREMETAL)
   add_subdirectory(firmware/port/cortex_m7)
+else()
+  add_subdirectory(firmware/port/linux)  # rdv-vehicle (docs/vehicle.md)
 endif()
 option(RDV_BUILD_BENCH "Build the SIL's benchmark and plotting programs with the default target" ON)
 if(RDV_BUILD_SIL)

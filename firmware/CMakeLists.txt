@@ -15,7 +15,7 @@ function(rdv_firmware_component name)
   target_link_libraries(rdv_firmware INTERFACE rdv_fw_${name})
 endfunction()
 
-foreach(_component core sched world plan comms mission app)
+foreach(_component core sched world plan comms mission app wire)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_component}/sources.cmake)
     include(${CMAKE_CURRENT_SOURCE_DIR}/${_component}/sources.cmake)
   endif()

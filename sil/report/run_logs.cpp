@@ -32,13 +32,12 @@ ReportLogs::ReportLogs() = default;
 ReportLogs::~ReportLogs() = default;
 
 void ReportLogs::open(const std::string& dir, const run::Scenario& s, const maps::LoadedMap& map,
-                      const app::VehicleApp& app, const std::array<double, 3>& rendezvous_point, double tr_abs_s) {
+                      const plan::PlannerConfig& pc, const std::array<double, 3>& rendezvous_point, double tr_abs_s) {
   dir_ = dir;
   if (dir.empty()) return;
   f_ = std::make_unique<Files>();
   cost_ = std::make_unique<plan::RendezvousCost>();
   history_ = std::make_unique<plan::TrajectoryHistory>();
-  forecasts_ = std::make_unique<world::ObstacleForecast[]>(cap::kMaxTracks);
   f_->rows = map.rows;
   f_->cols = map.cols;
   f_->cell_m = map.meta.cell_m > 0.0 ? map.meta.cell_m : map.cell_m;
@@ -65,7 +64,6 @@ void ReportLogs::open(const std::string& dir, const run::Scenario& s, const maps
     }
   }
 
-  const plan::PlannerConfig& pc = app.planner().config();
   nlohmann::json& m = f_->meta;
   m["scenario"] = s.name;
   m["description"] = s.description;
@@ -106,20 +104,18 @@ void ReportLogs::open(const std::string& dir, const run::Scenario& s, const maps
       "like the planner's (same basis, problem, limits, weights) over the firmware's world model at acceptance";
 }
 
-void ReportLogs::plan_accepted(double t_s, std::size_t plan_index, const app::VehicleApp& app) {
+void ReportLogs::plan_accepted(double t_s, std::size_t plan_index, const plan::Plan& cur, const plan::PlannerConfig& pc,
+                               const PlanDetails& d) {
   if (!f_) return;
-  const plan::Planner& planner = app.planner();
-  const plan::Plan& cur = planner.current();
-  const plan::Optimizer& opt = planner.optimizer();
   // The optimizer still holds this episode's records when the planner has not begun another
   // one (the mission task starts episodes before the planner task runs, never after it in a
   // frame); otherwise the records would belong to a later episode and are not written.
-  const bool records_ok = planner.episodes() == cur.episode && opt.records() > 0 &&
-                          opt.record(static_cast<std::uint16_t>(opt.records() - 1)).evaluations == cur.evaluations;
+  const bool records_ok =
+      d.episodes == cur.episode && d.record_count > 0 && d.records[d.record_count - 1].evaluations == cur.evaluations;
   if (records_ok) {
-    for (std::uint16_t i = 0; i < opt.records(); ++i) {
-      const plan::IterationRecord& r = opt.record(i);
-      f_->convergence.row(fixed(t_s, 3), plan_index, cur.episode, i * opt.record_stride(), r.evaluations,
+    for (std::uint16_t i = 0; i < d.record_count; ++i) {
+      const plan::IterationRecord& r = d.records[i];
+      f_->convergence.row(fixed(t_s, 3), plan_index, cur.episode, i * d.record_stride, r.evaluations,
                           general(static_cast<double>(r.best_cost), kCostDigits),
                           general(static_cast<double>(r.best_violation), kCostDigits));
     }
@@ -129,16 +125,13 @@ void ReportLogs::plan_accepted(double t_s, std::size_t plan_index, const app::Ve
 
   // Planned states (Fig. 18): the cost is deterministic and read-only on the world, so a second
   // instance configured like the planner's reproduces the histories the guidance follows.
-  const world::ObstacleTracker& tracker = app.tracker();
-  world::ObstacleForecast* forecasts = forecasts_.get();
   plan::WorldView wv;
-  wv.coast = app.coast().ready() ? &app.coast() : nullptr;
-  wv.current = app.current().ready() ? &app.current() : nullptr;
-  wv.obstacle_count = tracker.ready() ? tracker.forecasts(forecasts, cap::kMaxTracks) : 0;
-  wv.obstacles = forecasts;
+  wv.coast = d.coast;
+  wv.current = d.current;
+  wv.obstacle_count = d.forecast_count;
+  wv.obstacles = d.forecasts;
   float sil_violation = -1.0f;
-  if (cost_->configure(planner.basis(), cur.problem, planner.config().limits, planner.config().weights, wv) ==
-      Status::Ok) {
+  if (cost_->configure(*d.basis, cur.problem, pc.limits, pc.weights, wv) == Status::Ok) {
     const plan::CostBreakdown b = cost_->evaluate_controls(cur.control_m, history_.get());
     sil_violation = b.violation;
     const plan::TrajectoryHistory& h = *history_;
@@ -158,7 +151,7 @@ void ReportLogs::plan_accepted(double t_s, std::size_t plan_index, const app::Ve
       fixed(static_cast<double>(b.tf_s), 2), general(static_cast<double>(b.total), kCostDigits),
       general(static_cast<double>(b.violation), kCostDigits), cur.evaluations,
       cur.first_feasible_evaluation == 0xffffffffu ? -1 : static_cast<long long>(cur.first_feasible_evaluation),
-      cur.warm_started ? 1 : 0, records_ok ? opt.records() : 0, opt.record_stride(),
+      cur.warm_started ? 1 : 0, records_ok ? d.record_count : 0, d.record_stride,
       fixed(static_cast<double>(b.min_coast_clearance_m), 1),
       b.min_obstacle_clearance_m < 1e29f ? fixed(static_cast<double>(b.min_obstacle_clearance_m), 1) : "",
       general(static_cast<double>(sil_violation), kCostDigits));

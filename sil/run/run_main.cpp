@@ -31,6 +31,14 @@ void add_run_command(CLI::App& app, RunCli& cli, CLI::App*& cmd) {
                   "modem_loss=0.6, sonar_dropout=[600,120], forged_period_s=30 (docs/reliability.md)");
   cmd->add_flag("--fail-on-unmet", cli.fail_on_unmet,
                 "exit 1 when the mission was not met (summary.json \"success\" false); default: 0 for any outcome");
+  cmd->add_option("--vehicle", cli.vehicle,
+                  "fly the mission through a vehicle program speaking the vehicle protocol on its stdin/stdout, "
+                  "started with /bin/sh -c, e.g. \"build/host/firmware/port/linux/rdv-vehicle\" (docs/vehicle.md); "
+                  "the output is byte-identical to the in-process run's");
+  cmd->add_option("--vehicle-timeout", cli.vehicle_timeout_s,
+                  "seconds the vehicle program may take to answer one frame before the run ends with "
+                  "outcome vehicle_fault (default 10)")
+      ->check(CLI::Range(0.01, 3600.0));
 }
 
 void add_check_command(CLI::App& app, CheckCli& cli, CLI::App*& cmd) {
@@ -82,6 +90,8 @@ int run_command(const RunCli& cli) {
   opt.out_dir = cli.out;
   opt.quiet = cli.quiet;
   opt.fp_traps = cli.fp_traps;
+  opt.vehicle.command = cli.vehicle;
+  opt.vehicle.frame_timeout_s = cli.vehicle_timeout_s;
   std::printf("rdv-sim run: scenario %s (%s), algorithm %s, seed %llu, output %s/\n", s.name.c_str(), s.file.c_str(),
               s.algorithm.c_str(), static_cast<unsigned long long>(s.seed), cli.out.c_str());
   std::string error;
@@ -89,6 +99,10 @@ int run_command(const RunCli& cli) {
   if (r.outcome == "init_failed") {  // the world refused the scenario (map, parameters, firmware init)
     std::fprintf(stderr, "rdv-sim: %s\n", error.c_str());
     return cli::kExitInput;
+  }
+  if (r.outcome == "vehicle_fault") {  // the vehicle program died, hung, or broke the protocol
+    std::fprintf(stderr, "rdv-sim: %s\n", error.c_str());
+    return cli::kExitInternal;
   }
   std::printf("\nsummary: %s\n", r.outcome.c_str());
   std::printf("  rendezvous: Tr %.0f s (mission time %.0f s) +- %.0f s; ", s.rendezvous.tr_s, r.tr_abs_s, r.eps_s);

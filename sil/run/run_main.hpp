@@ -23,6 +23,8 @@ struct RunCli {
   bool fp_traps = fp_traps_default();  // --fp-traps / --no-fp-traps; default on in Debug builds
   std::vector<std::string> faults;     // --fault KEY=VALUE items (issue 7)
   bool fail_on_unmet = false;          // exit 1 when the mission was not met (summary.json "success")
+  std::string vehicle;                 // --vehicle "<command>": the firmware in a vehicle program
+  double vehicle_timeout_s = 10.0;     // --vehicle-timeout: per frame
 };
 
 void add_run_command(CLI::App& app, RunCli& cli, CLI::App*& cmd);

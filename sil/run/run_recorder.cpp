@@ -117,12 +117,12 @@ void write_geojson(const World& w, const Scenario& s, const RunSummary& sum,
   if (!gerr.empty()) w.log->event("sil", {{"type", "geojson_failed"}, {"error", gerr}});
 }
 
-void write_scheduler(const app::VehicleApp& app, const std::string& dir) {
+void write_scheduler(const VehicleView& v, const std::string& dir) {
   report::CsvWriter<report::kSchedulerCsv> sc;
   sc.open(dir);
-  for (std::size_t i = 0; i < app.task_count(); ++i) {
-    const auto& t = app.task(i);
-    const auto& st = app.task_stats(i);
+  for (std::size_t i = 0; i < app::VehicleApp::task_count(); ++i) {
+    const auto& t = app::VehicleApp::task(i);
+    const auto& st = v.task_stats(i);
     sc.row(t.name, t.rate_hz, t.budget_us, st.runs, st.slips, st.overruns, st.skips, st.max_us, st.mean_us());
   }
 }
@@ -141,7 +141,7 @@ RunRecorder::RunRecorder(const RunOptions& opt, const Scenario& s, const World& 
   plans_.open(dir);
   // The report's logs (convergence, planned and flown states, current snapshots, land mask,
   // limits): read-only hooks, no-ops without an output directory.
-  report_logs_.open(dir, s, w.map, *w.app, w.rendezvous_point, w.tr_abs_s);
+  report_logs_.open(dir, s, w.map, w.config.planner, w.rendezvous_point, w.tr_abs_s);
   (void)basis_.init(w.config.planner.control_points, w.config.planner.degree, w.config.planner.samples);
 }
 
@@ -161,8 +161,8 @@ void RunRecorder::channel_frame(const sim::FrameRecord& rec, RunSummary& sum) {
 }
 
 void RunRecorder::plans(double t, double first_plan_wall_s, RunSummary& sum) {
-  const app::VehicleApp& app = *w_.app;
-  const plan::Plan& cur = app.planner().current();
+  const VehicleView& v = *w_.vehicle;
+  const plan::Plan& cur = v.current_plan();
   if (!cur.valid || cur.episode == last_episode_) return;
   last_episode_ = cur.episode;
   PathRecord pr;
@@ -185,13 +185,14 @@ void RunRecorder::plans(double t, double first_plan_wall_s, RunSummary& sum) {
     sum.first_feasible_eval = cur.first_feasible_evaluation;
     sum.first_plan_wall_ms = first_plan_wall_s * 1e3;
   }
-  report_logs_.plan_accepted(t, sum.plans.size(), app);  // before push_back: the plan's number
+  report_logs_.plan_accepted(t, sum.plans.size(), cur, w_.config.planner,
+                             v.plan_details());  // before push_back: the plan's number
   sum.plans.push_back(std::move(pr));
 }
 
 void RunRecorder::streams(std::uint64_t f, double t, const sim::VehiclePose& pose, const sim::LeaderState& leader,
                           double coast_clearance_m) {
-  const app::VehicleApp& app = *w_.app;
+  const VehicleView& v = *w_.vehicle;
   report_logs_.frame(t, f, pose, w_.currents.get());
   const Eigen::Vector3d& p = pose.position_m;
   if (f % 10 == 0) {
@@ -199,13 +200,13 @@ void RunRecorder::streams(std::uint64_t f, double t, const sim::VehiclePose& pos
     follower_.row(fixed(t, 2), fixed(p.x(), 2), fixed(p.y(), 2), fixed(p.z(), 2), fixed(pose.heading_rad, 4),
                   fixed(pose.pitch_rad, 4), fixed(pose.water_speed_mps, 3),
                   fixed(pose.ground_velocity_mps.head<2>().norm(), 3), fixed(c.x(), 3), fixed(c.y(), 3),
-                  fixed(c.z(), 4), fixed(coast_clearance_m, 1), mission::to_string(app.mission().state()));
-    const hal::NavEstimate& n = app.nav();
+                  fixed(c.z(), 4), fixed(coast_clearance_m, 1), mission::to_string(v.state()));
+    const hal::NavEstimate& n = v.nav();
     nav_.row(fixed(t, 2), fixed(n.north_m, 2), fixed(n.east_m, 2), fixed(n.depth_m, 2), fixed(n.heading_rad, 4),
              fixed(std::hypot(n.north_m - p.x(), n.east_m - p.y()), 2));
-    const hal::AutopilotSetpoint& sp = app.setpoint();
+    const hal::AutopilotSetpoint& sp = v.setpoint();
     setpoint_.row(fixed(t, 2), fixed(sp.heading_rad, 4), fixed(sp.speed_mps, 3), fixed(sp.depth_m, 2),
-                  fixed(app.guidance().cross_track_m(), 2));
+                  fixed(v.cross_track_m(), 2));
     leader_.row(fixed(t, 2), fixed(leader.position_m.x(), 2), fixed(leader.position_m.y(), 2),
                 fixed(leader.position_m.z(), 2), fixed(leader.course_rad, 4));
     flown_.push_back({p.x(), p.y(), p.z()});
@@ -218,7 +219,7 @@ void RunRecorder::streams(std::uint64_t f, double t, const sim::VehiclePose& pos
                      fixed(o.boundary_m(), 2), fixed((p - o.position_m).norm() - o.nominal_radius_m, 1));
     }
     world::ObstacleForecast fc[cap::kMaxTracks];
-    const std::size_t nf = app.tracker().forecasts(fc, cap::kMaxTracks);
+    const std::size_t nf = v.forecasts(fc, cap::kMaxTracks);
     for (std::size_t i = 0; i < nf; ++i)
       tracks_.row(fixed(t, 2), fc[i].track_id, fixed(fc[i].position_m.x(), 2), fixed(fc[i].position_m.y(), 2),
                   fixed(fc[i].position_m.z(), 2), fixed(fc[i].boundary_at(static_cast<float>(t)), 2));
@@ -230,7 +231,7 @@ void RunRecorder::finish(const RunSummary& sum, const std::array<double, 3>& poi
   if (dir.empty()) return;
   std::ofstream sj(path_in(dir, report::kSummaryJson));
   sj << summary_json(sum) << '\n';
-  write_scheduler(*w_.app, dir);
+  write_scheduler(*w_.vehicle, dir);
   if (opt_.write_svg) write_svg(w_, s_, sum, flown_, point, path_in(dir, report::kMapSvg));
   write_geojson(w_, s_, sum, flown_, point, path_in(dir, report::kMissionGeojson));
 }

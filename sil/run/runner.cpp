@@ -136,28 +136,40 @@ double firmware_frame(World& w, hal::TimeUs t_us, bool fp_traps) {
 
 // The firmware's and both links' counters, and what the faults injected.
 void read_counters(const World& w, const Scenario& s, RunSummary& sum) {
-  const app::VehicleApp& app = *w.app;
-  sum.replans = app.mission().replans();
+  const VehicleView& v = *w.vehicle;
+  sum.replans = v.replans();
   sum.plans_accepted = static_cast<std::uint32_t>(sum.plans.size());
-  const comms::LinkCounters& lc = app.link().counters();
+  const comms::LinkCounters& lc = v.link_counters();
   sum.retries = lc.retried + w.leader_link->counters().retried;
   sum.given_up = lc.given_up + w.leader_link->counters().given_up;
-  for (std::size_t i = 0; i < app.task_count(); ++i) {
-    const sched::TaskStats& ts = app.task_stats(i);
+  for (std::size_t i = 0; i < app::VehicleApp::task_count(); ++i) {
+    const sched::TaskStats& ts = v.task_stats(i);
     sum.sched_overruns += ts.overruns;
     sum.sched_skips += ts.skips;
     sum.tasks.push_back({app::VehicleApp::task(i).name, app::VehicleApp::task(i).budget_us, ts.runs, ts.max_us,
                          ts.mean_us(), ts.overruns, ts.skips});
   }
-  sum.frame_overruns = app.frame_overruns();
+  sum.frame_overruns = v.frame_overruns();
   sum.link_bad_crc = lc.corrupted();
   sum.link_bad_tag = lc.forged();
   sum.link_duplicates = lc.duplicates;
   sum.link_stale = lc.stale;
   sum.link_rejected = lc.rejected_total();
-  sum.sensor_rejections = app.sensor_rejections();
+  sum.sensor_rejections = v.sensor_rejections();
   sum.faults_configured = s.faults.any();
   sum.faults = w.faults->counters();
+}
+
+// One frame of the firmware, here or in the vehicle program; false on a vehicle fault.
+bool vehicle_frame(World& w, std::uint64_t f, hal::TimeUs t_us, bool fp_traps, double& wall_s) {
+  if (!w.remote) {
+    wall_s = firmware_frame(w, t_us, fp_traps);
+    return true;
+  }
+  const auto wall0 = std::chrono::steady_clock::now();
+  const bool ok = w.remote->frame(w, t_us, f % 40 == 0, f);  // tracks.csv samples every 40th frame
+  wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return ok;
 }
 
 void log_summary(RunLog& log, const RunSummary& sum, const Scenario& s) {
@@ -182,7 +194,10 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
   sum.outcome = "init_failed";
   if (!opt.out_dir.empty()) std::filesystem::create_directories(opt.out_dir);
   const std::unique_ptr<World> w = build_world(s, opt, error);
-  if (!w) return sum;
+  if (!w) {
+    if (error.rfind(kVehicleFaultPrefix, 0) == 0) sum.outcome = "vehicle_fault";
+    return sum;
+  }
   RunRecorder rec(opt, s, *w);
   TruthMonitor truth(*w, s, *w->log);
   ScriptedLeader leader(leader_script(s, w->rendezvous_point, w->tr_abs_s), *w->leader_link, *w->leader, w->clock,
@@ -194,6 +209,8 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
   bool stalled = false;
   double first_plan_wall_s = 0.0;
   std::uint64_t f = 0;
+  std::string vehicle_fault;
+  const VehicleView& vehicle = *w->vehicle;
   for (; f < frames; ++f) {  // the lockstep loop: truth, channel, leader, firmware, then the records
     const hal::TimeUs t_us = f * frame_us;
     const double t = static_cast<double>(t_us) * 1e-6;
@@ -203,24 +220,35 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
     exchange_frames(*w, t_us, pose, ls, rec, sum);
     leader.step(t, t_us, ls);
     host_stall_if_due(*w, s.faults, t, stalled);
-    const double frame_wall_s = firmware_frame(*w, t_us, opt.fp_traps);
-    const mission::Mission& mission = w->app->mission();
+    double frame_wall_s = 0.0;
+    if (!vehicle_frame(*w, f, t_us, opt.fp_traps, frame_wall_s)) {
+      vehicle_fault = w->remote->error();
+      ++f;
+      break;
+    }
     // Wall time to the first plan: the firmware's own frames from the request's arrival to the
     // first accepted plan (the SIL's truth and logging are not counted).
-    if (sum.plans.empty() && mission.has_request()) first_plan_wall_s += frame_wall_s;
+    if (sum.plans.empty() && vehicle.has_request()) first_plan_wall_s += frame_wall_s;
     rec.plans(t, first_plan_wall_s, sum);
-    truth.observe(dt, pose, mission.state());
+    truth.observe(dt, pose, vehicle.state());
     rec.streams(f, t, pose, ls, truth.coast_clearance_m());
-    const bool settled = leader.all_requests_made() && w->app->link().frames_pending() == 0 && leader.link_idle();
-    if (truth.over(t, mission.state(), mission.has_request(), settled)) {
+    const bool settled = leader.all_requests_made() && vehicle.frames_pending() == 0 && leader.link_idle();
+    if (truth.over(t, vehicle.state(), vehicle.has_request(), settled)) {
       ++f;
       break;
     }
   }
+  if (vehicle_fault.empty() && w->remote && !w->remote->finish()) vehicle_fault = w->remote->error();
   sum.sim_time_s = static_cast<double>(f) * dt;
   rec.close_report_logs(sum.sim_time_s);
-  truth.verdict(sum, w->app->mission().state());
+  truth.verdict(sum, vehicle.state());
   read_counters(*w, s, sum);
+  if (!vehicle_fault.empty()) {  // the run ended on the vehicle program's fault, not on its merits
+    sum.outcome = "vehicle_fault";
+    sum.success = false;
+    error = vehicle_fault;
+    w->log->event("sil", {{"type", "vehicle_fault"}, {"error", vehicle_fault}});
+  }
   log_summary(*w->log, sum, s);
   rec.finish(sum, leader.point());
   w->log->flush();

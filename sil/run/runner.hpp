@@ -14,6 +14,7 @@
 
 #include "sil/run/fp_traps.hpp"
 #include "sil/run/scenario.hpp"
+#include "sil/run/vehicle_link.hpp"
 
 namespace rdv::sil::run {
 
@@ -25,6 +26,9 @@ struct RunOptions {
   // bench_app only: the clock also advances by the CPU time used within each frame, so the
   // scheduler's task counters (RunSummary::tasks) are real CPU times (sil/sim/sim_clock.hpp).
   bool cpu_timed_clock = false;  // trap FE_INVALID/DIVBYZERO/OVERFLOW in firmware code (sil/run/fp_traps.hpp)
+  // `--vehicle "<command>"`: the firmware runs in that program, over the vehicle protocol
+  // (docs/vehicle.md); the output is byte-identical to the in-process run's.
+  VehicleOptions vehicle;
 };
 
 struct PathRecord {  // one accepted plan, sampled, for plots and exports
@@ -41,7 +45,7 @@ struct RunSummary {
   std::string scenario;
   std::string algorithm;
   std::uint64_t seed = 0;
-  std::string outcome;    // met | cancelled | failsafe | timeout | collision | init_failed
+  std::string outcome;    // met | cancelled | failsafe | timeout | collision | init_failed | vehicle_fault
   bool success = false;   // met within eps, no collision
   double tr_abs_s = 0.0;  // rendezvous mission time
   double eps_s = 0.0;
@@ -80,6 +84,9 @@ struct RunSummary {
 };
 
 // Runs the scenario; on a setup error returns a summary with outcome "init_failed" and `error`.
+// A vehicle program that dies, hangs, sends a malformed or oversized message or refuses the
+// handshake ends the run with outcome "vehicle_fault" and `error` saying what and when (the
+// files written so far are closed and flushed).
 RunSummary run_mission(const Scenario& scenario, const RunOptions& options, std::string& error);
 
 // Summary as JSON (reproducible fields only).

@@ -129,19 +129,30 @@ bool build_firmware(World& w, const Scenario& s, const RunOptions& opt, std::str
     }
     w.config.link.authenticator = &w.follower_auth;
   }
-  w.app = std::make_unique<app::VehicleApp>(app::VehicleHal{w.clock, *w.faulty_nav, *w.faulty_sonar, *w.faulty_hadcp,
-                                                            *w.faulty_modem, w.autopilot, *w.log, w.data});
   Status init_status;
-  {
-    set_fp_trap_context("the firmware's init", 0);
-    const FpTrapScope traps(opt.fp_traps);  // the firmware's code only (sil/run/fp_traps.hpp)
-    init_status = w.app->init(w.config);
+  if (!opt.vehicle.command.empty()) {  // the firmware in a vehicle program (vehicle_link.hpp)
+    w.remote = std::make_unique<RemoteVehicle>(opt.vehicle, *w.truth_coast, w.config);
+    if (!w.remote->start(w, s.link_key_hex, init_status)) {
+      error = w.remote->error();
+      return false;
+    }
+    w.vehicle = w.remote.get();
+  } else {
+    w.app = std::make_unique<app::VehicleApp>(app::VehicleHal{w.clock, *w.faulty_nav, *w.faulty_sonar, *w.faulty_hadcp,
+                                                              *w.faulty_modem, w.autopilot, *w.log, w.data});
+    {
+      set_fp_trap_context("the firmware's init", 0);
+      const FpTrapScope traps(opt.fp_traps);  // the firmware's code only (sil/run/fp_traps.hpp)
+      init_status = w.app->init(w.config);
+    }
+    w.app_view = std::make_unique<AppView>(*w.app);
+    w.vehicle = w.app_view.get();
   }
   if (init_status != Status::Ok) {
     error = s.file + ": firmware init refused the scenario: " + to_string(init_status) + " (see log.txt)";
     return false;
   }
-  w.faulty_modem->watch(&w.app->link());
+  if (w.app) w.faulty_modem->watch(&w.app->link());
   w.leader_link = std::make_unique<comms::Link>(*w.leader_modem);
   comms::LinkConfig leader_cfg = s.firmware.link;
   leader_cfg.own_id = kLeaderId;

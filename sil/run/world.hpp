@@ -28,6 +28,7 @@
 #include "sil/run/run_log.hpp"
 #include "sil/run/runner.hpp"
 #include "sil/run/scenario.hpp"
+#include "sil/run/vehicle_link.hpp"
 #include "sil/sim/faults.hpp"
 #include "sil/sim/modem_channel.hpp"
 #include "sil/sim/sil_hal.hpp"
@@ -67,8 +68,11 @@ struct World {
   hal::AutopilotSetpoint hold_setpoint;
   sim::SilMissionData data;
   std::unique_ptr<RunLog> log;
-  app::AppConfig config;  // what the firmware was initialised with
-  std::unique_ptr<app::VehicleApp> app;
+  app::AppConfig config;                 // what the firmware was initialised with
+  std::unique_ptr<app::VehicleApp> app;  // null when the firmware runs in a vehicle program
+  std::unique_ptr<AppView> app_view;
+  std::unique_ptr<RemoteVehicle> remote;  // `rdv-sim run --vehicle` (vehicle_link.hpp)
+  const VehicleView* vehicle = nullptr;   // what the recorder and the summary read: one of the two
   std::unique_ptr<comms::Link> leader_link;
   comms::SipHashAuthenticator follower_auth, leader_auth;
   // The first request: its point (given, or where the leader will be) and rendezvous time.
@@ -80,7 +84,10 @@ struct World {
 };
 
 // Builds the world of `s`: logs go to opt.out_dir (quiet: not on stdout), the firmware's init runs
-// under opt.fp_traps. On a setup error: nullptr and `error` ("<scenario file>: <what>").
+// under opt.fp_traps, or in the vehicle program of opt.vehicle.command. On a setup error: nullptr
+// and `error` ("<scenario file>: <what>"; a vehicle program's failure starts with
+// kVehicleFaultPrefix).
+inline constexpr const char* kVehicleFaultPrefix = "vehicle fault";
 std::unique_ptr<World> build_world(const Scenario& s, const RunOptions& opt, std::string& error);
 
 // The parts of the world that the scenario's load-time check (sil/run/scenario_check.hpp) needs
