@@ -84,4 +84,39 @@ Status siphash_key_from_hex(const char* hex, std::size_t length, SipHashKey& out
   return Status::Ok;
 }
 
+KeyTextProblem check_key_text(const char* hex, std::size_t length, std::size_t& position) {
+  position = 0;
+  if (hex == nullptr || length == 0) return KeyTextProblem::Missing;
+  for (std::size_t i = 0; i < length; ++i) {
+    if (hex_value(hex[i]) < 0) {
+      position = i;
+      return KeyTextProblem::NotHex;
+    }
+  }
+  if (length != 2 * kSipHashKeyBytes) return KeyTextProblem::WrongLength;
+  for (std::size_t i = 0; i < length; ++i)
+    if (hex[i] != '0') return KeyTextProblem::None;
+  return KeyTextProblem::AllZero;
+}
+
+const char* to_string(KeyTextProblem p) {
+  switch (p) {
+    case KeyTextProblem::None: return "ok";
+    case KeyTextProblem::Missing: return "missing";
+    case KeyTextProblem::WrongLength: return "wrong length";
+    case KeyTextProblem::NotHex: return "not hexadecimal";
+    case KeyTextProblem::AllZero: return "all zero";
+  }
+  return "unknown";
+}
+
+const char* trim_key_text(const char* text, std::size_t size, std::size_t& length) {
+  const auto space = [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; };
+  std::size_t a = 0, b = size;
+  while (a < b && space(text[a])) ++a;
+  while (b > a && space(text[b - 1])) --b;
+  length = b - a;
+  return text + a;
+}
+
 }  // namespace rdv::comms

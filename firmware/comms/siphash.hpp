@@ -27,4 +27,15 @@ std::uint64_t siphash24(const SipHashKey& key, const std::uint8_t* message, std:
 // non-hex character; `out` is untouched on failure.
 [[nodiscard]] Status siphash_key_from_hex(const char* hex, std::size_t length, SipHashKey& out);
 
+// Why a key text is not a usable key, for an error message that says what to fix: the length
+// (32 hex digits), the first character that is not a hex digit (its position in `position`), or
+// the all-zero key (what an unset configuration field holds; the authenticator refuses it).
+enum class KeyTextProblem : std::uint8_t { None, Missing, WrongLength, NotHex, AllZero };
+KeyTextProblem check_key_text(const char* hex, std::size_t length, std::size_t& position);
+// "ok", "missing", "wrong length", "not hexadecimal", "all zero".
+const char* to_string(KeyTextProblem p);
+// A key file's text: the key with surrounding whitespace (a final newline, CR LF) removed.
+// Returns the start and sets `length`; the problem is then check_key_text's of that span.
+const char* trim_key_text(const char* text, std::size_t size, std::size_t& length);
+
 }  // namespace rdv::comms

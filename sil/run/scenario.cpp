@@ -9,11 +9,50 @@
 #include "firmware/core/fmath.hpp"
 #include "firmware/core/rng.hpp"
 #include "sil/common/format.hpp"
+#include "sil/maps/map_loader.hpp"
 #include "sil/run/json_fields.hpp"
 #include "sil/run/scenario_check.hpp"
 
 namespace rdv::sil::run {
 namespace {
+
+// Why a key text is not a key, in words that say what to fix (empty: it is one).
+std::string key_problem(const std::string& hex) {
+  std::size_t at = 0;
+  const comms::KeyTextProblem p = comms::check_key_text(hex.c_str(), hex.size(), at);
+  switch (p) {
+    case comms::KeyTextProblem::None: return "";
+    case comms::KeyTextProblem::Missing: return "is empty: a key is 32 hexadecimal digits (128 bits)";
+    case comms::KeyTextProblem::WrongLength:
+      return "has " + std::to_string(hex.size()) + " characters: a key is exactly 32 hexadecimal digits (128 bits)";
+    case comms::KeyTextProblem::NotHex:
+      return "character " + std::to_string(at + 1) + " ('" + std::string(1, hex[at]) +
+             "') is not a hexadecimal digit: a key is 32 of 0-9, a-f";
+    case comms::KeyTextProblem::AllZero: return "is all zero, the unset key: use a random one";
+  }
+  return "is not a key";
+}
+
+// A key file named by the scenario: as given, beside the scenario file, or in the source tree.
+std::string read_key_file(const std::string& file, const std::string& scenario_file) {
+  namespace fs = std::filesystem;
+  std::string path = file;
+  if (!fs::path(file).is_absolute() && !fs::exists(file)) {
+    const fs::path beside = fs::path(scenario_file).parent_path() / file;
+    const fs::path tree = fs::path(maps::default_data_dir()).parent_path().parent_path() / file;
+    path = fs::exists(beside) ? beside.string() : fs::exists(tree) ? tree.string() : file;
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioError("modem.link_key_file", "cannot read the key file '" + file + "'");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (text.size() > 4096) throw ScenarioError("modem.link_key_file", "'" + file + "' is not a key file (over 4 KiB)");
+  std::size_t n = 0;
+  const char* key = comms::trim_key_text(text.data(), text.size(), n);
+  const std::string hex(key, n);
+  if (const std::string why = key_problem(hex); !why.empty())
+    throw ScenarioError("modem.link_key_file", "the key in '" + path + "' " + why);
+  return hex;
+}
 
 constexpr double kBig = 1e9;
 constexpr double kDeg = fm::kPi / 180.0;
@@ -358,13 +397,15 @@ LoadResult load_scenario_text(const std::string& text, const std::string& path) 
         static_cast<hal::TimeUs>(mo.number("retry_interval_s", 20.0, 1.0, 3600.0) * 1e6);
     s.firmware.link.max_retries =
         static_cast<std::uint8_t>(mo.integer("max_retries", s.firmware.link.max_retries, 0, 255));
-    // Keys are configuration, never in source: the scenario carries the pre-shared key.
+    // Keys are configuration, never in source: the pre-shared key comes from a key file the
+    // scenario names (the shipped ones: scenarios/keys/), or inline (tests).
     s.link_key_hex = mo.text("link_key", "");
-    if (!s.link_key_hex.empty()) {
-      comms::SipHashKey k;
-      if (comms::siphash_key_from_hex(s.link_key_hex.c_str(), s.link_key_hex.size(), k) != Status::Ok)
-        throw ScenarioError("modem.link_key", "must be 32 hexadecimal digits (a 128-bit key)");
-    }
+    const std::string key_file = mo.text("link_key_file", "");
+    if (!s.link_key_hex.empty() && !key_file.empty())
+      throw ScenarioError("modem.link_key_file", "give link_key or link_key_file, not both");
+    if (!key_file.empty()) s.link_key_hex = read_key_file(key_file, s.file);
+    if (const std::string why = key_problem(s.link_key_hex); !s.link_key_hex.empty() && !why.empty())
+      throw ScenarioError("modem.link_key", "the key " + why);
     mo.finish();
 
     read_planner(top.object("planner"), s);

@@ -48,6 +48,10 @@ endfunction()
 rdv_add_fuzzer(fuzz_frame_decoder SOURCES fuzz_frame_decoder.cpp LIBS rdv_fw_comms MAX_LEN 512)
 rdv_add_fuzzer(fuzz_hadcp_sonar SOURCES fuzz_hadcp_sonar.cpp LIBS rdv_fw_world_current rdv_fw_world_obstacles
                MAX_LEN 2048)
+# The vehicle protocol (docs/vehicle.md): the vehicle's decoders of simulator messages, and the
+# simulator's of vehicle messages.
+rdv_add_fuzzer(fuzz_wire_vehicle SOURCES fuzz_wire_vehicle.cpp LIBS rdv_port_linux MAX_LEN 4096)
+rdv_add_fuzzer(fuzz_wire_simulator SOURCES fuzz_wire_simulator.cpp LIBS rdv_fw_wire MAX_LEN 8192)
 if(RDV_BUILD_SIL)
   rdv_add_fuzzer(fuzz_scenario_parser SOURCES fuzz_scenario_parser.cpp LIBS rdv_sil_run DICT scenario.dict)
   rdv_add_fuzzer(fuzz_map_loader SOURCES fuzz_map_loader.cpp LIBS rdv_sil_maps DICT map.dict)

@@ -244,3 +244,35 @@ TEST(MinimalScenarioFlies, TheMinimalScenarioMeetsTheLeader) {
   CHECK_EQUAL(0, s.collisions);
   CHECK(s.min_coast_clearance_m > 0.0);
 }
+
+// Link keys (docs/security.md, "Keys"): from a key file the scenario names, or inline; a bad one
+// is refused saying what is wrong with it.
+TEST_GROUP_BASE(ScenarioKeys, rdv::test::SilGroup){};
+
+TEST(ScenarioKeys, TheShippedScenariosTakeTheirKeyFromAKeyFile) {
+  const LoadResult r = load_scenario(src("scenarios/scenario4.json"));
+  CHECK_TEXT(r.scenario.has_value(), r.error.c_str());
+  STRCMP_EQUAL("7f3a9c21e4b05d6890a1b2c3d4e5f607", r.scenario->link_key_hex.c_str());
+  const LoadResult f = load_scenario(src("scenarios/faults/nan_sensors.json"));  // through its base
+  CHECK_TEXT(f.scenario.has_value(), f.error.c_str());
+  STRCMP_EQUAL("7f3a9c21e4b05d6890a1b2c3d4e5f607", f.scenario->link_key_hex.c_str());
+}
+
+TEST(ScenarioKeys, AWrongLengthNonHexOrZeroKeyIsRefusedSayingWhy) {
+  check_refused(R"({"modem": {"link_key": "7f3a9c21e4b05d6890a1b2c3d4e5f60"}})", "modem.link_key",
+                "has 31 characters: a key is exactly 32 hexadecimal digits");
+  check_refused(R"({"modem": {"link_key": "7f3a9c21e4b05d6890a1b2c3d4e5fg07"}})", "modem.link_key",
+                "character 30 ('g') is not a hexadecimal digit");
+  check_refused(R"({"modem": {"link_key": "00000000000000000000000000000000"}})", "modem.link_key",
+                "is all zero, the unset key");
+}
+
+TEST(ScenarioKeys, ABadOrMissingKeyFileIsRefusedSayingWhy) {
+  check_refused(R"({"modem": {"link_key_file": "keys/bad.key"}})", "modem.link_key_file",
+                "character 1 ('n') is not a hexadecimal digit");
+  check_refused(R"({"modem": {"link_key_file": "keys/short.key"}})", "modem.link_key_file", "has 31 characters");
+  check_refused(R"({"modem": {"link_key_file": "keys/none.key"}})", "modem.link_key_file",
+                "cannot read the key file 'keys/none.key'");
+  check_refused(R"({"modem": {"link_key_file": "keys/short.key", "link_key": "7f3a9c21e4b05d6890a1b2c3d4e5f607"}})",
+                "modem.link_key_file", "give link_key or link_key_file, not both");
+}

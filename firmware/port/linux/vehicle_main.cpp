@@ -2,9 +2,9 @@
 // speaks the vehicle protocol (docs/vehicle.md) on stdin/stdout: Hello, MissionStart, then one
 // Frame -> FrameReply exchange per lockstep frame until Finish (answered with Final). Diagnostics
 // go to stderr. The same app, task table and scheduler as the in-process SIL and the board.
-// Owns: the transport (blocking reads and writes of whole messages) and the fault-injection flags
-// the simulator's tests use. Never: allocates (every buffer is static), or runs a frame before
-// a Frame message asks for it.
+// Owns: the transport (blocking reads and writes of whole messages), the key file, and the
+// fault-injection flags the simulator's tests use. Never: allocates in the frame loop (every
+// buffer is static), or runs a frame before a Frame message asks for it.
 #include <unistd.h>
 
 #include <cerrno>
@@ -33,12 +33,51 @@ lw::WireHal g_hal;
 comms::SipHashAuthenticator g_auth;
 
 // Fault injection for the simulator's tests (docs/vehicle.md, "Faults"): at frame N (0-based
-// count of Frame messages) the vehicle exits, stops answering, answers garbage, or announces an
-// oversized reply.
+// count of Frame messages) the vehicle exits, stops answering, answers garbage (no header),
+// announces an oversized reply, or sends a frame reply whose payload does not decode.
 struct FaultFlags {
-  long die_at = -1, hang_at = -1, garbage_at = -1, oversize_at = -1;
+  long die_at = -1, hang_at = -1, garbage_at = -1, oversize_at = -1, corrupt_at = -1;
   long version = wire::kProtocolVersion;
+  const char* key_file = nullptr;  // --key-file: the link key (wins over the mission start's)
+  bool insecure_no_key = false;    // --insecure-no-key: run the link unauthenticated (development)
 };
+
+// The link key of --key-file, checked: 32 hex digits with surrounding whitespace allowed.
+char g_key_text[4097];
+char g_key_hex[wire::kMaxKeyHexBytes + 1];
+std::size_t g_key_length = 0;
+
+bool read_key_file(const char* path) {
+  std::FILE* f = std::fopen(path, "rb");
+  if (f == nullptr) {
+    std::fprintf(stderr, "rdv-vehicle: --key-file %s: cannot open it: %s\n", path, std::strerror(errno));
+    return false;
+  }
+  const std::size_t n = std::fread(g_key_text, 1, sizeof(g_key_text), f);
+  std::fclose(f);
+  if (n == sizeof(g_key_text)) {
+    std::fprintf(stderr, "rdv-vehicle: --key-file %s: not a key file (over 4 KiB)\n", path);
+    return false;
+  }
+  std::size_t len = 0;
+  const char* key = comms::trim_key_text(g_key_text, n, len);
+  std::size_t at = 0;
+  const comms::KeyTextProblem p = comms::check_key_text(key, len, at);
+  if (p != comms::KeyTextProblem::None) {
+    if (p == comms::KeyTextProblem::NotHex)
+      std::fprintf(stderr, "rdv-vehicle: --key-file %s: character %zu ('%c') is not a hexadecimal digit\n", path,
+                   at + 1, key[at]);
+    else if (p == comms::KeyTextProblem::WrongLength)
+      std::fprintf(stderr, "rdv-vehicle: --key-file %s: %zu characters: a key is exactly 32 hexadecimal digits\n", path,
+                   len);
+    else
+      std::fprintf(stderr, "rdv-vehicle: --key-file %s: the key is %s\n", path, comms::to_string(p));
+    return false;
+  }
+  std::memcpy(g_key_hex, key, len);
+  g_key_length = len;
+  return true;
+}
 
 bool read_all(std::uint8_t* p, std::size_t n) {
   while (n > 0) {
@@ -99,16 +138,27 @@ FaultFlags parse_flags(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const char* a = argv[i];
     const bool has_value = i + 1 < argc;
+    if (std::strcmp(a, "--insecure-no-key") == 0) {
+      f.insecure_no_key = true;
+      continue;
+    }
+    if (std::strcmp(a, "--key-file") == 0 && has_value) {
+      f.key_file = argv[++i];
+      continue;
+    }
     if (std::strcmp(a, "--help") == 0) {
       std::printf(
-          "usage: rdv-vehicle [--die-at N] [--hang-at N] [--garbage-at N] [--oversize-at N] "
-          "[--protocol-version V]\n  speaks the vehicle protocol (docs/vehicle.md) on stdin/stdout\n");
+          "usage: rdv-vehicle [--die-at N] [--hang-at N] [--garbage-at N] [--oversize-at N] [--corrupt-at N] "
+          "[--protocol-version V] [--key-file PATH] [--insecure-no-key]\n"
+          "  speaks the vehicle protocol (docs/vehicle.md) on stdin/stdout; the link key comes from\n"
+          "  --key-file or the mission start; without one the vehicle refuses to start\n");
       std::exit(0);
     }
     long* target = std::strcmp(a, "--die-at") == 0             ? &f.die_at
                    : std::strcmp(a, "--hang-at") == 0          ? &f.hang_at
                    : std::strcmp(a, "--garbage-at") == 0       ? &f.garbage_at
                    : std::strcmp(a, "--oversize-at") == 0      ? &f.oversize_at
+                   : std::strcmp(a, "--corrupt-at") == 0       ? &f.corrupt_at
                    : std::strcmp(a, "--protocol-version") == 0 ? &f.version
                                                                : nullptr;
     if (target == nullptr || !has_value) {
@@ -147,7 +197,7 @@ int handshake(const FaultFlags& flags) {
   return 0;
 }
 
-int start_mission(app::VehicleApp& app) {
+int start_mission(app::VehicleApp& app, const FaultFlags& flags) {
   wire::Header h;
   if (!read_message(h)) return 1;
   if (h.type != wire::MessageType::MissionStart) return refuse("expected a mission_start message after the hello");
@@ -158,10 +208,18 @@ int start_mission(app::VehicleApp& app) {
   std::uint32_t dropped = 0;
   g_hal.log.collect_into(g_start_ack.log, &g_start_ack.logs, &dropped, wire::kMaxLogLinesPerFrame);
   app::AppConfig config = g_start.config;
-  if (g_start.key_length > 0) {
-    if (g_auth.set_key_hex(g_start.key_hex, g_start.key_length) != Status::Ok)
+  // Fail closed: a link key from --key-file or the mission start, or no start at all (unless
+  // the development flag says otherwise, loudly).
+  const char* key = g_key_length > 0 ? g_key_hex : g_start.key_hex;
+  const std::size_t key_length = g_key_length > 0 ? g_key_length : g_start.key_length;
+  if (key_length > 0) {
+    if (g_auth.set_key_hex(key, key_length) != Status::Ok)
       return refuse("mission_start: the link key is malformed or all zero");
     config.link.authenticator = &g_auth;
+  } else if (!flags.insecure_no_key) {
+    return refuse(
+        "no link key: give --key-file PATH or a scenario key (modem.link_key_file); the vehicle refuses to run "
+        "an unauthenticated link (--insecure-no-key: development only)");
   }
   const Status init = app.init(config);
   g_start_ack.status = static_cast<std::uint8_t>(init);
@@ -180,6 +238,12 @@ bool inject(const FaultFlags& f, long count) {
     static const std::uint8_t garbage[16] = {'n', 'o', 't', ' ', 'a', ' ', 'm', 'e',
                                              's', 's', 'a', 'g', 'e', '!', 0,   0};
     (void)write_all(garbage, sizeof(garbage));
+    return true;
+  }
+  if (count == f.corrupt_at) {
+    std::uint8_t message[wire::kHeaderBytes + 3] = {0, 0, 0, 0, 0, 0, 0, 0, 1, 2, 3};
+    wire::encode_header(message, wire::MessageType::FrameReply, 3);
+    (void)write_all(message, sizeof(message));
     return true;
   }
   if (count == f.oversize_at) {
@@ -235,7 +299,12 @@ app::VehicleApp g_app(app::VehicleHal{g_hal.clock, g_hal.navigation, g_hal.sonar
 
 int main(int argc, char** argv) {
   const FaultFlags flags = parse_flags(argc, argv);
+  if (flags.key_file != nullptr && !read_key_file(flags.key_file)) return 2;
+  if (flags.insecure_no_key && flags.key_file == nullptr)
+    std::fprintf(stderr,
+                 "rdv-vehicle: INSECURE: --insecure-no-key: without a key in the mission start the modem link runs "
+                 "UNAUTHENTICATED and accepts forged and replayed frames; development only\n");
   if (const int rc = handshake(flags); rc != 0) return rc;
-  if (const int rc = start_mission(g_app); rc != 0) return rc;
+  if (const int rc = start_mission(g_app, flags); rc != 0) return rc;
   return run_frames(g_app, flags);
 }
