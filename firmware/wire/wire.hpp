@@ -22,7 +22,7 @@ inline constexpr std::size_t kHeaderBytes = 8;
 inline constexpr std::uint8_t kMagic0 = 'R', kMagic1 = 'V';
 // Largest payload either side accepts: the mission start (a kMapMaxCells raster, the largest
 // current forecast and the configuration image) and the plan report (the current field) fit.
-inline constexpr std::size_t kMaxPayloadBytes = 512u * 1024u;
+inline constexpr std::size_t kMaxPayloadBytes = std::size_t{512} * 1024;
 
 // The driver buffers of the vehicle backend, as deep as the SIL's (sil/sim/sil_hal.hpp,
 // modem_channel.hpp): a full buffer drops its oldest item, so what the firmware polls is the
