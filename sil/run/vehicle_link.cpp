@@ -257,7 +257,9 @@ bool RemoteVehicle::frame(World& w, hal::TimeUs t_us, bool want_tracks, std::uin
     if (!w.faulty_modem->transmit(out.tx_frame[i]))
       return fail("the modem refused a frame the vehicle's driver had accepted (the busy rule differs)");
   }
-  for (std::uint32_t i = 0; i < out.commands; ++i) w.autopilot.command(out.command);
+  // Only the last setpoint moves the follower (SilAutopilot keeps the latest); the count is the
+  // vehicle's to report, never a loop bound here.
+  if (out.commands > 0) w.autopilot.command(out.command);
   if (out.have_plan) apply_plan_report();
   w.faulty_modem->end_of_frame();
   return true;
