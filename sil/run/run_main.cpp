@@ -41,6 +41,14 @@ void add_run_command(CLI::App& app, RunCli& cli, CLI::App*& cmd) {
       "the task-time model at K (> 0) times the profile's costs (alone: the host's)");
   cmd->add_flag("--fail-on-unmet", cli.fail_on_unmet,
                 "exit 1 when the mission was not met (summary.json \"success\" false); default: 0 for any outcome");
+  cmd->add_option("--vehicle", cli.vehicle,
+                  "fly the mission through a vehicle program speaking the vehicle protocol on its stdin/stdout, "
+                  "started with /bin/sh -c, e.g. \"build/host/firmware/port/linux/rdv-vehicle\" (docs/vehicle.md); "
+                  "the output is byte-identical to the in-process run's");
+  cmd->add_option("--vehicle-timeout", cli.vehicle_timeout_s,
+                  "seconds the vehicle program may take to answer one frame before the run ends with "
+                  "outcome vehicle_fault (default 10)")
+      ->check(CLI::Range(0.01, 3600.0));
 }
 
 void add_check_command(CLI::App& app, CheckCli& cli, CLI::App*& cmd) {
@@ -92,6 +100,8 @@ int run_command(const RunCli& cli) {
   opt.out_dir = cli.out;
   opt.quiet = cli.quiet;
   opt.fp_traps = cli.fp_traps;
+  opt.vehicle.command = cli.vehicle;
+  opt.vehicle.frame_timeout_s = cli.vehicle_timeout_s;
   if (!cli.cpu_profile.empty() || cli.cpu_scale_given) {
     opt.cpu_profile = cli.cpu_profile.empty() ? "host" : cli.cpu_profile;
     opt.cpu_scale = cli.cpu_scale;
@@ -103,6 +113,10 @@ int run_command(const RunCli& cli) {
   if (r.outcome == "init_failed") {  // the world refused the scenario (map, parameters, firmware init)
     std::fprintf(stderr, "rdv-sim: %s\n", error.c_str());
     return cli::kExitInput;
+  }
+  if (r.outcome == "vehicle_fault") {  // the vehicle program died, hung, or broke the protocol
+    std::fprintf(stderr, "rdv-sim: %s\n", error.c_str());
+    return cli::kExitInternal;
   }
   std::printf("\nsummary: %s (truth)%s\n", r.outcome.c_str(),
               r.verdict_disagrees ? "; the firmware's claim DISAGREES" : "");

@@ -26,6 +26,8 @@ struct RunCli {
   std::string cpu_profile;             // the task-time model (sil/run/cpu_model.hpp); empty: off
   double cpu_scale = 1.0;
   bool cpu_scale_given = false;
+  std::string vehicle;                 // --vehicle "<command>": the firmware in a vehicle program
+  double vehicle_timeout_s = 10.0;     // --vehicle-timeout: per frame
 };
 
 void add_run_command(CLI::App& app, RunCli& cli, CLI::App*& cmd);

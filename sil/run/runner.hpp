@@ -14,6 +14,7 @@
 
 #include "sil/run/fp_traps.hpp"
 #include "sil/run/scenario.hpp"
+#include "sil/run/vehicle_link.hpp"
 
 namespace rdv::sil::run {
 
@@ -29,6 +30,9 @@ struct RunOptions {
   // the lockstep clock (tasks take no time) and output as without it.
   std::string cpu_profile;
   double cpu_scale = 1.0;
+  // `--vehicle "<command>"`: the firmware runs in that program, over the vehicle protocol
+  // (docs/vehicle.md); the output is byte-identical to the in-process run's.
+  VehicleOptions vehicle;
 };
 
 struct PathRecord {  // one accepted plan, sampled, for plots and exports
@@ -115,6 +119,9 @@ struct RunSummary {
 };
 
 // Runs the scenario; on a setup error returns a summary with outcome "init_failed" and `error`.
+// A vehicle program that dies, hangs, sends a malformed or oversized message or refuses the
+// handshake ends the run with outcome "vehicle_fault" and `error` saying what and when (the
+// files written so far are closed and flushed).
 RunSummary run_mission(const Scenario& scenario, const RunOptions& options, std::string& error);
 
 // Summary as JSON (reproducible fields only).
