@@ -22,8 +22,11 @@ inline constexpr std::size_t kMapMaxSide = 1024;
 inline constexpr std::size_t kMapMaxFieldNodes = kMapMaxCells + 4 * kMapMaxSide + 4;
 
 // --- world: currents -------------------------------------------------------------------------
-// Horizontal nodes per axis of the current estimate: 100 m spacing over 3.5 km plus one.
-inline constexpr std::size_t kCurrentMaxNodesXY = 36;
+// Horizontal nodes per axis of the current estimate: 100 m spacing over the paper's 3.5 km takes
+// 36; 71 gives 500 m over a 35 km chart (the receding horizon's long missions, issue 15; 1 km at
+// 36 is coarser than the vortices: docs/planner.md "Receding horizon", the spacing measured).
+// 71 x 71 x 11 nodes x 12 bytes = 665 KB of RAM.
+inline constexpr std::size_t kCurrentMaxNodesXY = 71;
 // Depth nodes: the paper's 10 layers over 1000 m, i.e. 11 node planes.
 inline constexpr std::size_t kCurrentMaxLayers = 11;
 

@@ -42,6 +42,7 @@ Status Mission::configure(const MissionConfig& config) {
   if (!(config.arrive_radius_m > 0.0f) || !(config.loiter_radius_m > 0.0f) || !(config.modem_silence_s > 0.0f) ||
       !std::isfinite(config.evade_distance_m) || config.plan_iterations == 0 || config.replan_iterations == 0)
     return Status::InvalidArgument;
+  if (config.horizon && horizon_.configure(config.horizon_config) != Status::Ok) return Status::InvalidArgument;
   config_ = config;
   // A (re)configured mission starts from scratch: the same inputs give the same mission.
   state_ = MissionState::Loiter;
@@ -57,6 +58,8 @@ Status Mission::configure(const MissionConfig& config) {
   last_check_collision_ = last_check_obstacle_m_ = 0.0f;
   replans_ = 0;
   last_reason_ = plan::ReplanReason::None;
+  horizon_.stop();
+  pending_is_leg_ = horizon_checked_ = false;
   obstacle_count_ = 0;
   outbox_.clear();
   events_.clear();
@@ -91,8 +94,10 @@ void Mission::send_proceed(const Vec3f& pos, float now_s) {
   const plan::Plan& p = planner_.current();
   comms::Proceed m;
   m.request_id = request_.request_id;
-  m.planned_tf_s = p.breakdown.tf_s;
-  m.eta_s = static_cast<double>(p.t0_s) + static_cast<double>(p.breakdown.tf_s);
+  // On a leg of the horizon, the arrival is the leg's end plus the route's time after it.
+  const float after_s = horizon_.engaged() && horizon_.has_leg() ? horizon_.leg().after_s : 0.0f;
+  m.planned_tf_s = p.breakdown.tf_s + after_s;
+  m.eta_s = static_cast<double>(p.t0_s) + static_cast<double>(m.planned_tf_s);
   m.follower_north_m = pos.x();
   m.follower_east_m = pos.y();
   m.follower_depth_m = pos.z();
@@ -163,10 +168,39 @@ plan::ReplanInputs Mission::inputs(float cross_track_m, bool feasible) const {
   return in;
 }
 
-void Mission::start_plan(const Vec3f& pos, float now_s, bool warm, std::uint16_t iterations) {
+// With the horizon engaged the episode plans a leg (mission/horizon.hpp): a new one when
+// `advance` (or none is flown yet), else the flown leg from where the vehicle is now.
+void Mission::start_plan(const Vec3f& pos, float now_s, bool warm, std::uint16_t iterations, bool advance) {
   const plan::WorldView w = world_view();  // the obstacle snapshot stays fixed for the episode
-  (void)planner_.begin(problem_from(pos, now_s), w, warm, iterations);
+  pending_is_leg_ = false;
+  plan::PlanProblem problem = problem_from(pos, now_s);
+  if (horizon_.engaged()) {
+    const Result<Leg> leg = horizon_.leg_from(pos, now_s, advance);
+    if (leg.ok()) {
+      pending_leg_ = leg.value();
+      pending_is_leg_ = true;
+      problem = horizon_.problem(pending_leg_, pos, now_s, config_.volume_min_m, config_.volume_max_m);
+    }
+  }
+  (void)planner_.begin(problem, w, warm, iterations);
   monitor_.planned_with(inputs(0.0f, true));
+}
+
+// The first plan's route phase has traced the route to the rendezvous point (Planner::route(),
+// reset by every begin()): a route longer than the horizon's threshold is flown in legs, so the
+// episode for the whole route is dropped and the first leg planned instead, with the first
+// plan's budget. True when the horizon engaged.
+bool Mission::engage_horizon(const Vec3f& pos, float now_s) {
+  if (!config_.horizon || horizon_checked_ || planner_.route().count < 2) return false;
+  horizon_checked_ = true;
+  HorizonConfig hc = config_.horizon_config;
+  hc.speed_mps = planner_.config().limits.speed_mps;
+  if (horizon_.configure(hc) != Status::Ok) return false;
+  const float tr = static_cast<float>(request_.rendezvous_time_s);
+  const float eps = static_cast<float>(request_.tolerance_s);
+  if (horizon_.start(planner_.route(), point_of(request_), tr, eps) != Status::Ok || !horizon_.engaged()) return false;
+  start_plan(pos, now_s, false, config_.plan_iterations, true);
+  return true;
 }
 
 void Mission::follow_current_path() {
@@ -181,6 +215,7 @@ void Mission::fly_accepted_path(float now_s) {
   const plan::Plan& p = planner_.current();
   const plan::ReplanReason reason = K == MissionEventType::PlanAccepted ? plan::ReplanReason::None : last_reason_;
   emit<K>(now_s, {p.breakdown.tf_s, p.breakdown.total, p.first_feasible_evaluation, reason});
+  if (pending_is_leg_) horizon_.commit(pending_leg_);
   follow_current_path();
   path_feasible_ = true;
   transit_ = TransitMode::Follow;
@@ -189,6 +224,7 @@ void Mission::fly_accepted_path(float now_s) {
 void Mission::go_loiter(const Vec3f& pos) {
   state_ = MissionState::Loiter;
   planner_.clear_current();
+  horizon_.stop();
   loiter_centre_ = Vec3f(pos.x(), pos.y(), config_.loiter_centre_m.z());
   loiter_holding_ = false;
   last_loiter_check_s_ = -1e9f;
@@ -358,6 +394,8 @@ void Mission::take_request(const Vec3f& pos, float now_s) {
   } else if (idle || state_ == MissionState::Waiting) {
     has_request_ = true;
     state_ = MissionState::Planning;
+    horizon_.stop();
+    horizon_checked_ = false;
     start_plan(pos, now_s, false, config_.plan_iterations);
   } else {
     ++rendezvous_version_;
@@ -376,6 +414,7 @@ void Mission::watch_link(float now_s) {
 }
 
 void Mission::tick_planning(const Vec3f& pos, float now_s) {
+  if (engage_horizon(pos, now_s)) return;
   if (planner_.planning()) return;
   if (planner_.outcome() == plan::PlanOutcome::Feasible) {
     fly_accepted_path<MissionEventType::PlanAccepted>(now_s);
@@ -467,17 +506,23 @@ void Mission::check_path(float now_s) {
 
 // Starts a re-plan when a trigger fires: urgent ones at once, the others at most every
 // replan_min_interval_s. Warm from the flown path, or cold with the full budget when escalated.
+// On the horizon, a vehicle near the end of its leg plans the next one (LegAdvance: cold, the first
+// plan's budget, a new leg end), before the non-urgent triggers; a new rendezvous leaves the
+// horizon (the new point is planned for as the paper's).
 void Mission::replan_on_trigger(const Vec3f& pos, float now_s) {
-  const plan::ReplanReason reason = monitor_.check(inputs(guidance_.cross_track_m(), path_feasible_));
+  plan::ReplanReason reason = monitor_.check(inputs(guidance_.cross_track_m(), path_feasible_));
   const bool urgent = reason == plan::ReplanReason::NewRendezvous || reason == plan::ReplanReason::PredictedViolation;
+  const bool advance = !urgent && horizon_.should_advance(pos);
+  if (advance) reason = plan::ReplanReason::LegAdvance;
   if (reason == plan::ReplanReason::None || !(urgent || now_s - last_replan_s_ >= config_.replan_min_interval_s))
     return;
+  if (reason == plan::ReplanReason::NewRendezvous) horizon_.stop();
   last_reason_ = reason;
   last_replan_s_ = now_s;
   ++replans_;
   emit<MissionEventType::ReplanStarted>(now_s, {reason, last_check_collision_, last_check_obstacle_m_});
-  const bool cold = transit_ == TransitMode::Retry || transit_ == TransitMode::Evade;
-  start_plan(pos, now_s, !cold, cold ? config_.plan_iterations : config_.replan_iterations);
+  const bool cold = advance || transit_ == TransitMode::Retry || transit_ == TransitMode::Evade;
+  start_plan(pos, now_s, !cold, cold ? config_.plan_iterations : config_.replan_iterations, advance);
   transit_ = transit_ == TransitMode::Evade ? TransitMode::EvadeReplan : TransitMode::Replan;
 }
 

@@ -14,6 +14,7 @@
 #include "firmware/core/ring_buffer.hpp"
 #include "firmware/core/status.hpp"
 #include "firmware/mission/guidance.hpp"
+#include "firmware/mission/horizon.hpp"
 #include "firmware/mission/mission_event.hpp"
 #include "firmware/plan/planner.hpp"
 #include "firmware/world/coast_map.hpp"
@@ -58,6 +59,10 @@ struct MissionConfig {
   std::uint16_t plan_iterations = 100;   // first plan: population x this evaluations
   std::uint16_t replan_iterations = 30;  // warm re-plans: population x this evaluations
   float evade_distance_m = 60.0f;        // evade hold when the flown path enters a boundary this far ahead; < 0: never
+  // The receding horizon for long routes (mission/horizon.hpp; needs the planner's route
+  // front-end). Its speed is the planner's limits.speed_mps, taken when a plan starts.
+  bool horizon = true;
+  HorizonConfig horizon_config{};
 };
 
 class Mission {
@@ -85,6 +90,8 @@ class Mission {
   TransitMode transit_mode() const { return transit_; }  // meaningful in Transit
   bool has_request() const { return has_request_; }
   const comms::RendezvousRequest& request() const { return request_; }
+  // The receding horizon: engaged on a route longer than horizon_config.engage_length_m.
+  const Horizon& horizon() const { return horizon_; }
   std::uint32_t replans() const { return replans_; }
   std::uint32_t events_dropped() const { return events_.dropped(); }
   plan::ReplanReason last_replan_reason() const { return last_reason_; }
@@ -97,7 +104,8 @@ class Mission {
   bool validate(const comms::RendezvousRequest& r, float now_s, comms::CancelReason& why) const;
   plan::PlanProblem problem_from(const Vec3f& pos, float now_s) const;
   plan::WorldView world_view();
-  void start_plan(const Vec3f& pos, float now_s, bool warm, std::uint16_t iterations);
+  void start_plan(const Vec3f& pos, float now_s, bool warm, std::uint16_t iterations, bool advance = false);
+  bool engage_horizon(const Vec3f& pos, float now_s);
   void follow_current_path();
   template <MissionEventType K>
   void fly_accepted_path(float now_s);
@@ -153,6 +161,10 @@ class Mission {
   float last_check_obstacle_m_ = 0.0f;  // its minimum clearance to an obstacle boundary
   std::uint32_t replans_ = 0;
   plan::ReplanReason last_reason_ = plan::ReplanReason::None;
+  Horizon horizon_{};
+  Leg pending_leg_{};              // the leg the episode in flight plans (flown once accepted)
+  bool pending_is_leg_ = false;    // that episode plans a leg
+  bool horizon_checked_ = false;   // the first plan's route was looked at (engaged or not)
   world::ObstacleForecast obstacles_[cap::kMaxTracks];
   std::size_t obstacle_count_ = 0;
   plan::TrajectoryHistory path_samples_{};

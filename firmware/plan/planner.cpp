@@ -26,6 +26,7 @@ const char* to_string(ReplanReason r) {
     case ReplanReason::NewRendezvous: return "new_rendezvous";
     case ReplanReason::PredictedViolation: return "predicted_violation";
     case ReplanReason::CrossTrack: return "cross_track";
+    case ReplanReason::LegAdvance: return "leg_advance";
   }
   return "?";
 }

@@ -172,6 +172,7 @@ enum class ReplanReason : std::uint8_t {
   NewRendezvous,       // the leader sent a new rendezvous point or time
   PredictedViolation,  // the path being flown now collides or breaks a bound
   CrossTrack,          // the vehicle is too far from the path
+  LegAdvance,          // the mission's receding horizon: the next leg (mission/horizon.hpp)
 };
 const char* to_string(ReplanReason r);
 

@@ -120,7 +120,7 @@ class CurrentField {
   float spacing_xy_m_ = 0.0f, spacing_z_m_ = 0.0f;
   float origin_north_m_ = 0.0f, origin_east_m_ = 0.0f, origin_depth_m_ = 0.0f;
   // 0 means kDefaultSignificanceMps: every member starts at zero, so a static CurrentField
-  // lands in .bss (171 KB of RAM) instead of .data (which would also cost 171 KB of flash).
+  // lands in .bss (665 KB of RAM at 71 x 71 x 11 nodes) instead of .data (which would cost as much flash).
   float significance_mps_ = 0.0f;
   float pending_change_mps_ = 0.0f;
   hal::TimeUs last_profile_us_ = 0;

@@ -298,6 +298,26 @@ bool shard_from_slurm(GetEnv getenv_fn, Shard& shard, std::string& error) {
   return true;
 }
 
+// A directory in the scenario list stands for its *.json files, in name order (a scenario set
+// such as scenarios/long35); anything else stays as it is.
+std::vector<std::string> expand_scenario_dirs(const std::vector<std::string>& items) {
+  std::vector<std::string> out;
+  for (const std::string& item : items) {
+    std::error_code ec;
+    if (item.empty() || !fs::is_directory(item, ec)) {
+      out.push_back(item);
+      continue;
+    }
+    std::vector<std::string> files;
+    for (const fs::directory_entry& e : fs::directory_iterator(item, ec))
+      if (e.is_regular_file() && e.path().extension() == ".json") files.push_back(e.path().string());
+    std::sort(files.begin(), files.end());
+    if (files.empty()) files.push_back(item);  // refused by the loader, naming the directory
+    out.insert(out.end(), files.begin(), files.end());
+  }
+  return out;
+}
+
 std::string resolve_scenario(const std::string& item, const std::string& scenario_dir) {
   if (item.empty() || !std::all_of(item.begin(), item.end(), [](char c) { return c >= '0' && c <= '9'; })) return item;
   const fs::path p = fs::path(scenario_dir) / ("scenario" + item + ".json");
@@ -439,7 +459,7 @@ int define_campaign(const CampaignOptions& o, CampaignSpec& spec, std::vector<ru
   }
   spec.runs = o.runs;
   spec.base_seed = o.base_seed;
-  for (const std::string& item : o.scenarios) {
+  for (const std::string& item : expand_scenario_dirs(o.scenarios)) {
     const std::string file = resolve_scenario(item, o.scenario_dir);
     run::LoadResult lr = run::load_scenario(file);  // checked against its world (sil/run/scenario_check.hpp)
     for (const std::string& w : lr.warnings) std::fprintf(stderr, "rdv-sim campaign: warning: %s\n", w.c_str());

@@ -61,6 +61,8 @@ bool shard_from_slurm(GetEnv getenv_fn, Shard& shard, std::string& error);
 
 // Scenario list items: "4" -> <scenario_dir>/scenario4.json, anything else is a file path.
 std::string resolve_scenario(const std::string& item, const std::string& scenario_dir);
+// Directories in a --scenarios list stand for the *.json files in them, in name order.
+std::vector<std::string> expand_scenario_dirs(const std::vector<std::string>& items);
 
 // DIR/manifest.json: the campaign's definition (not the shard); merge reads it.
 std::string manifest_json(const CampaignSpec& spec);

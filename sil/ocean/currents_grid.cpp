@@ -55,10 +55,22 @@ bool to_int(const std::string& s, int& v) {
 
 }  // namespace
 
-ForecastGridSpec default_forecast_grid(const VortexFieldParams& p) {
+ForecastGridSpec default_forecast_grid(const VortexFieldParams& p, double spacing_m) {
+  constexpr double kLegacyIntervals = 35.0;  // 36 nodes: the grid before the capacity was raised
+  constexpr double kFinestM = 100.0;
   ForecastGridSpec s;
   const double side = std::max(p.north_size_m, p.east_size_m);
-  s.spacing_xy_m = side / (kMaxXY - 1);
+  const double finest = side / (kMaxXY - 1);
+  s.spacing_xy_m = side / kLegacyIntervals;
+  if (s.spacing_xy_m > kFinestM) s.spacing_xy_m = std::max(kFinestM, finest);
+  if (spacing_m > 0.0) {
+    if (spacing_m < finest * (1.0 - 1e-9))
+      throw std::invalid_argument("currents.forecast_spacing_m: " + std::to_string(spacing_m) +
+                                  " m is finer than the firmware's grid allows over this area (" +
+                                  std::to_string(finest) + " m: cap::kCurrentMaxNodesXY = " +
+                                  std::to_string(kMaxXY) + " nodes per axis)");
+    s.spacing_xy_m = spacing_m;
+  }
   s.nx = std::min(kMaxXY, static_cast<int>(std::ceil(p.north_size_m / s.spacing_xy_m - 1e-9)) + 1);
   s.ny = std::min(kMaxXY, static_cast<int>(std::ceil(p.east_size_m / s.spacing_xy_m - 1e-9)) + 1);
   s.nx = std::max(s.nx, 2);

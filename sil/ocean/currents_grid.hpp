@@ -32,10 +32,14 @@ struct ForecastGridSpec {
 };
 
 // The grid that covers the field's area and depth within the firmware capacities
-// (cap::kCurrentMaxNodesXY, cap::kCurrentMaxLayers): one spacing for both horizontal axes,
-// the largest area side over (kCurrentMaxNodesXY - 1), and one node plane per truth plane when
-// they fit. The default 3.5 km x 3.5 km x 1000 m area gives 36 x 36 x 11 nodes at 100 m.
-ForecastGridSpec default_forecast_grid(const VortexFieldParams& params);
+// (cap::kCurrentMaxNodesXY, cap::kCurrentMaxLayers): one spacing for both horizontal axes and
+// one node plane per truth plane when they fit. The spacing is the largest area side over 35
+// (36 nodes, the grid before issue 15) when that is at most 100 m, so the paper's 3.5 km areas
+// keep 36 x 36 x 11 nodes at 100 m bit for bit; a larger area gets the finest spacing the
+// capacity allows, but not below 100 m (a 35 km chart: 71 x 71 at 500 m). `spacing_m` > 0 asks
+// for a coarser one (scenario field currents.forecast_spacing_m, to measure the effect); one
+// finer than the capacity allows for the area throws std::invalid_argument.
+ForecastGridSpec default_forecast_grid(const VortexFieldParams& params, double spacing_m = 0.0);
 
 struct ForecastGrid {
   ForecastGridSpec spec;

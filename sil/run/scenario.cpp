@@ -36,6 +36,7 @@ void read_currents(Fields f, Scenario& s) {
   c.update_period_s = f.number("update_period_s", c.update_period_s, 0.1, 3600.0);
   c.time_noise = f.number("time_noise", c.time_noise, 0.0, 5.0);
   c.update_rate = f.number("update_rate", c.update_rate, 0.0, 1.0);
+  s.forecast_spacing_m = f.number("forecast_spacing_m", 0.0, 0.0, 1e5);
   c.seed = f.seed("seed", splitmix64(s.seed ^ 0xC0FFEEu));
   f.finish();
 }
@@ -78,6 +79,7 @@ void read_planner(Fields f, Scenario& s) {
   p.control_points = static_cast<std::uint8_t>(
       f.integer("control_points", p.control_points, 3, static_cast<int>(cap::kMaxControlPoints)));
   p.route = f.boolean("route", p.route);
+  s.firmware.mission.horizon = f.boolean("horizon", s.firmware.mission.horizon);
   p.max_control_points = static_cast<std::uint8_t>(
       f.integer("max_control_points", p.max_control_points, 3, static_cast<int>(cap::kMaxControlPoints)));
   p.samples = static_cast<std::uint16_t>(f.integer("samples", p.samples, 8, 128));

@@ -66,6 +66,7 @@ struct Scenario {
   MapSpec map;
   VortexFieldParams currents;
   bool currents_enabled = true;
+  double forecast_spacing_m = 0.0;  // currents.forecast_spacing_m: 0 = default_forecast_grid's own
   std::vector<ObstacleTruthParams> obstacles;
   FollowerSpec follower;
   LeaderSpec leader;

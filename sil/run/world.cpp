@@ -49,9 +49,9 @@ void build_ocean_and_sensors(World& w, const Scenario& s, double extent_n, doubl
   cp.east_size_m = extent_e;
   if (s.currents_enabled && cp.vortex_count > 0) {
     w.currents = std::make_unique<LambVortexField>(cp);
-    w.forecast = sample_forecast(*w.currents, default_forecast_grid(cp));
+    w.forecast = sample_forecast(*w.currents, default_forecast_grid(cp, s.forecast_spacing_m));
   } else {
-    w.forecast.spec = default_forecast_grid(cp);
+    w.forecast.spec = default_forecast_grid(cp, s.forecast_spacing_m);
     const std::size_t n = static_cast<std::size_t>(w.forecast.spec.nx) * w.forecast.spec.ny * w.forecast.spec.nz;
     w.forecast.u_mps.assign(n, 0.0f);
     w.forecast.v_mps.assign(n, 0.0f);

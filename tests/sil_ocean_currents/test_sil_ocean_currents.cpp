@@ -379,7 +379,7 @@ void reference_trilinear(const rdv::sil::ForecastGrid& g, double n, double e, do
       }
 }
 
-rdv::world::CurrentField g_field;  // 171 KB: static
+rdv::world::CurrentField g_field;  // 665 KB: static
 
 }  // namespace
 
@@ -395,12 +395,29 @@ TEST(ForecastGrid, DefaultGridFitsTheCapacities) {
   VortexFieldParams wide = kDefault;
   wide.north_size_m = 7000.0;
   wide.east_size_m = 3500.0;
+  // Beyond 100 m at 36 nodes: the finest the capacity allows, not below 100 m.
   const rdv::sil::ForecastGridSpec w = rdv::sil::default_forecast_grid(wide);
-  LONGS_EQUAL(36, w.nx);
-  LONGS_EQUAL(19, w.ny);
-  DOUBLES_EQUAL(200.0, w.spacing_xy_m, 1e-12);
+  LONGS_EQUAL(71, w.nx);
+  LONGS_EQUAL(36, w.ny);
+  DOUBLES_EQUAL(100.0, w.spacing_xy_m, 1e-12);
+  VortexFieldParams chart = kDefault;  // a 35 km chart: 500 m (1 km before the capacity was raised)
+  chart.north_size_m = chart.east_size_m = 35000.0;
+  const rdv::sil::ForecastGridSpec c = rdv::sil::default_forecast_grid(chart);
+  LONGS_EQUAL(71, c.nx);
+  LONGS_EQUAL(71, c.ny);
+  DOUBLES_EQUAL(500.0, c.spacing_xy_m, 1e-12);
+  const rdv::sil::ForecastGridSpec coarse = rdv::sil::default_forecast_grid(chart, 1000.0);
+  LONGS_EQUAL(36, coarse.nx);
+  DOUBLES_EQUAL(1000.0, coarse.spacing_xy_m, 1e-12);
+  bool too_fine = false;
+  try {
+    (void)rdv::sil::default_forecast_grid(chart, 400.0);
+  } catch (const std::invalid_argument&) {
+    too_fine = true;
+  }
+  CHECK(too_fine);
   rdv::sil::ForecastGridSpec big = s;
-  big.nx = 37;
+  big.nx = static_cast<int>(rdv::cap::kCurrentMaxNodesXY) + 1;
   bool thrown = false;
   try {
     (void)rdv::sil::sample_forecast(default_field(), big);
@@ -567,7 +584,7 @@ TEST(ForecastFile, MalformedFilesAreRefusedWithFileLineAndReason) {
       {"missing_node.csv", head + "2,2,1,100,100,0,0,0,0\n" + nodes, "1 of 4 nodes missing"},
       {"duplicate.csv", head + "2,2,1,100,100,0,0,0,0\n" + nodes + "0,0,0,1,1,1\n", "given twice"},
       {"nan.csv", head + "2,2,1,100,100,0,0,0,0\n" + nodes + "1,1,0,nan,0,0\n", "velocity not finite"},
-      {"too_big.csv", head + "37,2,1,100,100,0,0,0,0\n", "kCurrentMaxNodesXY"},
+      {"too_big.csv", head + "72,2,1,100,100,0,0,0,0\n", "kCurrentMaxNodesXY"},
       {"spacing.csv", head + "2,2,1,0,100,0,0,0,0\n", "spacing_xy_m"},
       {"index.csv", head + "2,2,1,100,100,0,0,0,0\n" + nodes + "2,0,0,0,0,0\n", "node index outside the grid"},
       {"short.csv", head, "file ends before the node table"},
