@@ -15,9 +15,9 @@ float horizontal(const Vec3f& a, const Vec3f& b) {
 Status Horizon::configure(const HorizonConfig& c) {
   configured_ = false;
   engaged_ = has_leg_ = false;
-  const float all[] = {c.engage_length_m, c.leg_length_m, c.advance_remaining_m, c.final_extra_m, c.box_pad_m,
-                       c.time_allowance,  c.eps_fraction, c.eps_min_s,           c.margin_s,      c.current_sigma_mps,
-                       c.margin_gain,     c.speed_mps};
+  const float all[] = {c.engage_length_m, c.leg_length_m,      c.advance_remaining_m, c.final_extra_m,
+                       c.box_pad_m,       c.time_allowance,    c.eps_fraction,        c.eps_min_s,
+                       c.margin_s,        c.current_sigma_mps, c.margin_gain,         c.speed_mps};
   for (const float v : all)
     if (!finite(v)) return Status::NotFinite;
   if (!(c.leg_length_m > 0.0f) || !(c.advance_remaining_m > 0.0f) || c.advance_remaining_m >= c.leg_length_m ||

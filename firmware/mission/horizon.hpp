@@ -24,16 +24,18 @@ struct HorizonConfig {
   // samples) follows routes of its 3.5 km scenarios (at most 5 km); 6 km keeps the horizon off
   // on every one of them (docs/planner.md "Receding horizon": the paper's scenarios unchanged).
   float engage_length_m = 6000.0f;
-  float leg_length_m = 4000.0f;        // a leg's length along the route (the paper's scale)
+  float leg_length_m = 4000.0f;         // a leg's length along the route (the paper's scale)
   float advance_remaining_m = 2000.0f;  // plan the next leg when this little of the leg is left
   // The last leg goes to the rendezvous point when at most leg_length_m + this is left (no short
   // last leg).
   float final_extra_m = 2000.0f;
   float box_pad_m = 1000.0f;  // a leg's search volume: its stretch of route's box plus this
-  // The leg's wanted time is its route time x (1 + this): the B-spline rounds the route's corners
-  // and the route is timed on edge midpoints (docs/planner.md "Grid bias").
-  float time_allowance = 0.03f;
-  float eps_fraction = 0.15f;  // the leg's eps: this fraction of its route time, at least eps_min_s
+  // The leg's wanted time is its route time x (1 + this) (0: the route's pace).
+  float time_allowance = 0.0f;
+  // The leg's eps: this fraction of its route time, at least eps_min_s. Narrow, because any
+  // feasible re-plan is accepted (Fig. 3): with 15 % the flown paths of the long-mission set were
+  // up to 38 % longer than the water path and 3 of 24 missions arrived late (docs/planner.md).
+  float eps_fraction = 0.06f;
   float eps_min_s = 60.0f;
   // The margin kept before Tr + eps: margin_s + margin_gain * current_sigma_mps / V * (route time
   // left). A head current error dc costs about t * dc / V over t seconds at V; 0.1 m/s is the

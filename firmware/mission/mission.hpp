@@ -162,9 +162,9 @@ class Mission {
   std::uint32_t replans_ = 0;
   plan::ReplanReason last_reason_ = plan::ReplanReason::None;
   Horizon horizon_{};
-  Leg pending_leg_{};              // the leg the episode in flight plans (flown once accepted)
-  bool pending_is_leg_ = false;    // that episode plans a leg
-  bool horizon_checked_ = false;   // the first plan's route was looked at (engaged or not)
+  Leg pending_leg_{};             // the leg the episode in flight plans (flown once accepted)
+  bool pending_is_leg_ = false;   // that episode plans a leg
+  bool horizon_checked_ = false;  // the first plan's route was looked at (engaged or not)
   world::ObstacleForecast obstacles_[cap::kMaxTracks];
   std::size_t obstacle_count_ = 0;
   plan::TrajectoryHistory path_samples_{};

@@ -24,7 +24,8 @@ void CampaignCommands::add(CLI::App& app) {
                                    "Monte Carlo campaign: every scenario x algorithm x run, in parallel, "
                                    "then the aggregate (docs/campaigns.md)");
   campaign_cmd_ = c;
-  c->add_option("--scenarios", scenarios_, "comma list: k = <scenario-dir>/scenario<k>.json, scenario file paths, or directories of them")
+  c->add_option("--scenarios", scenarios_,
+                "comma list: k = <scenario-dir>/scenario<k>.json, scenario file paths, or directories of them")
       ->capture_default_str();
   c->add_option("--algos", algos_, "comma list of optimizers (pso, bbo, de, fa)")->capture_default_str();
   c->add_option("--runs", campaign_.runs, "runs per scenario and algorithm")

@@ -67,8 +67,8 @@ ForecastGridSpec default_forecast_grid(const VortexFieldParams& p, double spacin
     if (spacing_m < finest * (1.0 - 1e-9))
       throw std::invalid_argument("currents.forecast_spacing_m: " + std::to_string(spacing_m) +
                                   " m is finer than the firmware's grid allows over this area (" +
-                                  std::to_string(finest) + " m: cap::kCurrentMaxNodesXY = " +
-                                  std::to_string(kMaxXY) + " nodes per axis)");
+                                  std::to_string(finest) + " m: cap::kCurrentMaxNodesXY = " + std::to_string(kMaxXY) +
+                                  " nodes per axis)");
     s.spacing_xy_m = spacing_m;
   }
   s.nx = std::min(kMaxXY, static_cast<int>(std::ceil(p.north_size_m / s.spacing_xy_m - 1e-9)) + 1);

@@ -76,9 +76,9 @@ TEST(Horizon, FirstLegEndsALegLengthAlongWithTheRestOfTheRouteBookedAfterIt) {
   // margin = 120 + 2 * 0.1 / 2.5 * 8000 = 760 s; latest = 10400 + 300 - 760 - 6400 = 3540 s.
   DOUBLES_EQUAL(760.0, leg.margin_s, 1e-2);
   DOUBLES_EQUAL(3540.0, leg.latest_s, 1e-2);
-  // The route's pace, not the slack: Tr_leg = 1600 x 1.03, eps = 15 % of 1600.
-  DOUBLES_EQUAL(1648.0, leg.time_to_go_s, 1e-2);
-  DOUBLES_EQUAL(240.0, leg.eps_s, 1e-2);
+  // The route's pace, not the slack: Tr_leg = 1600, eps = 6 % of 1600.
+  DOUBLES_EQUAL(1600.0, leg.time_to_go_s, 1e-2);
+  DOUBLES_EQUAL(96.0, leg.eps_s, 1e-2);
   CHECK_FALSE(leg.behind);
 }
 
@@ -97,20 +97,20 @@ TEST(Horizon, MarginGrowsWithTheTimeLeft) {
 TEST(Horizon, TightScheduleCutsTheLegsWindowAndSaysBehind) {
   Horizon h;
   CHECK(h.configure(config()) == Status::Ok);
-  // Tr = 8000 + 900: latest = 8900 + 300 - 760 - 6400 = 2040; room = 2040 - 1648 = 392 > 240.
-  CHECK(h.start(straight(20000.0f), Vec3f(20000.0f, 0.0f, 30.0f), 8900.0f, 300.0f) == Status::Ok);
-  Leg leg = h.leg_from(Vec3f(0.0f, 0.0f, 30.0f), 0.0f, true).value();
-  DOUBLES_EQUAL(240.0, leg.eps_s, 1e-2);
-  // Tr = 8000 + 600: latest = 1740, room 92: the window's late end is cut to the latest time.
+  // Tr = 8000 + 600: latest = 8600 + 300 - 760 - 6400 = 1740; room = 1740 - 1600 = 140 > 96.
   CHECK(h.start(straight(20000.0f), Vec3f(20000.0f, 0.0f, 30.0f), 8600.0f, 300.0f) == Status::Ok);
+  Leg leg = h.leg_from(Vec3f(0.0f, 0.0f, 30.0f), 0.0f, true).value();
+  DOUBLES_EQUAL(96.0, leg.eps_s, 1e-2);
+  // Tr = 8000 + 540: latest = 1680, room 80: the window's late end is cut to the latest time.
+  CHECK(h.start(straight(20000.0f), Vec3f(20000.0f, 0.0f, 30.0f), 8540.0f, 300.0f) == Status::Ok);
   leg = h.leg_from(Vec3f(0.0f, 0.0f, 30.0f), 0.0f, true).value();
-  DOUBLES_EQUAL(92.0, leg.eps_s, 1e-2);
+  DOUBLES_EQUAL(80.0, leg.eps_s, 1e-2);
   CHECK_FALSE(leg.behind);
-  // The same request 100 s later: room -8 s, below eps_min: behind, flown at the route's pace.
+  // The same request 100 s later: room -20 s, below eps_min: behind, flown at the route's pace.
   leg = h.leg_from(Vec3f(0.0f, 0.0f, 30.0f), 100.0f, true).value();
   CHECK_TRUE(leg.behind);
   DOUBLES_EQUAL(60.0, leg.eps_s, 1e-4);
-  DOUBLES_EQUAL(1648.0, leg.time_to_go_s, 1e-2);
+  DOUBLES_EQUAL(1600.0, leg.time_to_go_s, 1e-2);
 }
 
 TEST(Horizon, LastLegGoesToTheRendezvousPoint) {
@@ -189,11 +189,11 @@ TEST(Horizon, LegProblemSearchesTheLegsStretchOfRoute) {
   DOUBLES_EQUAL(leg.time_to_go_s, p.time_to_go_s, 1e-4);
   DOUBLES_EQUAL(leg.eps_s, p.eps_s, 1e-4);
   DOUBLES_EQUAL(6000.0, p.goal_m.x(), 1e-2);
-  DOUBLES_EQUAL(1000.0, p.volume_min_m.x(), 1e-2);   // 2000 - 1000 pad
-  DOUBLES_EQUAL(-500.0, p.volume_min_m.y(), 1e-2);   // clipped to the operating volume
-  DOUBLES_EQUAL(7000.0, p.volume_max_m.x(), 1e-2);   // 6000 + 1000
-  DOUBLES_EQUAL(1050.0, p.volume_max_m.y(), 1e-2);   // 50 + 1000
-  DOUBLES_EQUAL(200.0, p.volume_max_m.z(), 1e-4);    // depth: the operating volume's
+  DOUBLES_EQUAL(1000.0, p.volume_min_m.x(), 1e-2);  // 2000 - 1000 pad
+  DOUBLES_EQUAL(-500.0, p.volume_min_m.y(), 1e-2);  // clipped to the operating volume
+  DOUBLES_EQUAL(7000.0, p.volume_max_m.x(), 1e-2);  // 6000 + 1000
+  DOUBLES_EQUAL(1050.0, p.volume_max_m.y(), 1e-2);  // 50 + 1000
+  DOUBLES_EQUAL(200.0, p.volume_max_m.z(), 1e-4);   // depth: the operating volume's
 }
 
 TEST(Horizon, BadInputIsRefused) {
