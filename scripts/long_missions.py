@@ -10,8 +10,8 @@
 300 m from land, 20-30 km apart by water, through winding water (the water path at least 1.15 x
 the straight line), and writes one scenario per pair (scenarios/long35/longNN.json): Tr = 1.3 x
 the water path's time at V = 2.5 m/s (a 16-connected shortest path over the cells at least 60 m
-from land: the route front-end's 50 m margin plus a cell's half-diagonal, which the firmware's own
-route matches to a few percent), eps 300 s, the leader patrolling a 400 x 200 m rectangle about
+from land: the route front-end's 50 m margin plus a cell's half-diagonal; an approximation of
+the firmware's route in still water, not compared with it), eps 300 s, the leader patrolling a 400 x 200 m rectangle about
 1 km from the follower's start (within modem range of it; the acoustic link does not reach 30 km),
 the rendezvous point given explicitly, Lamb-vortex currents at the chart's scale, no obstacles,
 and the route front-end on ("planner": {"route": true}). Pure Python (no numpy): a few seconds.
