@@ -51,6 +51,7 @@ Status VehicleApp::init(const AppConfig& config) {
     log(hal::LogLevel::Error, "app", line.c_str());
     return s;
   }
+  tracker_.set_chart(&coast_);  // coast echoes are rejected by the chart
   s = planner_.configure(config.planner);
   if (s != Status::Ok) {
     line.put("planner configuration refused: ").put(to_string(s));

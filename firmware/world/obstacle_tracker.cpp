@@ -74,6 +74,8 @@ Status ObstacleTracker::init(const ObstacleTrackerConfig& c, const OperatingVolu
   if (c.pos_random_walk_m2_per_s < 0.0f || c.accel_psd_m2_per_s3 < 0.0f) return Status::InvalidArgument;
   if (!finite(c.forecast_horizon_s)) return Status::NotFinite;
   if (!(c.forecast_horizon_s > 0.0f)) return Status::InvalidArgument;
+  if (!finite(c.coast_echo_margin_m)) return Status::NotFinite;
+  if (c.coast_echo_margin_m < 0.0f) return Status::InvalidArgument;
   if (c.radius_smoothing > 1.0f || c.confirm_hits < 1) return Status::InvalidArgument;
   const float bounds[] = {v.north_min_m, v.north_max_m, v.east_min_m, v.east_max_m, v.depth_min_m, v.depth_max_m};
   for (float b : bounds)
@@ -164,6 +166,8 @@ ObstacleTracker::ContactVerdict ObstacleTracker::check_contact(const hal::SonarC
   if (ned.x() < volume_.north_min_m || ned.x() > volume_.north_max_m || ned.y() < volume_.east_min_m ||
       ned.y() > volume_.east_max_m || ned.z() < volume_.depth_min_m || ned.z() > volume_.depth_max_m)
     return ContactVerdict::Volume;
+  if (chart_ != nullptr && chart_->ready() && !(chart_->clearance_m(ned.x(), ned.y()) >= config_.coast_echo_margin_m))
+    return ContactVerdict::Coast;
   return ContactVerdict::Ok;
 }
 
@@ -270,6 +274,7 @@ void ObstacleTracker::convert_contacts(const hal::SonarScan& scan, const hal::Na
       case ContactVerdict::Range: ++stats_.rejected_range; break;
       case ContactVerdict::Radius: ++stats_.rejected_radius; break;
       case ContactVerdict::Volume: ++stats_.rejected_volume; break;
+      case ContactVerdict::Coast: ++stats_.rejected_coast; break;
     }
   }
 }

@@ -11,6 +11,7 @@
 #include "firmware/core/capacity.hpp"
 #include "firmware/core/math.hpp"
 #include "firmware/core/status.hpp"
+#include "firmware/world/coast_map.hpp"
 #include "firmware/world/obstacle_forecast.hpp"
 #include "hal/types.hpp"
 
@@ -50,6 +51,11 @@ struct ObstacleTrackerConfig {
   // Forecasts hold their centre and uncertainty beyond this look-ahead (ObstacleForecast::
   // horizon_s). 120 s is 300 m of path at 2.5 m/s, beyond the sonar's reach, and six path checks.
   float forecast_horizon_s = 120.0f;
+  // Coast echoes: with a chart (set_chart), a contact whose centre lies on land or closer to it
+  // than this is the coast answering the sonar, not an obstacle (docs/ocean-obstacles.md). The
+  // planner keeps its coast margin (20 m by default) from land anyway, so an obstacle this close
+  // to the coast changes no feasible path.
+  float coast_echo_margin_m = 10.0f;
 };
 
 // Everything rejected or dropped is counted here, never silently lost.
@@ -61,6 +67,7 @@ struct ObstacleTrackerStats {
   std::uint32_t rejected_range = 0;       // range <= 0 or beyond max_range_m
   std::uint32_t rejected_radius = 0;      // radius < 0 or beyond max_radius_m
   std::uint32_t rejected_volume = 0;      // NED position outside the operating volume
+  std::uint32_t rejected_coast = 0;       // centre on land or within coast_echo_margin_m of it (chart)
   std::uint32_t rejected_full = 0;        // no free track slot for a new contact
   std::uint32_t rejected_numeric = 0;     // singular or non-finite filter update (skipped)
   std::uint32_t tracks_started = 0;
@@ -101,6 +108,9 @@ class ObstacleTracker {
   // empties the tracker.
   Status init(const ObstacleTrackerConfig& config, const OperatingVolume& volume);
   bool ready() const { return ready_; }
+  // The chart that tells coast echoes from obstacles (nullptr, or a map not ready: no check).
+  // The map must outlive the tracker's use of it; it is only read.
+  void set_chart(const CoastMap* chart) { chart_ = chart; }
 
   // One sonar ping with the navigation pose at the ping time. Predicts every track to
   // scan.time_us, converts and validates each contact (bad ones counted, never stored),
@@ -138,7 +148,7 @@ class ObstacleTracker {
   ObstacleForecast forecast_of(const ObstacleTrack& t) const;
 
  private:
-  enum class ContactVerdict : std::uint8_t { Ok, NotFinite, Range, Radius, Volume };
+  enum class ContactVerdict : std::uint8_t { Ok, NotFinite, Range, Radius, Volume, Coast };
   ContactVerdict check_contact(const hal::SonarContact& c, const hal::NavEstimate& nav, Vec3f& ned) const;
   void predict_all(hal::TimeUs to_us);
   void drop_stale(hal::TimeUs now_us);
@@ -167,6 +177,7 @@ class ObstacleTracker {
   std::uint16_t next_id_ = 1;
   ObstacleTrackerStats stats_{};
   bool ready_ = false;
+  const CoastMap* chart_ = nullptr;
 };
 
 }  // namespace rdv::world

@@ -329,6 +329,13 @@ LoadResult load_scenario_text(const std::string& text, const std::string& path) 
     s.sonar.range_sigma_m = so.number("range_sigma_m", s.sonar.range_sigma_m, 0.0, 100.0);
     s.sonar.bearing_sigma_deg = so.number("bearing_sigma_deg", s.sonar.bearing_sigma_deg, 0.0, 90.0);
     s.sonar.false_contacts_per_ping = so.number("false_contacts_per_ping", s.sonar.false_contacts_per_ping, 0.0, 32.0);
+    s.sonar.occlusion = so.boolean("occlusion", s.sonar.occlusion);
+    s.sonar.coast_returns = so.boolean("coast_returns", s.sonar.coast_returns);
+    s.sonar.radius_from_extent = so.boolean("radius_from_extent", s.sonar.radius_from_extent);
+    s.sonar.range_size_detection = so.boolean("range_size_detection", s.sonar.range_size_detection);
+    s.sonar.beam_width_deg = so.number("beam_width_deg", s.sonar.beam_width_deg, 0.1, 30.0);
+    s.sonar.r50_m = so.number("r50_m", s.sonar.r50_m, 1.0, 10000.0);
+    s.sonar.coast_p_detect = so.number("coast_p_detect", s.sonar.coast_p_detect, 0.0, 1.0);
     so.finish();
 
     Fields ha = top.object("hadcp");
@@ -337,6 +344,7 @@ LoadResult load_scenario_text(const std::string& text, const std::string& path) 
     s.hadcp.cell_m = ha.number("cell_m", s.hadcp.cell_m, 0.1, 50.0);
     s.hadcp.noise_fraction = ha.number("noise_fraction", s.hadcp.noise_fraction, 0.0, 1.0);
     s.hadcp.noise_floor_mps = ha.number("noise_floor_mps", s.hadcp.noise_floor_mps, 0.0, 1.0);
+    s.hadcp.heading_sigma_deg = ha.number("heading_sigma_deg", s.hadcp.heading_sigma_deg, 0.0, 30.0);
     ha.finish();
 
     Fields na = top.object("navigation");

@@ -68,6 +68,7 @@ void build_ocean_and_sensors(World& w, const Scenario& s, double extent_n, doubl
   w.channel = std::make_unique<sim::ModemChannel>(mp, s.seed);
   w.nav = std::make_unique<sim::SilNavigation>(s.navigation, s.seed);
   w.sonar = std::make_unique<sim::SilSonar>(s.sonar, s.seed);
+  w.sonar->set_coast(w.truth_coast.get());  // the beams hit the true coast (occlusion, coast echoes)
   w.hadcp = std::make_unique<sim::SilHadcp>(s.hadcp, s.seed);
 }
 

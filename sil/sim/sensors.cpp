@@ -67,6 +67,12 @@ SonarSim::SonarSim(const SonarParams& p, std::uint64_t seed, std::uint64_t strea
   require(finite_pos(p.min_radius_m) && finite_nonneg(p.false_radius_min_m) && finite(p.false_radius_max_m) &&
               p.false_radius_min_m <= p.false_radius_max_m,
           "sonar radius limits");
+  require(finite_pos(p.beam_width_deg) && p.beam_width_deg <= p.horizontal_fov_deg, "sonar beam_width_deg in (0, fov]");
+  require(finite_pos(p.r50_m) && finite_pos(p.r50_radius_m) && finite_pos(p.detect_width_m),
+          "sonar r50_m, r50_radius_m and detect_width_m must be > 0");
+  require(finite(p.coast_p_detect) && p.coast_p_detect >= 0.0 && p.coast_p_detect <= 1.0,
+          "sonar coast_p_detect in [0, 1]");
+  require(p.coast_group_beams >= 1 && p.coast_group_beams <= 64, "sonar coast_group_beams in 1..64");
 }
 
 SonarGeometry SonarSim::geometry(const VehiclePose& v, const TruthObstacle& o) const {
@@ -86,25 +92,47 @@ SonarGeometry SonarSim::geometry(const VehiclePose& v, const TruthObstacle& o) c
   return g;
 }
 
-hal::SonarScan SonarSim::ping(hal::TimeUs t_us, const VehiclePose& v, const std::vector<TruthObstacle>& obstacles) {
+void SonarSim::add_contact(double range, double bearing, double elevation, double radius) {
+  hal::SonarContact c;
+  c.range_m = static_cast<float>(std::max(0.0, range));
+  c.bearing_rad = static_cast<float>(fm::wrap_pi(bearing));
+  c.elevation_rad = static_cast<float>(std::clamp(elevation, -fm::kHalfPi, fm::kHalfPi));
+  c.radius_m = static_cast<float>(std::max(params_.min_radius_m, radius));
+  found_.push_back(c);
+}
+
+double SonarSim::detection_probability(double surface_range_m, double radius_m) const {
   const SonarParams& p = params_;
-  ++stats_.pings;
-  std::vector<hal::SonarContact>& found = found_;
-  found.clear();
-  auto add = [&](double range, double bearing, double elevation, double radius) {
-    hal::SonarContact c;
-    c.range_m = static_cast<float>(std::max(0.0, range));
-    c.bearing_rad = static_cast<float>(fm::wrap_pi(bearing));
-    c.elevation_rad = static_cast<float>(std::clamp(elevation, -fm::kHalfPi, fm::kHalfPi));
-    c.radius_m = static_cast<float>(std::max(p.min_radius_m, radius));
-    found.push_back(c);
-  };
+  if (!p.range_size_detection) return p.p_detect;
+  const double r50 = p.r50_m * fm::sqrt(std::max(radius_m, 0.1) / p.r50_radius_m);
+  return p.p_detect / (1.0 + fm::exp((surface_range_m - r50) / p.detect_width_m));
+}
+
+double SonarSim::land_range_m(const VehiclePose& v, double bearing) const {
+  const SonarParams& p = params_;
+  if (coast_ == nullptr || !coast_->ready()) return p.max_range_m + 1.0;
+  const double cb = fm::cos(bearing), sb = fm::sin(bearing);
+  double r = p.min_range_m;
+  // Sphere tracing: the clearance is the distance to the nearest land, so a step of that length
+  // never jumps over it; 0.5 m at least (a beam grazing the shore), 512 steps at most.
+  for (int i = 0; i < 512 && r <= p.max_range_m; ++i) {
+    const double c = coast_->clearance_m(static_cast<float>(v.position_m.x() + r * cb),
+                                         static_cast<float>(v.position_m.y() + r * sb));
+    if (!(c > 0.0)) return r;  // land, or beyond the chart (kNoClearance_m: deep land)
+    r += std::max(c, 0.5);
+  }
+  return p.max_range_m + 1.0;
+}
+
+// The idealised sonar: every obstacle in view may be seen, with its true radius (plus noise).
+void SonarSim::ping_ideal(const VehiclePose& v, const std::vector<TruthObstacle>& obstacles) {
+  const SonarParams& p = params_;
   for (const TruthObstacle& o : obstacles) {
     if (!o.position_m.allFinite() || !finite(o.radius_m)) continue;
     const SonarGeometry g = geometry(v, o);
     if (!g.in_view) continue;
     ++stats_.in_view;
-    if (rng_.uniform01() >= p.p_detect) {
+    if (rng_.uniform01() >= detection_probability(g.surface_range_m, o.radius_m)) {
       ++stats_.missed;
       continue;
     }
@@ -114,8 +142,12 @@ hal::SonarScan SonarSim::ping(hal::TimeUs t_us, const VehiclePose& v, const std:
     const double nb = rng_.normal(0.0, p.bearing_sigma_deg * kDegToRad);
     const double ne = rng_.normal(0.0, p.elevation_sigma_deg * kDegToRad);
     const double nrad = rng_.normal(0.0, p.radius_sigma_m);
-    add(range + nr, g.bearing_rad + nb, g.elevation_rad + ne, o.radius_m + nrad);
+    add_contact(range + nr, g.bearing_rad + nb, g.elevation_rad + ne, o.radius_m + nrad);
   }
+}
+
+void SonarSim::add_false_contacts() {
+  const SonarParams& p = params_;
   const int n_false = poisson(rng_, p.false_contacts_per_ping);
   const double hh = 0.5 * p.horizontal_fov_deg * kDegToRad;
   const double hv = 0.5 * p.vertical_fov_deg * kDegToRad;
@@ -125,17 +157,169 @@ hal::SonarScan SonarSim::ping(hal::TimeUs t_us, const VehiclePose& v, const std:
     const double bearing = rng_.uniform(-hh, hh);
     const double elevation = rng_.uniform(-hv, hv);
     const double radius = rng_.uniform(p.false_radius_min_m, p.false_radius_max_m);
-    add(fm::sqrt(r2), bearing, elevation, radius);
+    add_contact(fm::sqrt(r2), bearing, elevation, radius);
     ++stats_.false_contacts;
   }
+}
+
+namespace {
+constexpr int kLand = -1, kNone = -2;  // beam owners that are not an obstacle
+
+// Range along a beam at angle delta off the centre direction of a sphere (centre range d, radius
+// r) to its surface, or a negative value when the beam's centre ray misses it.
+double sphere_hit_m(double d, double r, double delta) {
+  const double s = d * fm::sin(delta);
+  const double under = r * r - s * s;
+  if (!(under >= 0.0) || fm::cos(delta) <= 0.0) return -1.0;
+  return d * fm::cos(delta) - fm::sqrt(under);
+}
+
+}  // namespace
+
+// The beam model (docs/sil.md "The beam model"): each beam's first return is the nearest of the
+// land and the obstacles it crosses; an obstacle is seen through the beams it owns (all the
+// beams it crosses, without occlusion), detected with the range-and-size probability, its
+// bearing the mean of those beams and its radius from their angular extent; runs of land beams
+// are the coast's echoes. Draws: per obstacle in the given order as the ideal sonar, then one per
+// coast echo.
+void SonarSim::ping_beams(const VehiclePose& v, const std::vector<TruthObstacle>& obstacles) {
+  const SonarParams& p = params_;
+  const double hh = 0.5 * p.horizontal_fov_deg * kDegToRad;
+  const int n = std::max(1, static_cast<int>(std::ceil(2.0 * hh / (p.beam_width_deg * kDegToRad))));
+  const double bw = 2.0 * hh / n;
+  auto beam_bearing = [&](int k) { return -hh + (k + 0.5) * bw; };
+  beam_range_.assign(static_cast<std::size_t>(n), p.max_range_m + 1.0);
+  beam_owner_.assign(static_cast<std::size_t>(n), kNone);
+  if (p.occlusion || p.coast_returns)
+    for (int k = 0; k < n; ++k) {
+      const double lr = land_range_m(v, v.heading_rad + beam_bearing(k));
+      if (lr <= p.max_range_m) beam_range_[k] = lr, beam_owner_[k] = kLand;
+    }
+  std::vector<SonarGeometry> geo(obstacles.size());
+  auto span = [&](const SonarGeometry& g, int& k0, int& k1) {  // beams whose cone meets the sphere's
+    k0 = std::max(0, static_cast<int>(std::floor((g.bearing_rad - g.half_angle_rad + hh) / bw - 0.5)));
+    k1 = std::min(n - 1, static_cast<int>(std::ceil((g.bearing_rad + g.half_angle_rad + hh) / bw - 0.5)));
+  };
+  // A beam's return from a sphere: where its centre ray meets it; a sphere narrower than a beam
+  // answers in the beam nearest its centre, at its near surface.
+  auto beam_hit = [&](const SonarGeometry& g, double r, int k) {
+    const double hit = sphere_hit_m(g.centre_range_m, r, beam_bearing(k) - g.bearing_rad);
+    if (hit >= 0.0) return hit;
+    const int nearest = static_cast<int>(std::floor((g.bearing_rad + hh) / bw));
+    return k == nearest ? g.surface_range_m : -1.0;
+  };
+  for (std::size_t i = 0; i < obstacles.size(); ++i) {
+    const TruthObstacle& o = obstacles[i];
+    if (!o.position_m.allFinite() || !finite(o.radius_m)) continue;
+    geo[i] = geometry(v, o);
+    if (!geo[i].in_view || !p.occlusion) continue;
+    int k0 = 0, k1 = -1;
+    span(geo[i], k0, k1);
+    for (int k = k0; k <= k1; ++k) {
+      const double hit = beam_hit(geo[i], o.radius_m, k);
+      if (hit >= 0.0 && hit < beam_range_[k]) beam_range_[k] = hit, beam_owner_[k] = static_cast<int>(i);
+    }
+  }
+  for (std::size_t i = 0; i < obstacles.size(); ++i) {
+    const SonarGeometry& g = geo[i];
+    if (!g.in_view) continue;
+    ++stats_.in_view;
+    const TruthObstacle& o = obstacles[i];
+    int k0 = 0, k1 = -1;
+    double near = p.max_range_m + 1.0;
+    span(g, k0, k1);
+    beam_set_.clear();
+    for (int k = k0; k <= k1; ++k) {
+      const double hit = beam_hit(g, o.radius_m, k);
+      if (hit < 0.0 || (p.occlusion ? beam_owner_[k] != static_cast<int>(i) : hit > p.max_range_m)) continue;
+      beam_set_.push_back(k);
+      near = std::min(near, hit);
+    }
+    if (beam_set_.empty()) {
+      ++stats_.occluded;
+      continue;
+    }
+    if (rng_.uniform01() >= detection_probability(near, o.radius_m)) {
+      ++stats_.missed;
+      continue;
+    }
+    ++stats_.detected;
+    double radius = o.radius_m, bearing = g.bearing_rad, range = p.range_to_surface ? near : g.centre_range_m;
+    double nr = 0.0;
+    if (p.radius_from_extent)
+      estimate_from_returns(g, o.radius_m, bw, hh, range, bearing, radius);
+    else
+      nr = rng_.normal(0.0, p.range_sigma_m);
+    const double nb = rng_.normal(0.0, p.bearing_sigma_deg * kDegToRad);
+    const double ne = rng_.normal(0.0, p.elevation_sigma_deg * kDegToRad);
+    const double nrad = p.radius_from_extent ? 0.0 : rng_.normal(0.0, p.radius_sigma_m);
+    add_contact(range + nr, bearing + nb, g.elevation_rad + ne, radius + nrad);
+  }
+  if (p.coast_returns) add_coast_echoes(v, n, bw, hh);
+}
+
+// The contact from the beams an obstacle answered in (beam_set_, in bearing order), each return's
+// range with its own noise (range_sigma_m): the half angle the returns span (the centres of the
+// outermost beams, plus half a beam each side) and the nearest return q give the sphere that
+// fills that angle, r = q sin a / (1 - sin a), centred on the span. A sphere partly hidden, or cut
+// by the edge of the field of view, is seen smaller, as a real sonar sees it.
+void SonarSim::estimate_from_returns(const SonarGeometry& g, double true_radius, double bw, double hh, double& range,
+                                     double& bearing, double& radius) {
+  const SonarParams& p = params_;
+  double near = 1e300;
+  for (int k : beam_set_) {
+    double hit = sphere_hit_m(g.centre_range_m, true_radius, -hh + (k + 0.5) * bw - g.bearing_rad);
+    if (hit < 0.0) hit = g.surface_range_m;
+    near = std::min(near, std::max(p.min_range_m, hit + rng_.normal(0.0, p.range_sigma_m)));
+  }
+  const int first = beam_set_.front(), last = beam_set_.back();
+  const double sa = fm::sin(std::min(0.5 * (last - first + 1) * bw, 1.2));
+  radius = near * sa / (1.0 - sa);
+  bearing = -hh + 0.5 * (first + last + 1) * bw;
+  range = p.range_to_surface ? near : near + radius;
+}
+
+// Runs of adjacent land beams, at most coast_group_beams long, each one echo at the run's mean
+// range and bearing, its radius the half chord of the run; at the vehicle's depth.
+void SonarSim::add_coast_echoes(const VehiclePose& v, int n, double bw, double hh) {
+  const SonarParams& p = params_;
+  for (int k = 0; k < n;) {
+    if (beam_owner_[k] != kLand) {
+      ++k;
+      continue;
+    }
+    int m = 0;
+    double range_sum = 0.0;
+    while (k + m < n && m < p.coast_group_beams && beam_owner_[k + m] == kLand) range_sum += beam_range_[k + m++];
+    const double mean_r = range_sum / m;
+    const double bearing = -hh + (k + 0.5 * m) * bw;
+    k += m;
+    if (rng_.uniform01() >= p.coast_p_detect) continue;
+    const double radius = mean_r * fm::sin(0.5 * m * bw);
+    const double range = p.range_to_surface ? mean_r : mean_r + radius;
+    const double nr = rng_.normal(0.0, p.range_sigma_m);
+    const double nb = rng_.normal(0.0, p.bearing_sigma_deg * kDegToRad);
+    add_contact(range + nr, bearing + nb, -v.pitch_rad, radius);
+    ++stats_.coast_echoes;
+  }
+}
+
+hal::SonarScan SonarSim::ping(hal::TimeUs t_us, const VehiclePose& v, const std::vector<TruthObstacle>& obstacles) {
+  ++stats_.pings;
+  found_.clear();
+  if (beam_model())
+    ping_beams(v, obstacles);
+  else
+    ping_ideal(v, obstacles);
+  add_false_contacts();
   // A sonar reports echoes in range order; when the tracker's limit is hit the farthest go.
-  std::stable_sort(found.begin(), found.end(),
+  std::stable_sort(found_.begin(), found_.end(),
                    [](const hal::SonarContact& a, const hal::SonarContact& b) { return a.range_m < b.range_m; });
   hal::SonarScan scan;
   scan.time_us = t_us;
-  const std::size_t n = std::min(found.size(), hal::kSonarMaxContacts);
-  stats_.dropped_cap += found.size() - n;
-  for (std::size_t i = 0; i < n; ++i) scan.contacts[i] = found[i];
+  const std::size_t n = std::min(found_.size(), hal::kSonarMaxContacts);
+  stats_.dropped_cap += found_.size() - n;
+  for (std::size_t i = 0; i < n; ++i) scan.contacts[i] = found_[i];
   scan.count = static_cast<std::uint8_t>(n);
   return scan;
 }
@@ -172,7 +356,11 @@ hal::HadcpProfile HadcpSim::ping(hal::TimeUs t_us, const VehiclePose& v, const C
   hal::HadcpProfile prof;
   prof.time_us = t_us;
   prof.depth_m = static_cast<float>(v.position_m.z());
-  prof.beam_heading_rad = static_cast<float>(fm::wrap_pi(beam + rng_.normal(0.0, p.heading_sigma_deg * kDegToRad)));
+  // The compass error: the instrument's velocities reach NED through the heading it believes, so
+  // the whole profile turns by the error, and the beam heading it reports is off by as much.
+  const double heading_error = rng_.normal(0.0, p.heading_sigma_deg * kDegToRad);
+  const double ce = fm::cos(heading_error), se = fm::sin(heading_error);
+  prof.beam_heading_rad = static_cast<float>(fm::wrap_pi(beam + heading_error));
   const double r_first = cell_range_m(0), r_last = cell_range_m(p.cell_count - 1);
   for (int i = 0; i < p.cell_count; ++i) {
     const double r = cell_range_m(i);
@@ -194,8 +382,10 @@ hal::HadcpProfile HadcpSim::ping(hal::TimeUs t_us, const VehiclePose& v, const C
       cell.vel_east_mps = static_cast<float>(rng_.uniform(-p.bad_cell_speed_mps, p.bad_cell_speed_mps));
       corr = rng_.uniform(0.0, 0.4);
     } else {
-      cell.vel_north_mps = static_cast<float>(c.x() + du);
-      cell.vel_east_mps = static_cast<float>(c.y() + dv);
+      const double un = c.x() + du, ue = c.y() + dv;
+      const bool turn = p.heading_sigma_deg > 0.0;  // none: the values bit for bit as before the compass error
+      cell.vel_north_mps = static_cast<float>(turn ? ce * un - se * ue : un);
+      cell.vel_east_mps = static_cast<float>(turn ? se * un + ce * ue : ue);
     }
     cell.correlation = static_cast<float>(std::clamp(corr, 0.0, 1.0));
   }

@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include "firmware/core/rng.hpp"
+#include "firmware/world/coast_map.hpp"
 #include "hal/types.hpp"
 #include "sil/sim/truth.hpp"
 
@@ -40,6 +41,24 @@ struct SonarParams {
   // Reported range: to the centre (false, what world::ObstacleTracker expects by default) or to
   // the near surface (true, set ObstacleTrackerConfig::range_to_surface to match).
   bool range_to_surface = false;
+  // --- A real sensor (issue 14, docs/sil.md "The beam model"). Each effect is switched on by the
+  // scenario (`sonar` fields); with all four off (the default for now: docs/sil.md says why) the
+  // sonar is the idealised one above, draw for draw.
+  // The beam model: the sector is cut into beams of beam_width_deg; each beam reports only its
+  // first return, from the coast (the truth coast, sphere-traced) or the nearest obstacle.
+  bool occlusion = false;           // the coast and nearer obstacles hide what lies behind them (off: docs/sil.md)
+  bool coast_returns = false;       // land inside the beam echoes: clutter the tracker rejects by its chart
+  bool radius_from_extent = false;  // radius (and bearing) estimated from the beams an obstacle fills (off: docs)
+  // Detection probability falls with range: p = p_detect / (1 + exp((r - r50) / detect_width_m)),
+  // r the near-surface range, r50 = r50_m * sqrt(radius / r50_radius_m) (the sonar equation: a
+  // sphere's target strength grows as 20 log a, the two-way spreading loss as 40 log R).
+  bool range_size_detection = false;
+  double beam_width_deg = 1.5;
+  double r50_m = 110.0;
+  double r50_radius_m = 5.0;
+  double detect_width_m = 8.0;
+  double coast_p_detect = 0.8;  // per group of beams that see land
+  int coast_group_beams = 4;    // adjacent land beams merged into one echo (a blob of the image)
 };
 
 struct SonarStats {
@@ -48,7 +67,9 @@ struct SonarStats {
   std::uint64_t detected = 0;
   std::uint64_t missed = 0;
   std::uint64_t false_contacts = 0;
-  std::uint64_t dropped_cap = 0;  // contacts beyond hal::kSonarMaxContacts (farthest dropped)
+  std::uint64_t dropped_cap = 0;   // contacts beyond hal::kSonarMaxContacts (farthest dropped)
+  std::uint64_t occluded = 0;      // obstacle-pings in view whose every beam was taken by a nearer return
+  std::uint64_t coast_echoes = 0;  // coast contacts reported (clutter)
 };
 
 // Geometry of one obstacle seen from the vehicle (no noise): body-frame bearing and elevation of
@@ -76,12 +97,35 @@ class SonarSim {
   SonarGeometry geometry(const VehiclePose& vehicle, const TruthObstacle& o) const;
   const SonarParams& params() const { return params_; }
   const SonarStats& stats() const { return stats_; }
+  // The truth coast the beams hit (nullptr: open water). It must outlive the sonar.
+  void set_coast(const world::CoastMap* coast) { coast_ = coast; }
+  // Detection probability of a target of this radius whose near surface is at this range.
+  double detection_probability(double surface_range_m, double radius_m) const;
+  // Range along the horizontal beam at NED bearing `bearing` to the first land (sphere tracing
+  // the truth coast's distance field), or a value > max_range_m when there is none.
+  double land_range_m(const VehiclePose& v, double bearing) const;
 
  private:
+  bool beam_model() const { return params_.occlusion || params_.coast_returns || params_.radius_from_extent; }
+  void ping_ideal(const VehiclePose& v, const std::vector<TruthObstacle>& obstacles);
+  void ping_beams(const VehiclePose& v, const std::vector<TruthObstacle>& obstacles);
+  void add_contact(double range, double bearing, double elevation, double radius);
+  void add_false_contacts();
+  void add_coast_echoes(const VehiclePose& v, int beams, double beam_width_rad, double half_fov_rad);
+  void estimate_from_returns(const SonarGeometry& g, double true_radius, double beam_width_rad, double half_fov_rad,
+                             double& range, double& bearing, double& radius);
+
   SonarParams params_;
+  const world::CoastMap* coast_ = nullptr;
   Pcg32 rng_;
   SonarStats stats_{};
   std::vector<hal::SonarContact> found_;  // per-ping scratch, kept to avoid reallocating
+  // Beam model scratch: per beam, the first return's range and its owner (obstacle index, or
+  // kLand / kNone).
+  std::vector<double> beam_range_;
+  std::vector<int> beam_owner_;
+  std::vector<int> beam_set_;            // the beams one obstacle answered in
+  std::vector<Eigen::Vector2d> points_;  // their returns (x forward, y starboard)
 };
 
 // ---- Horizontal ADCP -------------------------------------------------------------------------
@@ -107,7 +151,10 @@ struct HadcpParams {
   // correlation uniform in [0, 0.4] (below the firmware's acceptance threshold of 0.5).
   double bad_cell_probability = 0.0;
   double bad_cell_speed_mps = 2.0;
-  double heading_sigma_deg = 0.0;  // compass error on the reported beam heading
+  // Compass error on the reported beam heading; the profile is rotated into NED with it, so the
+  // velocities turn by it too. A vehicle AHRS's class is ~1 deg (scenario `hadcp.heading_sigma_deg`);
+  // 0 by default for now (docs/sil.md).
+  double heading_sigma_deg = 0.0;
 };
 
 struct HadcpStats {

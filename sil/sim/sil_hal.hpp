@@ -61,6 +61,7 @@ class SilSonar final : public hal::Sonar {
   bool update(hal::TimeUs now_us, const VehiclePose& truth, const std::vector<TruthObstacle>& obstacles);
   bool poll(hal::SonarScan& out) override { return queue_.pop(out) == Status::Ok; }
   const SonarSim& sim() const { return sim_; }
+  void set_coast(const world::CoastMap* coast) { sim_.set_coast(coast); }  // the truth coast the beams hit
   std::uint64_t dropped_scans() const { return queue_.dropped(); }
 
  private:

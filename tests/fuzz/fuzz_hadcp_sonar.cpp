@@ -241,7 +241,8 @@ void sonar_record(ByteReader& in, const hal::NavEstimate& nav) {
     const std::uint64_t counted = std::uint64_t{a.contacts_used - b.contacts_used} +
                                   (a.rejected_not_finite - b.rejected_not_finite) +
                                   (a.rejected_range - b.rejected_range) + (a.rejected_radius - b.rejected_radius) +
-                                  (a.rejected_volume - b.rejected_volume) + (a.rejected_full - b.rejected_full) +
+                                  (a.rejected_volume - b.rejected_volume) + (a.rejected_coast - b.rejected_coast) +
+                                  (a.rejected_full - b.rejected_full) +
                                   (a.rejected_numeric - b.rejected_numeric);
     FUZZ_CHECK(counted >= scan.count);  // a contact may be counted twice (a failed merge), never zero times
   }

@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 
 #include "firmware/core/fmath.hpp"
+#include "firmware/world/coast_map.hpp"
 #include "firmware/world/obstacle_tracker.hpp"
 #include "hal/types.hpp"
 #include "sil/sim/sensors.hpp"
@@ -37,8 +38,16 @@ VehiclePose pose(double n, double e, double d, double heading, double pitch = 0.
   return v;
 }
 
-SonarParams noiseless_sonar() {
+// The idealised sonar (the beam model's four effects off): the tests of the geometry, the noise
+// and the clutter statistics below were written for it and hold for it draw for draw.
+SonarParams ideal_sonar() {
   SonarParams p;
+  p.occlusion = p.coast_returns = p.radius_from_extent = p.range_size_detection = false;
+  return p;
+}
+
+SonarParams noiseless_sonar() {
+  SonarParams p = ideal_sonar();
   p.p_detect = 1.0;
   p.range_sigma_m = 0.0;
   p.bearing_sigma_deg = 0.0;
@@ -83,6 +92,119 @@ double pearson(const std::vector<double>& a, const std::vector<double>& b) {
 }  // namespace
 
 TEST_GROUP(Sonar){};
+
+// ---- The beam model (docs/sil.md "The beam model") -------------------------------------------
+
+namespace {
+rdv::world::CoastMap g_chart;  // large: static storage
+std::uint8_t g_water[200 * 200];
+
+// A 2 km x 2 km chart of 10 m cells, water but for a wall of land north of `wall_north_m`.
+const rdv::world::CoastMap& wall_chart(double wall_north_m) {
+  for (int r = 0; r < 200; ++r)
+    for (int c = 0; c < 200; ++c) g_water[r * 200 + c] = (2000.0 - (r + 0.5) * 10.0) < wall_north_m ? 255 : 0;
+  rdv::hal::MapView v;
+  v.water = g_water;
+  v.rows = v.cols = 200;
+  v.cell_m = 10.0f;
+  v.origin_north_m = 2000.0;
+  v.origin_east_m = 0.0;
+  CHECK(g_chart.init(v) == rdv::Status::Ok);
+  return g_chart;
+}
+
+SonarParams beam_sonar() {  // the beam model with occlusion and the radius from the returns; noise and clutter off
+  SonarParams p;
+  p.occlusion = p.radius_from_extent = true;
+  p.p_detect = 1.0;
+  p.range_size_detection = false;
+  p.range_sigma_m = p.bearing_sigma_deg = p.elevation_sigma_deg = p.radius_sigma_m = 0.0;
+  p.false_contacts_per_ping = 0.0;
+  p.coast_returns = false;
+  return p;
+}
+}  // namespace
+
+TEST(Sonar, ANearerObstacleHidesTheOneBehindItAndOcclusionOffShowsBoth) {
+  const std::vector<TruthObstacle> obs = {obstacle(0, 600, 500, 50, 20), obstacle(1, 560, 500, 50, 6)};
+  SonarSim s(beam_sonar(), 1);
+  const hal::SonarScan a = s.ping(0, pose(500, 500, 50, 0.0), {obs[0]});
+  LONGS_EQUAL(1, a.count);
+  SonarSim hidden(beam_sonar(), 1);
+  const std::vector<TruthObstacle> behind = {obstacle(0, 600, 500, 50, 6), obstacle(1, 560, 500, 50, 20)};
+  const hal::SonarScan b = hidden.ping(0, pose(500, 500, 50, 0.0), behind);
+  LONGS_EQUAL(1, b.count);  // the small one 100 m ahead is behind the big one 60 m ahead
+  DOUBLES_EQUAL(60.0, b.contacts[0].range_m, 1.0);
+  LONGS_EQUAL(1, hidden.stats().occluded);
+  SonarParams off = beam_sonar();
+  off.occlusion = false;
+  SonarSim both(off, 1);
+  LONGS_EQUAL(2, both.ping(0, pose(500, 500, 50, 0.0), behind).count);
+}
+
+TEST(Sonar, TheCoastHidesAnObstacleBehindItAndEchoesAsClutter) {
+  const rdv::world::CoastMap& chart = wall_chart(1000.0);  // land from 1000 m north on
+  SonarParams p = beam_sonar();
+  p.coast_returns = true;
+  p.coast_p_detect = 1.0;
+  SonarSim s(p, 2);
+  s.set_coast(&chart);
+  const hal::SonarScan scan = s.ping(0, pose(920, 500, 50, 0.0), {obstacle(0, 1040, 500, 50, 10)});
+  CHECK(scan.count > 0);
+  LONGS_EQUAL(1, s.stats().occluded);
+  LONGS_EQUAL(scan.count, s.stats().coast_echoes);  // everything seen is the coast
+  // The firmware's tracker rejects every one of them by its chart (it has the same map).
+  rdv::world::ObstacleTracker tracker;
+  rdv::world::OperatingVolume vol;
+  vol.north_max_m = vol.east_max_m = 2000.0f;
+  CHECK(tracker.init(rdv::world::ObstacleTrackerConfig{}, vol) == rdv::Status::Ok);
+  tracker.set_chart(&chart);
+  hal::NavEstimate nav;
+  nav.north_m = 920.0f;
+  nav.east_m = 500.0f;
+  nav.depth_m = 50.0f;
+  nav.valid = true;
+  CHECK(tracker.update(scan, nav) == rdv::Status::Ok);
+  LONGS_EQUAL(scan.count, tracker.stats().rejected_coast);
+  LONGS_EQUAL(0, tracker.stats().tracks_started);
+  // Without the chart the echoes would start tracks: the check is what keeps them out.
+  rdv::world::ObstacleTracker blind;
+  CHECK(blind.init(rdv::world::ObstacleTrackerConfig{}, vol) == rdv::Status::Ok);
+  CHECK(blind.update(scan, nav) == rdv::Status::Ok);
+  CHECK(blind.stats().tracks_started > 0);
+}
+
+TEST(Sonar, TheRadiusComesFromTheReturnsNotFromTheTruth) {
+  SonarParams p = beam_sonar();
+  p.range_sigma_m = 0.5;  // per-beam range noise: the fit is not exact
+  SonarSim s(p, 3);
+  Moments err;
+  for (int i = 0; i < 200; ++i) {
+    const double r = 5.0 + 0.2 * i;  // 5..45 m at 80 m
+    const hal::SonarScan scan = s.ping(0, pose(500, 500, 50, 0.0), {obstacle(0, 580 + r, 500, 50, r)});
+    LONGS_EQUAL(1, scan.count);
+    err.add(scan.contacts[0].radius_m - r);
+    DOUBLES_EQUAL(0.0, scan.contacts[0].bearing_rad, 0.03);
+    DOUBLES_EQUAL(80.0 + r, scan.contacts[0].range_m, 0.1 * r + 2.0);
+  }
+  CHECK(std::fabs(err.mean()) < 1.5);  // unbiased to a beam's footprint
+  CHECK(err.sd() > 0.01);              // and estimated: the truth would have no error at all
+  CHECK(err.sd() < 3.0);
+}
+
+TEST(Sonar, DetectionFallsWithRangeAndLaterForBiggerTargets) {
+  SonarParams p;
+  p.range_size_detection = true;
+  SonarSim s(p, 4);
+  const double p_near = s.detection_probability(40.0, 5.0), p_r50 = s.detection_probability(p.r50_m, 5.0);
+  CHECK(p_near > 0.85 * p.p_detect);
+  DOUBLES_EQUAL(0.5 * p.p_detect, p_r50, 1e-9);
+  CHECK(s.detection_probability(p.r50_m, 20.0) > 0.9 * p.p_detect);  // r50 doubles for 4x the radius
+  CHECK(s.detection_probability(p.r50_m + 30.0, 5.0) < 0.1);
+  p.range_size_detection = false;
+  SonarSim flat(p, 4);
+  DOUBLES_EQUAL(p.p_detect, flat.detection_probability(p.r50_m + 30.0, 5.0), 0.0);
+}
 
 TEST(Sonar, DetectsInFieldOfViewNotBehindNorOutside) {
   SonarSim s(noiseless_sonar(), 1);
@@ -243,6 +365,7 @@ TEST_GROUP(Hadcp){};
 
 TEST(Hadcp, CellRangesAndPositionsAlongTheBeam) {
   HadcpParams p;
+  p.heading_sigma_deg = 0.0;  // the geometry with the true heading
   p.noise_fraction = 0.0;
   p.noise_floor_mps = 0.0;
   p.mount_angle_deg = 90.0;  // starboard-looking
@@ -273,8 +396,32 @@ TEST(Hadcp, CellRangesAndPositionsAlongTheBeam) {
   DOUBLES_EQUAL(88.0, prof.cells[21].range_m, 1e-5);  // last cell centre ~90 m
 }
 
+// The compass error turns the whole profile: each cell's velocity is the true current rotated by
+// the ping's heading error, whose spread is heading_sigma_deg; the reported beam heading carries it.
+TEST(Hadcp, TheHeadingErrorTurnsTheProfile) {
+  HadcpParams p;
+  p.heading_sigma_deg = 1.0;
+  p.noise_fraction = p.noise_floor_mps = 0.0;
+  p.bad_cell_probability = 0.0;
+  HadcpSim h(p, 9);
+  const Eigen::Vector3d c(0.5, 0.0, 0.0);
+  const CurrentFn uniform = [&](double, double, double, double) { return c; };
+  Moments turn;
+  for (int i = 0; i < 2000; ++i) {
+    const hal::HadcpProfile prof = h.ping(static_cast<hal::TimeUs>(i) * 4000000u, pose(0, 0, 50, 0.0), uniform);
+    const double a0 = std::atan2(prof.cells[0].vel_east_mps, prof.cells[0].vel_north_mps);
+    const double a1 = std::atan2(prof.cells[p.cell_count - 1].vel_east_mps, prof.cells[p.cell_count - 1].vel_north_mps);
+    DOUBLES_EQUAL(a0, a1, 1e-6);                     // one error per ping, the whole profile
+    DOUBLES_EQUAL(a0, prof.beam_heading_rad, 1e-5);  // beam ahead: the same error on the heading
+    turn.add(a0);
+  }
+  DOUBLES_EQUAL(0.0, turn.mean(), 4.0 * p.heading_sigma_deg * kDeg / std::sqrt(2000.0));
+  DOUBLES_EQUAL(p.heading_sigma_deg * kDeg, turn.sd(), 0.1 * p.heading_sigma_deg * kDeg);
+}
+
 TEST(Hadcp, NoiseIsHalfAPercentOfSpeedPlusFloor) {
   HadcpParams p;
+  p.heading_sigma_deg = 0.0;  // the velocity noise alone
   HadcpSim h(p, 2);
   const Eigen::Vector3d c(0.3, 0.4, 0.0);  // 0.5 m/s
   const CurrentFn uniform = [&](double, double, double, double) { return c; };
