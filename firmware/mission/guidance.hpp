@@ -42,6 +42,7 @@ class Guidance {
   // How far along the followed path the vehicle is (its nearest point), m.
   float along_m() const { return count_ > 0 ? arc_[count_ - 1] - remaining_m_ : 0.0f; }
   const Vec3f& target_m() const { return target_m_; }
+  const Vec3f& loiter_centre_m() const { return centre_m_; }  // of the circle being loitered
   float hold_radius_m() const { return config_.hold_radius_m; }
   float speed_mps() const { return config_.speed_mps; }
 

@@ -221,6 +221,11 @@ void Mission::fly_accepted_path(float now_s) {
   transit_ = TransitMode::Follow;
 }
 
+// The loiter circle is centred on the vehicle, unless that circle would cross the coast or leave
+// the volume (a cancelled follower 20 m off a skerry ran aground on its circle: tight-window set,
+// docs/planner.md): then the centre moves up the coast's distance field until the circle keeps
+// point_clearance_m (move_off_coast), and when no such centre is found the vehicle holds where it
+// is, which the path it flew kept clear.
 void Mission::go_loiter(const Vec3f& pos) {
   state_ = MissionState::Loiter;
   planner_.clear_current();
@@ -228,7 +233,33 @@ void Mission::go_loiter(const Vec3f& pos) {
   loiter_centre_ = Vec3f(pos.x(), pos.y(), config_.loiter_centre_m.z());
   loiter_holding_ = false;
   last_loiter_check_s_ = -1e9f;
-  guidance_.loiter(loiter_centre_, config_.loiter_radius_m);
+  const float radius = config_.loiter_radius_m;
+  if (!placeable(loiter_centre_, radius) && !move_off_coast(loiter_centre_, radius)) {
+    loiter_centre_ = Vec3f(pos.x(), pos.y(), config_.loiter_centre_m.z());
+    loiter_holding_ = true;
+    guidance_.hold(loiter_centre_);
+    return;
+  }
+  guidance_.loiter(loiter_centre_, radius);
+}
+
+// Steps `centre` along the coast distance field's gradient (central differences, 5 m) by what the
+// circle lacks, at most kMaxSteps times; true once the circle is placeable.
+bool Mission::move_off_coast(Vec3f& centre, float radius) const {
+  constexpr int kMaxSteps = 8;
+  constexpr float kH = 5.0f;
+  if (!coast_.ready()) return false;
+  for (int i = 0; i < kMaxSteps; ++i) {
+    const float gn = coast_.clearance_m(centre.x() + kH, centre.y()) - coast_.clearance_m(centre.x() - kH, centre.y());
+    const float ge = coast_.clearance_m(centre.x(), centre.y() + kH) - coast_.clearance_m(centre.x(), centre.y() - kH);
+    const float g = std::sqrt(gn * gn + ge * ge);
+    if (!(g > 1e-3f)) return false;  // flat (or unanswerable): no way up
+    const float lack = radius + config_.point_clearance_m - coast_.clearance_m(centre.x(), centre.y()) + 1.0f;
+    centre.x() += gn / g * std::max(lack, 1.0f);
+    centre.y() += ge / g * std::max(lack, 1.0f);
+    if (placeable(centre, radius)) return true;
+  }
+  return false;
 }
 
 // Moves `centre` straight away from each tracked obstacle whose forecast over the next

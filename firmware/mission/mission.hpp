@@ -125,6 +125,7 @@ class Mission {
   // Transit's steps.
   bool finish_replan(const Vec3f& pos, float now_s);
   bool window_closed(const Vec3f& pos, float now_s);
+  bool move_off_coast(Vec3f& centre, float radius) const;
   bool arrived(const Vec3f& pos, float now_s);
   void check_path(float now_s);
   void replan_on_trigger(const Vec3f& pos, float now_s);

@@ -243,7 +243,9 @@ TEST(MissionWindow, ANewRendezvousWhileWaitingIsPlannedFor) {
 world::CoastMap g_lagoon;
 std::uint8_t g_lagoon_raster[150 * 150];
 
-TEST(MissionWindow, APointThatCannotBeReachedByWaterIsCancelledWithThatReason) {
+// 1.5 km of 10 m cells; a ring of land (150 m thick) around a 400 m square lagoon, north and
+// east 550..950 m.
+void init_lagoon() {
   std::memset(g_lagoon_raster, 255, sizeof g_lagoon_raster);
   for (int r = 40; r < 110; ++r)
     for (int c = 40; c < 110; ++c)
@@ -254,6 +256,10 @@ TEST(MissionWindow, APointThatCannotBeReachedByWaterIsCancelledWithThatReason) {
   v.cell_m = 10.0f;
   v.origin_north_m = 1500.0;
   CHECK(g_lagoon.init(v) == Status::Ok);
+}
+
+TEST(MissionWindow, APointThatCannotBeReachedByWaterIsCancelledWithThatReason) {
+  init_lagoon();
   Window w(MissionConfig{}.replan_iterations, g_lagoon);
   const Vec3f in_lagoon(745.0f, 755.0f, 50.0f);
   w.mission.on_request(request(1, Vec3f(1300.0f, 750.0f, 50.0f), 1000.0f), 0.0f);
@@ -268,6 +274,25 @@ TEST(MissionWindow, APointThatCannotBeReachedByWaterIsCancelledWithThatReason) {
   CHECK(w.sent[0].type == comms::MessageType::Cancel);
   CHECK(w.sent[0].cancel.reason == comms::CancelReason::PointUnreachable);
   LONGS_EQUAL(0, g_planner.optimizer().evaluations());
+}
+
+// The same lagoon, the follower 50 m off its south shore: cancelled, it loiters on a circle moved
+// clear of the coast (the whole circle keeps point_clearance_m), not on one centred on itself,
+// which would cross the shore. In a lagoon too small for any circle, it holds where it is.
+TEST(MissionWindow, ACancelledFollowerNearTheCoastLoitersClearOfIt) {
+  init_lagoon();
+  Window w(MissionConfig{}.replan_iterations, g_lagoon);
+  const Vec3f near_shore(600.0f, 755.0f, 50.0f);  // the shore is at north 550 m
+  w.mission.on_request(request(1, Vec3f(1300.0f, 750.0f, 50.0f), 1000.0f), 0.0f);
+  w.mission.tick(at(near_shore), 0.0f);
+  while (g_planner.planning()) (void)g_planner.slice();
+  w.mission.tick(at(near_shore), 1.0f);
+  CHECK(w.mission.state() == MissionState::Loiter);
+  CHECK(g_guidance.mode() == GuidanceMode::Loiter);
+  const Vec3f c = g_guidance.loiter_centre_m();
+  const MissionConfig mc;
+  CHECK(g_lagoon.clearance_m(c.x(), c.y()) >= mc.loiter_radius_m + mc.point_clearance_m);
+  CHECK(c.x() > near_shore.x());  // moved away from the shore
 }
 
 // ---------------------------------------------------------------------------------------------
