@@ -77,6 +77,13 @@ Status VehicleApp::init(const AppConfig& config) {
     log(hal::LogLevel::Error, "app", line.c_str());
     return s;
   }
+  // Fail closed (docs/security.md): a link with no key talks only under the development flag.
+  if (link_.refuses_all()) {
+    log(hal::LogLevel::Error, "app", "modem link: no key: every frame is refused");
+  } else if (link_config.authenticator == nullptr) {
+    log(hal::LogLevel::Warn, "app",
+        "INSECURE: modem link without a key: frames are not authenticated (development only)");
+  }
   ready_ = true;
   log(hal::LogLevel::Info, "app", "init complete");
   return Status::Ok;

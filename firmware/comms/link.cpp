@@ -168,7 +168,7 @@ Status Link::encode_sealed(const Message& m, std::uint8_t destination_id, hal::M
 }
 
 Result<std::uint32_t> Link::send(const Message& message, std::uint8_t destination_id, hal::TimeUs now_us) {
-  if (!configured_) return Status::NotReady;
+  if (!configured_ || refuses_all()) return Status::NotReady;  // fail closed: no key, no frame
   if (message.type == MessageType::Ack || destination_id == config_.own_id) {
     return Status::InvalidArgument;
   }
@@ -352,6 +352,10 @@ void Link::handle_frame(const hal::ModemFrame& frame) {
   // Order (docs/security.md): length, version, CRC (channel errors), then the tag (forgery),
   // and only then the payload is parsed and the counter compared with the replay window, so a
   // forged frame is counted as one whatever it holds and never moves a window.
+  if (refuses_all()) {  // fail closed: without a key nothing is accepted (nor acknowledged)
+    ++counters_.rejected_no_key;
+    return;
+  }
   const FrameError envelope = check_envelope(frame);
   if (envelope != FrameError::None) {
     ++counters_.rejected[static_cast<std::size_t>(envelope)];

@@ -17,8 +17,10 @@
 namespace rdv::comms {
 
 // The MAC hook (comms::SipHashAuthenticator, firmware/comms/authenticator.hpp): computes the
-// tag over bytes [0, kMacCoveredBytes) of an encoded frame. Without one, tags are sent as zero
-// and a received non-zero tag is rejected as BadTag.
+// tag over bytes [0, kMacCoveredBytes) of an encoded frame. Without one the link fails closed:
+// it refuses every received frame (rejected_no_key) and sends nothing, unless
+// LinkConfig::insecure_no_auth says otherwise (then tags are sent as zero and a received
+// non-zero tag is rejected as BadTag).
 class FrameAuthenticator {
  public:
   virtual std::uint64_t tag(const std::uint8_t* bytes, std::size_t length) = 0;
@@ -41,6 +43,9 @@ struct LinkConfig {
   // stored reservation overrides it whenever it is higher (a counter is never reused).
   std::uint32_t first_counter = 1;
   FrameAuthenticator* authenticator = nullptr;
+  // Development only: without an authenticator, talk unauthenticated (zero tags) instead of
+  // refusing every frame. Ignored when an authenticator is set.
+  bool insecure_no_auth = false;
   // Non-volatile link state (counter reservation + replay windows) in record `record_key`, so a
   // restart neither reuses a counter nor accepts a replay of a frame from before it. Null: RAM
   // only (tests, a link that never restarts).
@@ -78,12 +83,14 @@ struct LinkCounters {
   std::uint32_t counter_unreserved = 0;   // a frame refused: its counter is not durably reserved
   std::uint32_t records_stored = 0;       // non-volatile link records written
   std::uint32_t record_store_failed = 0;  // MissionData::store refused (retried next poll)
+  // A frame refused because the link has no key (no authenticator, not insecure_no_auth).
+  std::uint32_t rejected_no_key = 0;
   std::uint32_t forged() const { return rejected[static_cast<std::size_t>(FrameError::BadTag)]; }
   std::uint32_t corrupted() const { return rejected[static_cast<std::size_t>(FrameError::BadCrc)]; }
   std::uint32_t rejected_total() const {
     std::uint32_t n = 0;
     for (std::uint32_t r : rejected) n += r;
-    return n;
+    return n + rejected_no_key;
   }
 };
 
@@ -129,7 +136,7 @@ class Link {
 
   // Queues a message for `destination_id` (kBroadcastId: sent once, never acknowledged).
   // Request/Proceed/Cancel to a unicast id are resent until acknowledged. Returns the frame
-  // counter, or: NotReady, InvalidArgument (Ack type, own id as destination), OutOfRange /
+  // counter, or: NotReady (also: no key and not insecure_no_auth), InvalidArgument (Ack type, own id as destination), OutOfRange /
   // NotFinite (a field the frame cannot carry), Full (no tx slot, or counter exhausted).
   [[nodiscard]] Result<std::uint32_t> send(const Message& message, std::uint8_t destination_id, hal::TimeUs now_us);
 
@@ -145,6 +152,8 @@ class Link {
   std::uint32_t next_counter() const { return next_counter_; }
   // Exclusive bound of the counters durably reserved (2^32 without a store).
   std::uint64_t counter_limit() const { return counter_limit_; }
+  // Configured with no authenticator and without insecure_no_auth: every frame is refused.
+  bool refuses_all() const { return config_.authenticator == nullptr && !config_.insecure_no_auth; }
   std::size_t frames_pending() const;  // data frames not yet done
   std::size_t acks_pending() const { return acks_.size(); }
 

@@ -410,8 +410,14 @@ LoadResult load_scenario_text(const std::string& text, const std::string& path) 
         static_cast<std::uint8_t>(mo.integer("max_retries", s.firmware.link.max_retries, 0, 255));
     // Keys are configuration, never in source: the pre-shared key comes from a key file the
     // scenario names (the shipped ones: scenarios/keys/), or inline (tests).
+    // Fail closed (docs/security.md): a scenario that names no key gets scenario 4's key file;
+    // only insecure_no_key flies without one (development only, loud in the log).
     s.link_key_hex = mo.text("link_key", "");
-    const std::string key_file = mo.text("link_key_file", "");
+    s.insecure_no_key = mo.boolean("insecure_no_key", false);
+    if (s.insecure_no_key && (!s.link_key_hex.empty() || mo.has("link_key_file")))
+      throw ScenarioError("modem.insecure_no_key", "flies with no key: give it without link_key and link_key_file");
+    const bool default_key = s.link_key_hex.empty() && !s.insecure_no_key;
+    const std::string key_file = mo.text("link_key_file", default_key ? "scenarios/keys/dev-link.key" : "");
     if (!s.link_key_hex.empty() && !key_file.empty())
       throw ScenarioError("modem.link_key_file", "give link_key or link_key_file, not both");
     if (!key_file.empty()) s.link_key_hex = read_key_file(key_file, s.file);

@@ -77,8 +77,9 @@ struct Scenario {
   sim::ModemChannelParams modem;
   app::AppConfig firmware;  // planner (algorithm, budget), limits, weights, mission, link, tracker
   std::string algorithm = "de";
-  std::string link_key_hex;  // 32 hex digits: the pre-shared SipHash-2-4 key of both vehicles (issue 7)
-  sim::FaultParams faults;   // injected faults (issue 7; docs/reliability.md); none by default
+  std::string link_key_hex;      // 32 hex digits: the pre-shared SipHash-2-4 key of both vehicles (issue 7)
+  bool insecure_no_key = false;  // modem.insecure_no_key: no key, the link unauthenticated (development)
+  sim::FaultParams faults;       // injected faults (issue 7; docs/reliability.md); none by default
 };
 
 struct LoadResult {

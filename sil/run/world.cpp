@@ -130,6 +130,7 @@ bool build_firmware(World& w, const Scenario& s, const RunOptions& opt, std::str
     }
     w.config.link.authenticator = &w.follower_auth;
   }
+  w.config.link.insecure_no_auth = s.insecure_no_key;  // else no key: the link refuses every frame
   Status init_status;
   if (!opt.vehicle.command.empty()) {  // the firmware in a vehicle program (vehicle_link.hpp)
     w.remote = std::make_unique<RemoteVehicle>(opt.vehicle, *w.truth_coast, w.config);
@@ -159,6 +160,7 @@ bool build_firmware(World& w, const Scenario& s, const RunOptions& opt, std::str
   leader_cfg.own_id = kLeaderId;
   leader_cfg.store = nullptr;
   if (!s.link_key_hex.empty()) leader_cfg.authenticator = &w.leader_auth;
+  leader_cfg.insecure_no_auth = s.insecure_no_key;
   (void)w.leader_link->configure(leader_cfg);
   return true;
 }

@@ -4,6 +4,7 @@
 // frames; one of the rules of tests/mutations.txt (scripts/mutation-probe.sh).
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 
 #include "firmware/app/vehicle_app.hpp"
@@ -41,7 +42,13 @@ struct Autopilot final : hal::Autopilot {
   void command(const hal::AutopilotSetpoint&) override {}
 };
 struct Log final : hal::LogSink {
-  void write(hal::LogLevel, const char*, const char*) override {}
+  int no_key_errors = 0;      // Error lines saying the link has no key
+  int insecure_warnings = 0;  // Warn lines saying INSECURE
+  void write(hal::LogLevel level, const char*, const char* text) override {
+    if (level == hal::LogLevel::Error && std::strstr(text, "no key: every frame is refused") != nullptr)
+      ++no_key_errors;
+    if (level == hal::LogLevel::Warn && std::strstr(text, "INSECURE") != nullptr) ++insecure_warnings;
+  }
 };
 struct Data final : hal::MissionData {
   std::uint8_t water[kSide * kSide];
@@ -139,4 +146,25 @@ TEST(AppNavigation, ANonFiniteEstimateIsRefusedAndTheLastGoodOneStays) {
   g_nav.est.north_m = 420.0;
   run_frames(1);
   DOUBLES_EQUAL(420.0, g_app.nav().north_m, 0.0);
+}
+
+// Fail closed (docs/security.md): the app says at init that a keyless link refuses every frame,
+// and says INSECURE when the development flag makes it talk unauthenticated.
+TEST(AppNavigation, InitSaysTheLinkHasNoKeyOrIsInsecure) {
+  app::AppConfig c;
+  c.planner.limits.depth_max_m = 200.0f;
+  c.mission.volume_max_m = Vec3f(1000.0f, 1000.0f, 200.0f);
+  c.mission.loiter_centre_m = Vec3f(500.0f, 500.0f, 20.0f);
+  c.mission.loiter_radius_m = 50.0f;
+  g_log = Log{};
+  CHECK(g_app.init(c) == Status::Ok);
+  LONGS_EQUAL(1, g_log.no_key_errors);
+  LONGS_EQUAL(0, g_log.insecure_warnings);
+  CHECK_TRUE(g_app.link().refuses_all());
+  c.link.insecure_no_auth = true;
+  g_log = Log{};
+  CHECK(g_app.init(c) == Status::Ok);
+  LONGS_EQUAL(0, g_log.no_key_errors);
+  LONGS_EQUAL(1, g_log.insecure_warnings);
+  CHECK_FALSE(g_app.link().refuses_all());
 }

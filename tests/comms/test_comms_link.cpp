@@ -31,6 +31,7 @@ LinkConfig follower_config(std::uint8_t max_retries = 3) {
   c.retry_interval_us = kRetryUs;
   c.max_retries = max_retries;
   c.first_counter = 1;
+  c.insecure_no_auth = true;  // these tests mean an unauthenticated link (LinkNoKey: the default)
   return c;
 }
 
@@ -254,6 +255,52 @@ TEST(LinkSend, ConfigurationIsValidated) {
   c = follower_config();
   c.first_counter = 0;
   CHECK(other.configure(c) == Status::InvalidArgument);
+}
+
+// ------------------------------------------------------------------------------------------------
+// Fail closed (docs/security.md): no authenticator and no insecure_no_auth: nothing in, nothing out.
+TEST_GROUP(LinkNoKey) {
+  FakeModem modem;
+  Link link{modem};
+  void setup() override {
+    LinkConfig c = follower_config();
+    c.insecure_no_auth = false;
+    CHECK(link.configure(c) == Status::Ok);
+  }
+};
+
+TEST(LinkNoKey, EveryFrameIsRefusedAndCountedNothingSent) {
+  CHECK_TRUE(link.refuses_all());
+  modem.inbox.push_back(from_leader(Message::of(a_request()), 100));
+  modem.inbox.push_back(ack_from_leader(1, 101));
+  hal::ModemFrame bad = from_leader(Message::of(a_request()), 102);
+  bad.bytes[3] ^= 0x01;  // a corrupted frame is refused for the missing key first
+  modem.inbox.push_back(bad);
+  link.poll(0);
+  ReceivedMessage r;
+  CHECK_FALSE(link.receive(r));
+  UNSIGNED_LONGS_EQUAL(3, link.counters().rejected_no_key);
+  UNSIGNED_LONGS_EQUAL(3, link.counters().rejected_total());
+  UNSIGNED_LONGS_EQUAL(0, link.counters().received);
+  UNSIGNED_LONGS_EQUAL(0, link.counters().corrupted());
+  CHECK(link.send(Message::of(a_proceed()), kLeader, 0).status() == Status::NotReady);
+  for (int i = 0; i < 5; ++i) link.poll(static_cast<hal::TimeUs>(i) * kRetryUs);
+  LONGS_EQUAL(0, modem.sent.size());
+  UNSIGNED_LONGS_EQUAL(0, link.counters().sent);
+}
+
+TEST(LinkNoKey, TheInsecureFlagTalksUnauthenticated) {
+  Link insecure{modem};
+  CHECK(insecure.configure(follower_config()) == Status::Ok);
+  CHECK_FALSE(insecure.refuses_all());
+  modem.inbox.push_back(from_leader(Message::of(a_request()), 100));
+  insecure.poll(0);
+  ReceivedMessage r;
+  CHECK_TRUE(insecure.receive(r));
+  CHECK(insecure.send(Message::of(a_proceed()), kLeader, 0).ok());
+  insecure.poll(1);
+  UNSIGNED_LONGS_EQUAL(0, insecure.counters().rejected_no_key);
+  UNSIGNED_LONGS_EQUAL(2, modem.sent.size());  // the ack, then the proceed
 }
 
 // ------------------------------------------------------------------------------------------------

@@ -195,6 +195,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   cfg.own_id = kOwnId;
   cfg.retry_interval_us = 2'000'000;
   cfg.max_retries = 2;
+  cfg.insecure_no_auth = true;  // link A: unauthenticated; B: keyed; C: resumes a record
   g_modem_a.reset();
   g_modem_b.reset();
   g_modem_c.reset();

@@ -119,6 +119,7 @@ void frame_seeds() {
   Link link(modem);
   LinkConfig cfg;
   cfg.own_id = 2;
+  cfg.insecure_no_auth = true;
   cfg.store = &store;
   cfg.first_counter = 1000;
   if (link.configure(cfg) != Status::Ok) std::exit(1);

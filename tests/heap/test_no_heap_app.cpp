@@ -150,6 +150,7 @@ app::VehicleApp g_app(app::VehicleHal{g_clock, g_nav, g_sonar, g_hadcp, g_modem,
 
 app::AppConfig config_for(plan::Algorithm a) {
   app::AppConfig c;
+  c.link.insecure_no_auth = true;  // the test's leader sends untagged frames
   c.planner.optimizer.algorithm = a;
   c.planner.optimizer.seed = 11;
   c.planner.evaluations_per_slice = 1000;

@@ -52,6 +52,7 @@ struct Bench {
       : ctx(p, 42), faulty(inner, ctx, kLeader, kFollower), link(faulty) {
     comms::LinkConfig c;
     c.own_id = kFollower;
+    c.insecure_no_auth = !with_key;  // the unkeyed bench means an unauthenticated link
     if (with_key) {
       CHECK(auth.set_key_hex(kKeyHex, 32) == Status::Ok);
       c.authenticator = &auth;

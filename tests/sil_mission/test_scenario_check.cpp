@@ -258,6 +258,28 @@ TEST(ScenarioKeys, TheShippedScenariosTakeTheirKeyFromAKeyFile) {
   STRCMP_EQUAL("7f3a9c21e4b05d6890a1b2c3d4e5f607", f.scenario->link_key_hex.c_str());
 }
 
+// Fail closed: no key named is scenario 4's key file; only insecure_no_key flies keyless.
+TEST(ScenarioKeys, AScenarioNamingNoKeyGetsScenario4sKeyFile) {
+  const LoadResult r = load(R"({"name": "x"})");
+  CHECK_TEXT(r.scenario.has_value(), r.error.c_str());
+  STRCMP_EQUAL("7f3a9c21e4b05d6890a1b2c3d4e5f607", r.scenario->link_key_hex.c_str());
+  CHECK_FALSE(r.scenario->insecure_no_key);
+  const LoadResult inl = load(R"({"modem": {"link_key": "0123456789abcdef0123456789abcdef"}})");
+  CHECK_TEXT(inl.scenario.has_value(), inl.error.c_str());
+  STRCMP_EQUAL("0123456789abcdef0123456789abcdef", inl.scenario->link_key_hex.c_str());
+  const LoadResult insecure = load(R"({"modem": {"insecure_no_key": true}})");
+  CHECK_TEXT(insecure.scenario.has_value(), insecure.error.c_str());
+  CHECK_TRUE(insecure.scenario->link_key_hex.empty());
+  CHECK_TRUE(insecure.scenario->insecure_no_key);
+}
+
+TEST(ScenarioKeys, InsecureNoKeyWithAKeyIsRefused) {
+  check_refused(R"({"modem": {"insecure_no_key": true, "link_key": "7f3a9c21e4b05d6890a1b2c3d4e5f607"}})",
+                "modem.insecure_no_key", "flies with no key: give it without link_key and link_key_file");
+  check_refused(R"({"modem": {"insecure_no_key": true, "link_key_file": "scenarios/keys/dev-link.key"}})",
+                "modem.insecure_no_key", "flies with no key");
+}
+
 TEST(ScenarioKeys, AWrongLengthNonHexOrZeroKeyIsRefusedSayingWhy) {
   check_refused(R"({"modem": {"link_key": "7f3a9c21e4b05d6890a1b2c3d4e5f60"}})", "modem.link_key",
                 "has 31 characters: a key is exactly 32 hexadecimal digits");

@@ -208,6 +208,7 @@ int start_mission(app::VehicleApp& app, const FaultFlags& flags) {
   std::uint32_t dropped = 0;
   g_hal.log.collect_into(g_start_ack.log, &g_start_ack.logs, &dropped, wire::kMaxLogLinesPerFrame);
   app::AppConfig config = g_start.config;
+  config.link.insecure_no_auth = false;  // only this program's own flag says so
   // Fail closed: a link key from --key-file or the mission start, or no start at all (unless
   // the development flag says otherwise, loudly).
   const char* key = g_key_length > 0 ? g_key_hex : g_start.key_hex;
@@ -216,7 +217,9 @@ int start_mission(app::VehicleApp& app, const FaultFlags& flags) {
     if (g_auth.set_key_hex(key, key_length) != Status::Ok)
       return refuse("mission_start: the link key is malformed or all zero");
     config.link.authenticator = &g_auth;
-  } else if (!flags.insecure_no_key) {
+  } else if (flags.insecure_no_key) {
+    config.link.insecure_no_auth = true;
+  } else {
     return refuse(
         "no link key: give --key-file PATH or a scenario key (modem.link_key_file); the vehicle refuses to run "
         "an unauthenticated link (--insecure-no-key: development only)");
