@@ -209,6 +209,10 @@ void put_payload(EventLine& line, mission::MissionEventType, const mission::Repl
   key(line, K::kReason).put(plan::to_string(p.reason));
   number(line, K::kPathCollision, p.path_collision);
   number(line, K::kPathObstacleClearance, p.path_obstacle_clearance_m);
+  // Only for the trigger they describe, so the other re-plans' lines keep their keys.
+  if (p.reason != plan::ReplanReason::BoundViolation) return;
+  key(line, K::kBound).put(plan::to_string(p.bound));
+  if (p.bound == plan::PathBound::Late) number(line, K::kPredictedArrival, p.predicted_arrival_s);
 }
 void put_payload(EventLine& line, mission::MissionEventType, const mission::CancelCause& p) {
   key(line, mission::CancelCause::Keys::kReason).put(comms::to_string(p.reason));

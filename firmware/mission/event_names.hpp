@@ -89,6 +89,8 @@ struct ReplanTriggerKeys {
   static constexpr LogKey kReason{"reason", 0};
   static constexpr LogKey kPathCollision{"path_collision", 4};
   static constexpr LogKey kPathObstacleClearance{"path_obstacle_clearance_m", 1};
+  static constexpr LogKey kBound{"bound", 0};                         // bound_violation only
+  static constexpr LogKey kPredictedArrival{"predicted_arrival", 1};  // bound_violation late only
 };
 // CancelCause: cancel_sent, request_rejected
 struct CancelCauseKeys {

@@ -55,6 +55,7 @@ Status Mission::configure(const MissionConfig& config) {
   last_replan_s_ = last_check_s_ = -1e9f;
   last_heard_s_ = 0.0f;
   path_feasible_ = true;
+  path_bound_ = plan::PathAhead{};
   last_check_collision_ = last_check_obstacle_m_ = 0.0f;
   replans_ = 0;
   last_reason_ = plan::ReplanReason::None;
@@ -165,6 +166,7 @@ plan::ReplanInputs Mission::inputs(float cross_track_m, bool feasible) const {
   in.rendezvous_version = rendezvous_version_;
   in.cross_track_m = cross_track_m;
   in.path_feasible = feasible;
+  in.bounds_ok = path_bound_.bound == plan::PathBound::None;
   return in;
 }
 
@@ -218,6 +220,7 @@ void Mission::fly_accepted_path(float now_s) {
   if (pending_is_leg_) horizon_.commit(pending_leg_);
   follow_current_path();
   path_feasible_ = true;
+  path_bound_ = plan::PathAhead{};
   transit_ = TransitMode::Follow;
 }
 
@@ -533,6 +536,20 @@ void Mission::check_path(float now_s) {
     path_feasible_ = false;
     last_check_collision_ = -1.0f;  // logged: flagged by the look-ahead, not by the cost
   }
+  check_bounds(now_s);
+}
+
+// The rest of a predicted violation (issue 14 item 5): a state bound broken, a segment the current
+// makes unflyable, or an arrival after Tr + eps, on the path ahead in the latest world. The path
+// is re-sampled (positions do not depend on the world, so guidance is unchanged) and read from
+// where the vehicle is on it. A re-plan for these is not urgent (at most every
+// replan_min_interval_s): the path is still safe to fly while a better one is sought.
+void Mission::check_bounds(float now_s) {
+  path_bound_ = plan::PathAhead{};
+  if (!planner_.current().valid || !planner_.sample_current(world_view(), path_samples_).ok()) return;
+  const plan::PlanProblem& p = planner_.current().problem;
+  const float window_end = p.t0_s + p.time_to_go_s + p.eps_s;
+  path_bound_ = plan::check_path_ahead(path_samples_, planner_.config().limits, guidance_.along_m(), now_s, window_end);
 }
 
 // Starts a re-plan when a trigger fires: urgent ones at once, the others at most every
@@ -551,7 +568,8 @@ void Mission::replan_on_trigger(const Vec3f& pos, float now_s) {
   last_reason_ = reason;
   last_replan_s_ = now_s;
   ++replans_;
-  emit<MissionEventType::ReplanStarted>(now_s, {reason, last_check_collision_, last_check_obstacle_m_});
+  emit<MissionEventType::ReplanStarted>(
+      now_s, {reason, last_check_collision_, last_check_obstacle_m_, path_bound_.bound, path_bound_.arrival_s});
   const bool cold = advance || transit_ == TransitMode::Retry || transit_ == TransitMode::Evade;
   start_plan(pos, now_s, !cold, cold ? config_.plan_iterations : config_.replan_iterations, advance);
   transit_ = transit_ == TransitMode::Evade ? TransitMode::EvadeReplan : TransitMode::Replan;

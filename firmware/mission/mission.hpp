@@ -16,6 +16,7 @@
 #include "firmware/mission/guidance.hpp"
 #include "firmware/mission/horizon.hpp"
 #include "firmware/mission/mission_event.hpp"
+#include "firmware/plan/path_check.hpp"
 #include "firmware/plan/planner.hpp"
 #include "firmware/world/coast_map.hpp"
 #include "firmware/world/current_field.hpp"
@@ -128,6 +129,7 @@ class Mission {
   bool move_off_coast(Vec3f& centre, float radius) const;
   bool arrived(const Vec3f& pos, float now_s);
   void check_path(float now_s);
+  void check_bounds(float now_s);
   void replan_on_trigger(const Vec3f& pos, float now_s);
   bool replanning() const { return transit_ == TransitMode::Replan || transit_ == TransitMode::EvadeReplan; }
   bool evading() const { return transit_ == TransitMode::Evade || transit_ == TransitMode::EvadeReplan; }
@@ -158,6 +160,7 @@ class Mission {
   float last_check_s_ = -1e9f;
   float last_heard_s_ = 0.0f;
   bool path_feasible_ = true;
+  plan::PathAhead path_bound_{};        // what the last check found broken ahead besides collisions
   float last_check_collision_ = 0.0f;   // collision term of the flown path at the last check
   float last_check_obstacle_m_ = 0.0f;  // its minimum clearance to an obstacle boundary
   std::uint32_t replans_ = 0;

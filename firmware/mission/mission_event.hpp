@@ -10,6 +10,7 @@
 
 #include "firmware/comms/messages.hpp"
 #include "firmware/mission/event_names.hpp"
+#include "firmware/plan/path_check.hpp"
 #include "firmware/plan/planner.hpp"
 
 namespace rdv::mission {
@@ -35,6 +36,8 @@ struct ReplanTrigger {
   plan::ReplanReason reason;
   float path_collision;             // collision term at the last check; -1: flagged by the look-ahead
   float path_obstacle_clearance_m;  // its minimum clearance to an obstacle boundary
+  plan::PathBound bound;            // bound_violation: what the path ahead breaks
+  float predicted_arrival_s;        // bound_violation late: when the path ahead arrives
   using Keys = ReplanTriggerKeys;
 };
 

@@ -27,6 +27,7 @@ const char* to_string(ReplanReason r) {
     case ReplanReason::PredictedViolation: return "predicted_violation";
     case ReplanReason::CrossTrack: return "cross_track";
     case ReplanReason::LegAdvance: return "leg_advance";
+    case ReplanReason::BoundViolation: return "bound_violation";
   }
   return "?";
 }
@@ -394,6 +395,7 @@ Result<CostBreakdown> Planner::sample_current(const WorldView& world, Trajectory
 ReplanReason ReplanMonitor::check(const ReplanInputs& now) const {
   if (now.rendezvous_version != planned_.rendezvous_version) return ReplanReason::NewRendezvous;
   if (!now.path_feasible) return ReplanReason::PredictedViolation;
+  if (!now.bounds_ok) return ReplanReason::BoundViolation;
   if (now.obstacle_version != planned_.obstacle_version) return ReplanReason::ObstacleChange;
   if (now.cross_track_m > cross_track_threshold_m_) return ReplanReason::CrossTrack;
   if (now.current_version != planned_.current_version) return ReplanReason::CurrentUpdate;

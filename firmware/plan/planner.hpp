@@ -176,9 +176,10 @@ enum class ReplanReason : std::uint8_t {
   CurrentUpdate,       // the current estimate moved significantly
   ObstacleChange,      // a track left its predicted 2-sigma boundary, or a new one appeared
   NewRendezvous,       // the leader sent a new rendezvous point or time
-  PredictedViolation,  // the path being flown now collides or breaks a bound
+  PredictedViolation,  // the path being flown is predicted to collide (urgent)
   CrossTrack,          // the vehicle is too far from the path
   LegAdvance,          // the mission's receding horizon: the next leg (mission/horizon.hpp)
+  BoundViolation,      // the path ahead breaks a state bound or arrives late (plan/path_check.hpp)
 };
 const char* to_string(ReplanReason r);
 
@@ -187,7 +188,8 @@ struct ReplanInputs {
   std::uint32_t obstacle_version = 0;
   std::uint32_t rendezvous_version = 0;
   float cross_track_m = 0.0f;
-  bool path_feasible = true;  // from Planner::check_current
+  bool path_feasible = true;  // no predicted collision (Planner::check_current)
+  bool bounds_ok = true;      // no state bound broken and not late on the path ahead (check_path_ahead)
 };
 
 class ReplanMonitor {

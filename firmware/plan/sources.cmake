@@ -8,5 +8,5 @@ rdv_firmware_component(plan_route SOURCES plan/route.cpp DEPENDS rdv_fw_world_ma
 # plan_cost component (lead) below
 #   plan_cost: trajectory kinematics and the rendezvous cost (Eq. 3-14), and the online planner
 #   with its re-planning triggers and its route phase (Sec. 3.2, Fig. 3; docs/planner.md).
-rdv_firmware_component(plan_cost SOURCES plan/cost.cpp plan/planner.cpp
+rdv_firmware_component(plan_cost SOURCES plan/cost.cpp plan/planner.cpp plan/path_check.cpp
   DEPENDS rdv_fw_plan_opt rdv_fw_plan_route rdv_fw_world_map rdv_fw_world_current rdv_fw_core)

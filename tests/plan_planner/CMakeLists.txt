@@ -4,3 +4,5 @@ rdv_add_cpputest(test_planner_safety SOURCES test_planner_safety.cpp LIBS rdv_fw
 # The planner with the route front-end on crafted maps (point_unreachable, unreachable_in_time,
 # the tolerance, the confirming search, seeding and the number of control points).
 rdv_add_cpputest(test_planner_route SOURCES test_planner_route.cpp LIBS rdv_fw_plan_cost LABELS plan route)
+# What the path ahead breaks besides collisions (plan/path_check.hpp): one test per kind.
+rdv_add_cpputest(test_path_check SOURCES test_path_check.cpp LIBS rdv_fw_plan_cost LABELS plan)

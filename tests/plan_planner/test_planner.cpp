@@ -176,12 +176,15 @@ TEST(ReplanMonitor, ReportsTheMostUrgentReason) {
   CHECK(m.check(in) == ReplanReason::CrossTrack);
   in.obstacle_version = 3;
   CHECK(m.check(in) == ReplanReason::ObstacleChange);
+  in.bounds_ok = false;  // a bound broken ahead outranks the changes, a collision outranks it
+  CHECK(m.check(in) == ReplanReason::BoundViolation);
   in.path_feasible = false;
   CHECK(m.check(in) == ReplanReason::PredictedViolation);
   in.rendezvous_version = 2;
   CHECK(m.check(in) == ReplanReason::NewRendezvous);
   m.planned_with(in);
   in.path_feasible = true;
+  in.bounds_ok = true;
   in.cross_track_m = 0.0f;
   CHECK(m.check(in) == ReplanReason::None);
   STRCMP_EQUAL("obstacle_change", to_string(ReplanReason::ObstacleChange));  // one token: logs are key=value

@@ -68,8 +68,8 @@ struct Window {
   Mission mission;
 
   explicit Window(std::uint16_t replan_iterations = MissionConfig{}.replan_iterations,
-                  const world::CoastMap& coast = g_coast)
-      : mission(g_planner, g_guidance, coast, g_current, g_tracker) {
+                  const world::CoastMap& coast = g_coast, const world::CurrentField& current = g_current)
+      : mission(g_planner, g_guidance, coast, current, g_tracker) {
     g_tracker = world::ObstacleTracker{};  // no tracks, not ready: only MissionSafety feeds it
     plan::PlannerConfig pc;
     pc.optimizer.algorithm = plan::Algorithm::De;
@@ -119,11 +119,15 @@ struct Window {
   template <class P>
   void remember(const P&) {}
   void remember(const WindowTime& w) { t_minus_tr.push_back(w.t_minus_tr_s); }
-  void remember(const ReplanTrigger& r) { replan_reasons.push_back(r.reason); }
+  void remember(const ReplanTrigger& r) {
+    replan_reasons.push_back(r.reason);
+    replan_bounds.push_back(r.bound);
+  }
 
   std::vector<comms::Message> sent;
   std::vector<float> t_minus_tr;
   std::vector<plan::ReplanReason> replan_reasons;
+  std::vector<plan::PathBound> replan_bounds;
 };
 
 bool has(const std::vector<MissionEventType>& v, MissionEventType t) {
@@ -422,4 +426,84 @@ TEST(MissionSafety, WhenNoPathAvoidsTheObstacleAheadTheVehicleHoldsClearOfIt) {
   // Holding clear; re-planning goes on from the hold (EvadeReplan: a cold re-plan has started).
   CHECK(w.mission.transit_mode() == TransitMode::Evade || w.mission.transit_mode() == TransitMode::EvadeReplan);
   CHECK(g_guidance.mode() == GuidanceMode::Hold);
+}
+
+namespace {
+
+// A uniform current over the whole test volume (a 2 x 2 x 2 grid), as tests/plan_route does.
+void uniform_current(world::CurrentField& field, float north_mps, float east_mps) {
+  static float u[8], v[8], w[8];
+  for (int q = 0; q < 8; ++q) {
+    u[q] = north_mps;
+    v[q] = east_mps;
+    w[q] = 0.0f;
+  }
+  hal::CurrentForecastView f;
+  f.u_mps = u;
+  f.v_mps = v;
+  f.w_mps = w;
+  f.nx = f.ny = f.nz = 2;
+  f.spacing_xy_m = 50000.0f;
+  f.spacing_z_m = 1000.0f;
+  f.origin_north_m = -20000.0f;
+  f.origin_east_m = -20000.0f;
+  CHECK(field.init(f) == Status::Ok);
+}
+
+world::CurrentField g_new_current[3];  // one per case: a field once ready stays ready
+
+}  // namespace
+
+// Re-planning on any predicted violation (issue 14 item 5; plan/path_check.hpp): a path ahead
+// that breaks a state bound, crosses water it cannot make good, or arrives after Tr + eps is
+// re-planned like a predicted collision, though at most every replan_min_interval_s (it is still
+// safe to fly). tests/plan_planner/test_path_check.cpp has one test per kind on hand-made paths;
+// these are the mission's side, the kinds a change of the world can cause.
+TEST_GROUP(MissionBounds){};
+
+// The vehicle has not moved since the plan: once now + tf passes Tr + eps, the path is late.
+TEST(MissionBounds, APathPredictedToArriveLateIsReplanned) {
+  Window w;
+  w.start_transit();
+  const float late_from = kTr + kEps - g_planner.current().breakdown.tf_s;  // planned at t = 0
+  CHECK(late_from > 30.0f);
+  float t = 5.0f;
+  for (; t < late_from - 5.0f; t += 5.0f) w.mission.tick(at(kStart), t);
+  w.drain();
+  CHECK_TRUE(w.replan_reasons.empty());  // in time until then
+  for (; t < late_from + 25.0f && w.replan_reasons.empty(); t += 5.0f) {
+    w.mission.tick(at(kStart), t);
+    w.drain();
+  }
+  LONGS_EQUAL(1, w.replan_reasons.size());
+  CHECK_TEXT(w.replan_reasons[0] == plan::ReplanReason::BoundViolation, plan::to_string(w.replan_reasons[0]));
+  CHECK_TEXT(w.replan_bounds[0] == plan::PathBound::Late, plan::to_string(w.replan_bounds[0]));
+}
+
+// A current appears after the plan (still water then). Against the path at 1 m/s it makes the path
+// late (1.5 m/s over ground: ~340 s for a window that closes at 225 s); across it at V / sqrt(2)
+// the crab angle drives sway over its limit (v = V / 2 = 1.25 m/s where the path runs north);
+// across at more than V the path cannot be made good. (A following current breaks surge only
+// where the path is straight and sway first where this planner's path bends: surge is
+// test_path_check's.)
+TEST(MissionBounds, ACurrentThatMakesThePathAheadLateOrBreakASpeedBoundIsReplanned) {
+  struct Case {
+    float north_mps, east_mps;
+    plan::PathBound want;
+  };
+  const Case cases[] = {{-1.0f, 0.0f, plan::PathBound::Late},
+                        {0.0f, 1.77f, plan::PathBound::Sway},
+                        {0.0f, 3.0f, plan::PathBound::Unflyable}};
+  for (int c = 0; c < 3; ++c) {
+    Window w(MissionConfig{}.replan_iterations, g_coast, g_new_current[c]);
+    w.start_transit(request(1, kPoint, 205.0f, 20.0f));  // 500 m in 185..225 s: nearly straight
+    uniform_current(g_new_current[c], cases[c].north_mps, cases[c].east_mps);
+    for (float t = 5.0f; t <= 30.0f && w.replan_reasons.empty(); t += 5.0f) {
+      w.mission.tick(at(kStart), t);
+      w.drain();
+    }
+    LONGS_EQUAL(1, w.replan_reasons.size());
+    CHECK_TEXT(w.replan_reasons[0] == plan::ReplanReason::BoundViolation, plan::to_string(w.replan_reasons[0]));
+    CHECK_TEXT(w.replan_bounds[0] == cases[c].want, plan::to_string(w.replan_bounds[0]));
+  }
 }
