@@ -16,6 +16,7 @@
 #include "firmware/world/coast_map.hpp"
 #include "firmware/world/current_field.hpp"
 #include "tests/heap/alloc_counter.hpp"
+#include "tests/support/current_grids.hpp"
 
 #include <CppUTest/TestHarness.h>
 
@@ -70,23 +71,8 @@ Vec3f cell(int r, int c, float depth_m = 50.0f) {
 }
 
 // A current that is the same everywhere (a 2 x 2 x 2 grid far larger than the maps).
-float g_u[8], g_v[8], g_w[8];
 void uniform_current(float north_mps, float east_mps) {
-  for (int q = 0; q < 8; ++q) {
-    g_u[q] = north_mps;
-    g_v[q] = east_mps;
-    g_w[q] = 0.0f;
-  }
-  hal::CurrentForecastView f;
-  f.u_mps = g_u;
-  f.v_mps = g_v;
-  f.w_mps = g_w;
-  f.nx = f.ny = f.nz = 2;
-  f.spacing_xy_m = 50000.0f;
-  f.spacing_z_m = 1000.0f;
-  f.origin_north_m = -20000.0f;
-  f.origin_east_m = -20000.0f;
-  CHECK(g_current.init(f) == Status::Ok);
+  CHECK(test::uniform_current(g_current, north_mps, east_mps) == Status::Ok);
 }
 
 void configure(RouteSearch& rs, std::uint32_t max_nodes = cap::kRouteMaxNodes, float margin_m = 30.0f) {
@@ -248,15 +234,7 @@ void jet_current() {
         g_jv[q] = 0.0f;
         g_jw[q] = 0.0f;
       }
-  hal::CurrentForecastView f;
-  f.u_mps = g_ju;
-  f.v_mps = g_jv;
-  f.w_mps = g_jw;
-  f.nx = f.ny = 31;
-  f.nz = 2;
-  f.spacing_xy_m = 100.0f;
-  f.spacing_z_m = 1000.0f;
-  CHECK(g_current.init(f) == Status::Ok);
+  CHECK(g_current.init(test::grid_view(g_ju, g_jv, g_jw, 31, 31, 2, 100.0f, 1000.0f)) == Status::Ok);
 }
 }  // namespace
 
@@ -467,15 +445,7 @@ void islands_and_eddies() {
     g_cv[q] = rng.uniformf(-0.8f, 0.8f);
     g_cw[q] = 0.0f;
   }
-  hal::CurrentForecastView f;
-  f.u_mps = g_cu;
-  f.v_mps = g_cv;
-  f.w_mps = g_cw;
-  f.nx = f.ny = 6;
-  f.nz = 2;
-  f.spacing_xy_m = 250.0f;
-  f.spacing_z_m = 500.0f;
-  CHECK(g_current.init(f) == Status::Ok);
+  CHECK(g_current.init(test::grid_view(g_cu, g_cv, g_cw, 6, 6, 2, 250.0f, 500.0f)) == Status::Ok);
 }
 bool same_bits(const RouteSearch& a, const RouteSearch& b) {
   if (a.nodes() != b.nodes() || a.expansions() != b.expansions() || a.labelled_nodes() != b.labelled_nodes())
@@ -543,15 +513,7 @@ TEST(RouteSlicing, ACurrentUpdateRedoesOnlyTheTimes) {
   CHECK(g_route.begin(goal, 50.0f, g_map, &g_current) == Status::Ok);
   const std::uint64_t first = run_to_end(g_route);
   g_cu[10] += 0.5f;  // a new estimate
-  hal::CurrentForecastView f;
-  f.u_mps = g_cu;
-  f.v_mps = g_cv;
-  f.w_mps = g_cw;
-  f.nx = f.ny = 6;
-  f.nz = 2;
-  f.spacing_xy_m = 250.0f;
-  f.spacing_z_m = 500.0f;
-  CHECK(g_current.init(f) == Status::Ok);
+  CHECK(g_current.init(test::grid_view(g_cu, g_cv, g_cw, 6, 6, 2, 250.0f, 500.0f)) == Status::Ok);
   CHECK(g_route.begin(goal, 50.0f, g_map, &g_current) == Status::Ok);
   const std::uint64_t again = run_to_end(g_route);
   LONGS_EQUAL(first - 2 * g_route.nodes(), again);  // no preparation the second time

@@ -23,6 +23,7 @@
 #include "firmware/world/coast_map.hpp"
 #include "firmware/world/current_field.hpp"
 #include "firmware/world/obstacle_tracker.hpp"
+#include "tests/support/current_grids.hpp"
 #include "tests/world_obstacles/obstacle_scene.hpp"
 
 #include <CppUTest/TestHarness.h>
@@ -430,26 +431,6 @@ TEST(MissionSafety, WhenNoPathAvoidsTheObstacleAheadTheVehicleHoldsClearOfIt) {
 
 namespace {
 
-// A uniform current over the whole test volume (a 2 x 2 x 2 grid), as tests/plan_route does.
-void uniform_current(world::CurrentField& field, float north_mps, float east_mps) {
-  static float u[8], v[8], w[8];
-  for (int q = 0; q < 8; ++q) {
-    u[q] = north_mps;
-    v[q] = east_mps;
-    w[q] = 0.0f;
-  }
-  hal::CurrentForecastView f;
-  f.u_mps = u;
-  f.v_mps = v;
-  f.w_mps = w;
-  f.nx = f.ny = f.nz = 2;
-  f.spacing_xy_m = 50000.0f;
-  f.spacing_z_m = 1000.0f;
-  f.origin_north_m = -20000.0f;
-  f.origin_east_m = -20000.0f;
-  CHECK(field.init(f) == Status::Ok);
-}
-
 world::CurrentField g_new_current[3];  // one per case: a field once ready stays ready
 
 }  // namespace
@@ -497,7 +478,7 @@ TEST(MissionBounds, ACurrentThatMakesThePathAheadLateOrBreakASpeedBoundIsReplann
   for (int c = 0; c < 3; ++c) {
     Window w(MissionConfig{}.replan_iterations, g_coast, g_new_current[c]);
     w.start_transit(request(1, kPoint, 205.0f, 20.0f));  // 500 m in 185..225 s: nearly straight
-    uniform_current(g_new_current[c], cases[c].north_mps, cases[c].east_mps);
+    CHECK(test::uniform_current(g_new_current[c], cases[c].north_mps, cases[c].east_mps) == Status::Ok);
     for (float t = 5.0f; t <= 30.0f && w.replan_reasons.empty(); t += 5.0f) {
       w.mission.tick(at(kStart), t);
       w.drain();
