@@ -114,6 +114,12 @@ void VehicleApp::task_sonar(VehicleApp& a) {
   if (a.tracker_.ready()) (void)a.tracker_.advance_to(a.hal_.clock.now_us());
 }
 
+Vec3f VehicleApp::current_at_nav() const {
+  if (!nav_.valid || !current_.ready()) return Vec3f::Zero();
+  return current_.sample(static_cast<float>(nav_.north_m), static_cast<float>(nav_.east_m),
+                         static_cast<float>(nav_.depth_m));
+}
+
 void VehicleApp::task_hadcp(VehicleApp& a) {
   hal::HadcpProfile p;
   while (a.hal_.hadcp.poll(p)) {

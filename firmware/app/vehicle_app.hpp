@@ -65,6 +65,10 @@ class VehicleApp {
   const mission::Guidance& guidance() const { return guidance_; }
   const world::CoastMap& coast() const { return coast_; }
   const world::CurrentField& current() const { return current_; }
+  // The current estimate (forecast plus HADCP corrections) at the app's own navigation position;
+  // zero when the field is not ready or the nav not valid. The SIL grades it against the truth
+  // (docs/sil.md "What HADCP earns"); the same value in process and over the wire.
+  Vec3f current_at_nav() const;
   const world::ObstacleTracker& tracker() const { return tracker_; }
   const comms::Link& link() const { return link_; }
   const hal::NavEstimate& nav() const { return nav_; }

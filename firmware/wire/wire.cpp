@@ -336,6 +336,8 @@ void put_telemetry(Writer& w, const Telemetry& t) {
   put_setpoint(w, t.setpoint);
   w.u32(t.sensor_rejections);
   w.u32(t.frame_overruns);
+  w.f32(t.current_north_mps);
+  w.f32(t.current_east_mps);
 }
 void get_telemetry(Reader& r, Telemetry& t) {
   t.mission_state = r.u8();
@@ -348,6 +350,8 @@ void get_telemetry(Reader& r, Telemetry& t) {
   get_setpoint(r, t.setpoint);
   t.sensor_rejections = r.u32();
   t.frame_overruns = r.u32();
+  t.current_north_mps = r.f32();
+  t.current_east_mps = r.f32();
 }
 
 Status done(const Reader& r) {
@@ -741,6 +745,9 @@ void fill_telemetry(const app::VehicleApp& a, Telemetry& t) {
   t.setpoint = a.setpoint();
   t.sensor_rejections = a.sensor_rejections();
   t.frame_overruns = a.frame_overruns();
+  const Vec3f c = a.current_at_nav();
+  t.current_north_mps = c.x();
+  t.current_east_mps = c.y();
 }
 
 std::uint8_t fill_forecasts(const app::VehicleApp& a, world::ObstacleForecast* out) {

@@ -17,7 +17,7 @@
 namespace rdv::wire {
 
 // Bump on any change of a payload's layout; a peer with another version is refused at Hello.
-inline constexpr std::uint16_t kProtocolVersion = 1;
+inline constexpr std::uint16_t kProtocolVersion = 2;
 inline constexpr std::size_t kHeaderBytes = 8;
 inline constexpr std::uint8_t kMagic0 = 'R', kMagic1 = 'V';
 // Largest payload either side accepts: the mission start (a kMapMaxCells raster, the largest
@@ -150,6 +150,8 @@ struct Telemetry {
   hal::AutopilotSetpoint setpoint{};
   std::uint32_t sensor_rejections = 0;
   std::uint32_t frame_overruns = 0;
+  float current_north_mps = 0.0f;  // VehicleApp::current_at_nav(): the estimate at the app's nav
+  float current_east_mps = 0.0f;
 };
 
 // What the planner accepted, with what the report re-evaluates it over (sent once per plan).

@@ -3,9 +3,10 @@
 # from a file, the picture tool and the current benchmark. Paths are relative to sil/.
 add_library(rdv_sil_ocean_currents STATIC
   ocean/currents_truth.cpp
-  ocean/currents_grid.cpp)
+  ocean/currents_grid.cpp
+  ocean/currents_forecast.cpp)
 target_include_directories(rdv_sil_ocean_currents PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(rdv_sil_ocean_currents PUBLIC rdv_hal rdv_fw_core)
+target_link_libraries(rdv_sil_ocean_currents PUBLIC rdv_hal rdv_fw_core rdv_fw_world_current)
 target_compile_options(rdv_sil_ocean_currents PRIVATE -Wall -Wextra)
 
 # rdv-oceanplot currents|forecast ...: pictures of the field for docs/, forecast files.

@@ -953,6 +953,13 @@ std::string table_summary(const RunData& d) {
   row("minimum clearance: coast / obstacles (truth)",
       val("min_coast_clearance_m") + " m / " + val("min_obstacle_clearance_m") + " m");
   row("collisions", val("collisions"));
+  if (s.contains("current_error")) {  // summaries before issue 14's forecast error have none
+    const json& ce = s.at("current_error");
+    auto sub = [&ce](const char* key) { return ce.contains(key) ? fmt_value(ce.at(key)) : std::string("-"); };
+    row("current RMS error along the track: forecast alone / with HADCP (forecast error asked / over the volume)",
+        sub("forecast_track_rms_mps") + " / " + sub("estimate_track_rms_mps") + " m/s (" +
+            sub("forecast_error_rms_mps") + " / " + sub("volume_rms_mps") + " m/s)");
+  }
   row("plans accepted / re-plans started", val("plans_accepted") + " / " + val("replans"));
   row("first feasible plan at evaluation", val("first_feasible_eval"));
   row("modem frames sent / lost, retries, given up",

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "sil/run/cpu_model.hpp"
+#include "sil/run/current_grader.hpp"
 #include "sil/run/firmware_scope.hpp"
 #include "sil/run/leader_script.hpp"
 #include "sil/run/run_recorder.hpp"
@@ -85,6 +86,13 @@ std::string summary_json(const RunSummary& s) {
   j["water_distance_m"] = s.water_distance_m;
   j["ground_distance_m"] = s.ground_distance_m;
   j["along_track_current_mps"] = s.along_track_current_mps;
+  const RunSummary::CurrentError& ce = s.current_error;
+  j["current_error"] = {{"forecast_error_rms_mps", ce.forecast_error_rms_mps},
+                        {"volume_rms_mps", ce.volume_rms_mps},
+                        {"amplitude", ce.amplitude},
+                        {"forecast_track_rms_mps", ce.forecast_track_rms_mps},
+                        {"estimate_track_rms_mps", ce.estimate_track_rms_mps},
+                        {"samples", ce.samples}};
   j["link"] = {{"bad_crc", s.link_bad_crc}, {"bad_tag", s.link_bad_tag},   {"duplicates", s.link_duplicates},
                {"stale", s.link_stale},     {"rejected", s.link_rejected}, {"sensor_rejections", s.sensor_rejections}};
   if (s.faults_configured) {
@@ -246,6 +254,7 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
   if (!opt.cpu_profile.empty() && !start_cpu_model(*w, opt, sum, error)) return sum;
   RunRecorder rec(opt, s, *w);
   TruthMonitor truth(*w, s, *w->log);
+  CurrentGrader current_grade(*w, s);
   ScriptedLeader leader(leader_script(s, w->rendezvous_point, w->tr_abs_s), *w->leader_link, *w->leader, w->clock,
                         *w->log, w->faults->counters());
   const sim::CurrentFn current = [&w](double n, double e, double d, double) { return w->current_at(n, e, d); };
@@ -286,6 +295,7 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
     if (sum.plans.empty() && vehicle.has_request()) first_plan_wall_s += frame_wall_s;
     rec.plans(t, first_plan_wall_s, sum);
     truth.observe(t, dt, pose, ls.position_m, {leader.point(), leader.tr_abs_s()}, vehicle.state());
+    current_grade.observe();
     rec.streams(f, t, pose, ls, truth.coast_clearance_m());
     const bool settled = leader.all_requests_made() && vehicle.frames_pending() == 0 && leader.link_idle();
     if (truth.over(t, vehicle.state(), vehicle.has_request(), settled)) {
@@ -297,6 +307,7 @@ RunSummary run_mission(const Scenario& s, const RunOptions& opt, std::string& er
   sum.sim_time_s = static_cast<double>(f) * dt;
   rec.close_report_logs(sum.sim_time_s);
   truth.verdict(sum, vehicle.state());
+  current_grade.fill(sum);
   read_counters(*w, s, sum);
   if (!vehicle_fault.empty()) {  // the run ended on the vehicle program's fault, not on its merits
     sum.outcome = "vehicle_fault";

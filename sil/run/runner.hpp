@@ -100,6 +100,19 @@ struct RunSummary {
   // ground track (positive: the current carried the vehicle along its way; paper Sec. 6 reads
   // "making use of favourable current flows" from the figures, this measures it).
   double transit_s = 0.0, water_distance_m = 0.0, ground_distance_m = 0.0, along_track_current_mps = 0.0;
+  // What HADCP earns (docs/sil.md "What HADCP earns"; sil/run/current_grader.hpp): the horizontal
+  // RMS error against the truth of the initial forecast alone and of the firmware's estimate
+  // (forecast plus HADCP corrections), both along the follower's track, every frame with a valid
+  // navigation estimate, at the firmware's navigation position; and the forecast's error over the
+  // volume when it was made (-1: no current field).
+  struct CurrentError {
+    double forecast_error_rms_mps = 0.0;  // asked for (currents.forecast_error_rms_mps)
+    double volume_rms_mps = -1.0;         // measured over the volume at t = 0
+    double amplitude = 0.0;               // the calibrated perturbation (0: the truth sampled)
+    double forecast_track_rms_mps = -1.0;
+    double estimate_track_rms_mps = -1.0;
+    std::uint64_t samples = 0;
+  } current_error;
   // The follower link's refusals by reason (what the sea and any attacker caused).
   std::uint32_t link_bad_crc = 0, link_bad_tag = 0, link_duplicates = 0, link_stale = 0, link_rejected = 0;
   std::uint32_t sensor_rejections = 0;  // NaN navigation estimates the app refused

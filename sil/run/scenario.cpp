@@ -76,6 +76,13 @@ void read_currents(Fields f, Scenario& s) {
   c.time_noise = f.number("time_noise", c.time_noise, 0.0, 5.0);
   c.update_rate = f.number("update_rate", c.update_rate, 0.0, 1.0);
   s.forecast_spacing_m = f.number("forecast_spacing_m", 0.0, 0.0, 1e5);
+  // The forecast's error against the truth (docs/ocean-currents.md "A forecast with error"):
+  // 0 = the truth sampled at t = 0. Meaningless without a current to be wrong about: there the
+  // default is 0 and another value is refused.
+  const bool flowing = s.currents_enabled && c.vortex_count > 0;
+  s.forecast_error_rms_mps = f.number("forecast_error_rms_mps", flowing ? s.forecast_error_rms_mps : 0.0, 0.0, 1.0);
+  if (!flowing && s.forecast_error_rms_mps > 0.0)
+    throw ScenarioError("currents.forecast_error_rms_mps", "needs a current field (currents.enabled and vortices > 0)");
   c.seed = f.seed("seed", splitmix64(s.seed ^ 0xC0FFEEu));
   f.finish();
 }
@@ -148,6 +155,41 @@ void read_limits(Fields f, Scenario& s) {
   l.theta_max_rad = static_cast<float>(f.number("theta_max_deg", l.theta_max_rad / kDeg, 1.0, 89.0) * kDeg);
   l.r_max_radps = static_cast<float>(f.number("r_max_dps", l.r_max_radps / kDeg, 0.1, 180.0) * kDeg);
   f.finish();
+}
+
+// The sensors' objects: "sonar", "hadcp" and "navigation" (docs/scenarios.md).
+void read_sensors(Fields& top, Scenario& s) {
+  Fields so = top.object("sonar");
+  s.sonar.rate_hz = so.number("rate_hz", s.sonar.rate_hz, 0.1, 50.0);
+  s.sonar.horizontal_fov_deg = so.number("fov_deg", s.sonar.horizontal_fov_deg, 1.0, 360.0);
+  s.sonar.max_range_m = so.number("max_range_m", s.sonar.max_range_m, 1.0, 1000.0);
+  s.sonar.p_detect = so.number("p_detect", s.sonar.p_detect, 0.0, 1.0);
+  s.sonar.range_sigma_m = so.number("range_sigma_m", s.sonar.range_sigma_m, 0.0, 100.0);
+  s.sonar.bearing_sigma_deg = so.number("bearing_sigma_deg", s.sonar.bearing_sigma_deg, 0.0, 90.0);
+  s.sonar.false_contacts_per_ping = so.number("false_contacts_per_ping", s.sonar.false_contacts_per_ping, 0.0, 32.0);
+  s.sonar.occlusion = so.boolean("occlusion", s.sonar.occlusion);
+  s.sonar.coast_returns = so.boolean("coast_returns", s.sonar.coast_returns);
+  s.sonar.radius_from_extent = so.boolean("radius_from_extent", s.sonar.radius_from_extent);
+  s.sonar.range_size_detection = so.boolean("range_size_detection", s.sonar.range_size_detection);
+  s.sonar.beam_width_deg = so.number("beam_width_deg", s.sonar.beam_width_deg, 0.1, 30.0);
+  s.sonar.r50_m = so.number("r50_m", s.sonar.r50_m, 1.0, 10000.0);
+  s.sonar.coast_p_detect = so.number("coast_p_detect", s.sonar.coast_p_detect, 0.0, 1.0);
+  so.finish();
+
+  Fields ha = top.object("hadcp");
+  s.hadcp.ping_period_s = ha.number("ping_period_s", s.hadcp.ping_period_s, 0.1, 3600.0);
+  s.hadcp.cell_count = ha.integer("cell_count", s.hadcp.cell_count, 1, 32);
+  s.hadcp.cell_m = ha.number("cell_m", s.hadcp.cell_m, 0.1, 50.0);
+  s.hadcp.noise_fraction = ha.number("noise_fraction", s.hadcp.noise_fraction, 0.0, 1.0);
+  s.hadcp.noise_floor_mps = ha.number("noise_floor_mps", s.hadcp.noise_floor_mps, 0.0, 1.0);
+  s.hadcp.heading_sigma_deg = ha.number("heading_sigma_deg", s.hadcp.heading_sigma_deg, 0.0, 30.0);
+  ha.finish();
+
+  Fields na = top.object("navigation");
+  s.navigation.position_sigma_m = na.number("position_sigma_m", s.navigation.position_sigma_m, 0.0, 1000.0);
+  s.navigation.position_bound_m = na.number("position_bound_m", s.navigation.position_bound_m, 0.0, 1000.0);
+  s.navigation.correlation_time_s = na.number("correlation_time_s", s.navigation.correlation_time_s, 1.0, 1e6);
+  na.finish();
 }
 
 sim::FaultWindow window(Fields& f, const std::string& key, const sim::FaultWindow& def) {
@@ -363,37 +405,7 @@ LoadResult load_scenario_text(const std::string& text, const std::string& path) 
     s.rendezvous.new_tr_s = r.number("new_tr_s", 0.0, -86400.0, 86400.0);
     r.finish();
 
-    Fields so = top.object("sonar");
-    s.sonar.rate_hz = so.number("rate_hz", s.sonar.rate_hz, 0.1, 50.0);
-    s.sonar.horizontal_fov_deg = so.number("fov_deg", s.sonar.horizontal_fov_deg, 1.0, 360.0);
-    s.sonar.max_range_m = so.number("max_range_m", s.sonar.max_range_m, 1.0, 1000.0);
-    s.sonar.p_detect = so.number("p_detect", s.sonar.p_detect, 0.0, 1.0);
-    s.sonar.range_sigma_m = so.number("range_sigma_m", s.sonar.range_sigma_m, 0.0, 100.0);
-    s.sonar.bearing_sigma_deg = so.number("bearing_sigma_deg", s.sonar.bearing_sigma_deg, 0.0, 90.0);
-    s.sonar.false_contacts_per_ping = so.number("false_contacts_per_ping", s.sonar.false_contacts_per_ping, 0.0, 32.0);
-    s.sonar.occlusion = so.boolean("occlusion", s.sonar.occlusion);
-    s.sonar.coast_returns = so.boolean("coast_returns", s.sonar.coast_returns);
-    s.sonar.radius_from_extent = so.boolean("radius_from_extent", s.sonar.radius_from_extent);
-    s.sonar.range_size_detection = so.boolean("range_size_detection", s.sonar.range_size_detection);
-    s.sonar.beam_width_deg = so.number("beam_width_deg", s.sonar.beam_width_deg, 0.1, 30.0);
-    s.sonar.r50_m = so.number("r50_m", s.sonar.r50_m, 1.0, 10000.0);
-    s.sonar.coast_p_detect = so.number("coast_p_detect", s.sonar.coast_p_detect, 0.0, 1.0);
-    so.finish();
-
-    Fields ha = top.object("hadcp");
-    s.hadcp.ping_period_s = ha.number("ping_period_s", s.hadcp.ping_period_s, 0.1, 3600.0);
-    s.hadcp.cell_count = ha.integer("cell_count", s.hadcp.cell_count, 1, 32);
-    s.hadcp.cell_m = ha.number("cell_m", s.hadcp.cell_m, 0.1, 50.0);
-    s.hadcp.noise_fraction = ha.number("noise_fraction", s.hadcp.noise_fraction, 0.0, 1.0);
-    s.hadcp.noise_floor_mps = ha.number("noise_floor_mps", s.hadcp.noise_floor_mps, 0.0, 1.0);
-    s.hadcp.heading_sigma_deg = ha.number("heading_sigma_deg", s.hadcp.heading_sigma_deg, 0.0, 30.0);
-    ha.finish();
-
-    Fields na = top.object("navigation");
-    s.navigation.position_sigma_m = na.number("position_sigma_m", s.navigation.position_sigma_m, 0.0, 1000.0);
-    s.navigation.position_bound_m = na.number("position_bound_m", s.navigation.position_bound_m, 0.0, 1000.0);
-    s.navigation.correlation_time_s = na.number("correlation_time_s", s.navigation.correlation_time_s, 1.0, 1e6);
-    na.finish();
+    read_sensors(top, s);
 
     Fields mo = top.object("modem");
     s.modem.bitrate_bps = mo.number("bitrate_bps", s.modem.bitrate_bps, 1.0, 1e6);

@@ -67,6 +67,9 @@ struct Scenario {
   VortexFieldParams currents;
   bool currents_enabled = true;
   double forecast_spacing_m = 0.0;  // currents.forecast_spacing_m: 0 = default_forecast_grid's own
+  // currents.forecast_error_rms_mps: the initial forecast's horizontal RMS error against the truth
+  // over the volume (sil/ocean/currents_forecast.hpp); 0 = the truth sampled at t = 0.
+  double forecast_error_rms_mps = 0.15;
   std::vector<ObstacleTruthParams> obstacles;
   FollowerSpec follower;
   LeaderSpec leader;

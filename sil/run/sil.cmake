@@ -4,7 +4,7 @@
 find_package(nlohmann_json CONFIG REQUIRED)
 add_library(rdv_sil_run STATIC run/json_fields.cpp run/scenario.cpp run/scenario_check.cpp run/run_log.cpp run/fp_traps.cpp run/world.cpp
   run/leader_script.cpp run/truth_monitor.cpp run/run_recorder.cpp run/runner.cpp run/cpu_model.cpp
-  run/vehicle_link.cpp)
+  run/vehicle_link.cpp run/current_grader.cpp)
 target_include_directories(rdv_sil_run PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rdv_sil_run PUBLIC rdv_sil_sim rdv_sil_maps rdv_sil_ocean_currents rdv_sil_ocean_obstacles rdv_sil_geo
   rdv_sil_plot rdv_firmware nlohmann_json::nlohmann_json rdv_sil_report_logs  # report logs: sil/report

@@ -43,6 +43,8 @@ class VehicleView {
   virtual const sched::TaskStats& task_stats(std::size_t i) const = 0;
   virtual std::uint32_t frame_overruns() const = 0;
   virtual std::uint32_t sensor_rejections() const = 0;
+  // VehicleApp::current_at_nav(): the firmware's current estimate (north, east) at its nav.
+  virtual std::array<float, 2> current_estimate() const = 0;
 };
 
 // The app in this process.
@@ -65,6 +67,10 @@ class AppView final : public VehicleView {
   const sched::TaskStats& task_stats(std::size_t i) const override { return app_.task_stats(i); }
   std::uint32_t frame_overruns() const override { return app_.frame_overruns(); }
   std::uint32_t sensor_rejections() const override { return app_.sensor_rejections(); }
+  std::array<float, 2> current_estimate() const override {
+    const Vec3f c = app_.current_at_nav();
+    return {c.x(), c.y()};
+  }
 
  private:
   const app::VehicleApp& app_;
@@ -111,6 +117,9 @@ class RemoteVehicle final : public VehicleView {
   const sched::TaskStats& task_stats(std::size_t i) const override { return final_.task[i]; }
   std::uint32_t frame_overruns() const override { return reply_->telemetry.frame_overruns; }
   std::uint32_t sensor_rejections() const override { return reply_->telemetry.sensor_rejections; }
+  std::array<float, 2> current_estimate() const override {
+    return {reply_->telemetry.current_north_mps, reply_->telemetry.current_east_mps};
+  }
 
  private:
   bool fail(const std::string& what);

@@ -49,7 +49,13 @@ void build_ocean_and_sensors(World& w, const Scenario& s, double extent_n, doubl
   cp.east_size_m = extent_e;
   if (s.currents_enabled && cp.vortex_count > 0) {
     w.currents = std::make_unique<LambVortexField>(cp);
-    w.forecast = sample_forecast(*w.currents, default_forecast_grid(cp, s.forecast_spacing_m));
+    ForecastErrorVolume volume;
+    volume.depth_max_m = s.depth_max_m;
+    ErrorForecast f = make_error_forecast(*w.currents, default_forecast_grid(cp, s.forecast_spacing_m),
+                                          s.forecast_error_rms_mps, volume);
+    w.forecast = std::move(f.grid);
+    w.forecast_volume_rms_mps = f.measured_rms_mps;
+    w.forecast_amplitude = f.amplitude;
   } else {
     w.forecast.spec = default_forecast_grid(cp, s.forecast_spacing_m);
     const std::size_t n = static_cast<std::size_t>(w.forecast.spec.nx) * w.forecast.spec.ny * w.forecast.spec.nz;
@@ -57,6 +63,8 @@ void build_ocean_and_sensors(World& w, const Scenario& s, double extent_n, doubl
     w.forecast.v_mps.assign(n, 0.0f);
     w.forecast.w_mps.assign(n, 0.0f);
   }
+  if (w.forecast_only->init(w.forecast.view()) != Status::Ok)
+    throw std::invalid_argument("currents: the forecast grid is refused by CurrentField::init");
   w.obstacles = place_obstacles(obstacle_groups(s, w.rendezvous_point, extent_n, extent_e));
   sim::ModemChannelParams mp = s.modem;
   if (s.faults.modem_loss > 0.0) mp.extra_loss_probability = std::max(mp.extra_loss_probability, s.faults.modem_loss);

@@ -22,6 +22,8 @@
 #include "firmware/comms/link.hpp"
 #include "firmware/world/coast_map.hpp"
 #include "sil/maps/map_loader.hpp"
+#include "firmware/world/current_field.hpp"
+#include "sil/ocean/currents_forecast.hpp"
 #include "sil/ocean/currents_grid.hpp"
 #include "sil/ocean/currents_truth.hpp"
 #include "sil/ocean/obstacles_truth.hpp"
@@ -46,7 +48,12 @@ struct World {
   maps::LoadedMap map;
   std::unique_ptr<world::CoastMap> truth_coast = std::make_unique<world::CoastMap>();
   std::unique_ptr<LambVortexField> currents;  // null: no currents
-  ForecastGrid forecast;
+  ForecastGrid forecast;  // what the firmware is given (the truth sampled, or a forecast with error)
+  // The forecast as given, never corrected: what the firmware would believe without HADCP. And
+  // the forecast's error as measured over the volume when it was made (-1: no currents).
+  std::unique_ptr<world::CurrentField> forecast_only = std::make_unique<world::CurrentField>();
+  double forecast_volume_rms_mps = -1.0;
+  double forecast_amplitude = 0.0;  // the calibrated perturbation (0: the truth sampled)
   std::unique_ptr<ObstacleTruth> obstacles;
   std::unique_ptr<sim::Follower> follower;
   std::unique_ptr<sim::Leader> leader;

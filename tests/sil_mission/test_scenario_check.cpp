@@ -205,6 +205,31 @@ TEST(ShippedScenarios, EveryShippedScenarioPassesTheCheck) {
   CHECK_EQUAL(1u, land.warnings.size());
 }
 
+TEST_GROUP_BASE(ScenarioForecastError, rdv::test::SilGroup){};
+
+// currents.forecast_error_rms_mps (docs/scenarios.md): 0.15 m/s by default, 0 without currents,
+// bounded [0, 1] m/s, and refused where there is no current to be wrong about.
+TEST(ScenarioForecastError, DefaultIsFifteenCentimetresPerSecondAndZeroWithoutCurrents) {
+  const LoadResult d = load(R"({"name": "x"})");
+  CHECK_TEXT(d.scenario.has_value(), d.error.c_str());
+  DOUBLES_EQUAL(0.15, d.scenario->forecast_error_rms_mps, 0.0);
+  const LoadResult off = load(R"({"name": "x", "currents": {"enabled": false}})");
+  CHECK_TEXT(off.scenario.has_value(), off.error.c_str());
+  DOUBLES_EQUAL(0.0, off.scenario->forecast_error_rms_mps, 0.0);
+  const LoadResult zero = load(R"({"name": "x", "currents": {"forecast_error_rms_mps": 0}})");
+  CHECK_TEXT(zero.scenario.has_value(), zero.error.c_str());
+  DOUBLES_EQUAL(0.0, zero.scenario->forecast_error_rms_mps, 0.0);
+}
+
+TEST(ScenarioForecastError, OutOfRangeOrWithoutCurrentsIsRefusedNamingTheField) {
+  const std::string f = "currents.forecast_error_rms_mps";
+  check_refused(R"({"currents": {"forecast_error_rms_mps": -0.01}})", f, "must be in [0, 1]");
+  check_refused(R"({"currents": {"forecast_error_rms_mps": 1.5}})", f, "must be in [0, 1]");
+  check_refused(R"({"currents": {"forecast_error_rms_mps": "0.1"}})", f, "must be a number");
+  check_refused(R"({"currents": {"enabled": false, "forecast_error_rms_mps": 0.1}})", f, "needs a current field");
+  check_refused(R"({"currents": {"vortices": 0, "forecast_error_rms_mps": 0.1}})", f, "needs a current field");
+}
+
 TEST_GROUP_BASE(ResolvedScenario, rdv::test::SilGroup){};
 
 // What `rdv-sim check` prints: the base chain merged and every default written out; loaded

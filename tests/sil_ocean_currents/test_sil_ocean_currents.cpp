@@ -12,6 +12,7 @@
 #include "firmware/core/fmath.hpp"
 #include "firmware/core/rng.hpp"
 #include "firmware/world/current_field.hpp"
+#include "sil/ocean/currents_forecast.hpp"
 #include "sil/ocean/currents_grid.hpp"
 #include "sil/ocean/currents_truth.hpp"
 
@@ -605,4 +606,86 @@ TEST(ForecastFile, MalformedFilesAreRefusedWithFileLineAndReason) {
   CHECK_TEXT(contains(err, "nan.csv:8:"), err.c_str());
   CHECK_FALSE(rdv::sil::load_forecast_csv(tmp_path("does_not_exist.csv"), g, err));
   CHECK_TEXT(contains(err, "cannot open"), err.c_str());
+}
+
+// ------------------------------------------------------------------------------------------------
+// A forecast with error (sil/ocean/currents_forecast.hpp; docs/ocean-currents.md "A forecast with
+// error"): the truth's vortices perturbed, sampled on the grid, calibrated to the asked-for RMS.
+TEST_GROUP(ForecastError){};
+
+namespace {
+bool same_grid(const rdv::sil::ForecastGrid& a, const rdv::sil::ForecastGrid& b) {
+  return a.u_mps == b.u_mps && a.v_mps == b.v_mps && a.w_mps == b.w_mps && a.valid_at_us == b.valid_at_us;
+}
+
+// Horizontal RMS of grid - truth at random points of the mission's volume (a different sampling
+// from the calibration's lattice), the grid read by this file's own trilinear.
+double independent_rms(const rdv::sil::ForecastGrid& g, const LambVortexField& f, double depth_m) {
+  rdv::Pcg32 rng(77u, 3u);
+  double se = 0.0;
+  constexpr int kPoints = 6000;
+  for (int p = 0; p < kPoints; ++p) {
+    const double n = rng.uniform(0.0, 3500.0), e = rng.uniform(0.0, 3500.0), d = rng.uniform(0.0, depth_m);
+    double u, v;
+    reference_trilinear(g, n, e, d, u, v);
+    const CurrentVelocity t = f.velocity(n, e, d);
+    se += (u - t.u_mps) * (u - t.u_mps) + (v - t.v_mps) * (v - t.v_mps);
+  }
+  return std::sqrt(se / kPoints);
+}
+}  // namespace
+
+TEST(ForecastError, ZeroIsTheTruthSampledBitForBit) {
+  const auto spec = rdv::sil::default_forecast_grid(kDefault);
+  const rdv::sil::ErrorForecast f = rdv::sil::make_error_forecast(default_field(), spec, 0.0, {});
+  CHECK(same_grid(rdv::sil::sample_forecast(default_field(), spec), f.grid));
+  DOUBLES_EQUAL(0.0, f.amplitude, 0.0);
+  CHECK(f.measured_rms_mps > 0.0 && f.measured_rms_mps < 0.02);  // the grid's interpolation error alone
+}
+
+TEST(ForecastError, MeasuredRmsMatchesTheAskedForError) {
+  const auto spec = rdv::sil::default_forecast_grid(kDefault);
+  for (const double target : {0.05, 0.15, 0.3}) {
+    for (const double depth : {200.0, 1000.0}) {
+      rdv::sil::ForecastErrorVolume vol;
+      vol.depth_max_m = depth;
+      const rdv::sil::ErrorForecast f = rdv::sil::make_error_forecast(default_field(), spec, target, vol);
+      const double indep = independent_rms(f.grid, default_field(), depth);
+      std::printf(
+          "\n  forecast error %.2f m/s over 0-%.0f m: calibrated %.4f (amplitude %.3f), independent %.4f m/s "
+          "(truth RMS speed %.3f m/s)",
+          target, depth, f.measured_rms_mps, f.amplitude, indep, f.truth_rms_speed_mps);
+      DOUBLES_EQUAL(target, f.measured_rms_mps, std::fmax(0.01 * target, 0.001));
+      DOUBLES_EQUAL(target, indep, 0.1 * target);  // another sampling of the same volume agrees
+      DOUBLES_EQUAL(f.measured_rms_mps, rdv::sil::forecast_rms_error(f.grid, default_field(), vol), 0.0);
+    }
+  }
+}
+
+TEST(ForecastError, DeterministicAndTheTruthUntouched) {
+  const auto spec = rdv::sil::default_forecast_grid(kDefault);
+  const rdv::sil::ErrorForecast a = rdv::sil::make_error_forecast(default_field(), spec, 0.15, {});
+  const rdv::sil::ErrorForecast b = rdv::sil::make_error_forecast(default_field(), spec, 0.15, {});
+  CHECK(same_grid(a.grid, b.grid));
+  CHECK_FALSE(same_grid(a.grid, rdv::sil::sample_forecast(default_field(), spec)));
+  // A new truth from the same seed is the one the forecast was made from: its draws are its own.
+  const LambVortexField again(kDefault);
+  CHECK(same_grid(rdv::sil::sample_forecast(again, spec), rdv::sil::sample_forecast(default_field(), spec)));
+  VortexFieldParams other = kDefault;
+  other.seed = 2;
+  const LambVortexField f2(other);
+  const rdv::sil::ErrorForecast c = rdv::sil::make_error_forecast(f2, spec, 0.15, {});
+  CHECK(c.amplitude != a.amplitude);
+}
+
+TEST(ForecastError, AnErrorBelowTheGridsOwnIsRefusedNamingTheField) {
+  const auto spec = rdv::sil::default_forecast_grid(kDefault);
+  for (const double bad : {0.001, -0.1, std::nan("")}) {
+    try {
+      (void)rdv::sil::make_error_forecast(default_field(), spec, bad, {});
+      FAIL("accepted");
+    } catch (const std::invalid_argument& e) {
+      CHECK_TEXT(contains(e.what(), "currents.forecast_error_rms_mps"), e.what());
+    }
+  }
 }

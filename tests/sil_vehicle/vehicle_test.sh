@@ -75,8 +75,8 @@ expect hangs "--hang-at 100" "frame 100 (t = 5.00 s): no answer within 0.5 s (th
 expect malformed "--garbage-at 100" "frame 100 (t = 5.00 s): malformed message: bad header magic"
 expect oversized "--oversize-at 100" "oversized message: a frame_reply of 2147483647 bytes announced, the limit is"
 expect corrupt "--corrupt-at 100" "frame 100 (t = 5.00 s): malformed frame_reply: corrupt"
-expect version "--protocol-version 2" \
-  "the handshake: protocol version mismatch: the simulator speaks version 1, the vehicle version 2" no-summary
+expect version "--protocol-version 3" \
+  "the handshake: protocol version mismatch: the simulator speaks version 2, the vehicle version 3" no-summary
 expect bad_command "-x; exit 5" "the handshake: the vehicle process exited with status" no-summary
 # Security (docs/security.md, "The vehicle program's key"): fail closed without a key, a loud
 # development flag, and a bad key file refused saying why.
