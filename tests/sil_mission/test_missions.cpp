@@ -203,6 +203,9 @@ TEST(MissionEvadeHold, RefusedReplansNearAnObstacleHoldClearInsteadOfColliding) 
   Scenario s = must_load(src("scenarios/scenario2.json"));
   reseed(s, 9742345789206738137ull);
   s.firmware.planner.route = false;
+  // The situation was found with the truth as the forecast (before issue 14's forecast error):
+  // with the default 0.15 m/s error this instance plans other paths and never reaches the hold.
+  s.forecast_error_rms_mps = 0.0;
   const RunSummary on = run_sil(s, tmp("evade_on"), "fa");
   const std::string events = slurp(tmp("evade_on") + "/events.jsonl");
   CHECK_TEXT(events.find("\"type\":\"evade_hold\"") != std::string::npos,
