@@ -136,7 +136,8 @@ ErrorForecast make_error_forecast(const LambVortexField& truth, const ForecastGr
   if (target_rms_mps < out.measured_rms_mps + tolerance)
     throw std::invalid_argument(std::string(kField) + ": " + fixed(target_rms_mps, 4) +
                                 " m/s is not above the grid's own interpolation error on this field (" +
-                                fixed(out.measured_rms_mps, 4) + " m/s over the volume): give 0 or more");
+                                fixed(out.measured_rms_mps, 4) +
+                                " m/s over the volume): give 0 (the truth sampled) or a larger value");
   const std::vector<std::array<double, 4>> xi = draws(truth);
   double lo = 0.0, hi = 0.125;
   for (;;) {  // bracket: the error grows without bound with the strength perturbation
