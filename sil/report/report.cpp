@@ -955,7 +955,9 @@ std::string table_summary(const RunData& d) {
   row("collisions", val("collisions"));
   if (s.contains("current_error")) {  // summaries before issue 14's forecast error have none
     const json& ce = s.at("current_error");
-    auto sub = [&ce](const char* key) { return ce.contains(key) ? fmt_value(ce.at(key)) : std::string("-"); };
+    auto sub = [&ce](const char* key) {  // m/s to the mm/s: the errors with HADCP are ~0.02 m/s
+      return ce.contains(key) && ce.at(key).is_number() ? fixed(ce.at(key).get<double>(), 3) : std::string("-");
+    };
     row("current RMS error along the track: forecast alone / with HADCP (forecast error asked / over the volume)",
         sub("forecast_track_rms_mps") + " / " + sub("estimate_track_rms_mps") + " m/s (" +
             sub("forecast_error_rms_mps") + " / " + sub("volume_rms_mps") + " m/s)");
