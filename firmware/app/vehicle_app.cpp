@@ -51,7 +51,8 @@ Status VehicleApp::init(const AppConfig& config) {
     log(hal::LogLevel::Error, "app", line.c_str());
     return s;
   }
-  tracker_.set_chart(&coast_);  // coast echoes are rejected by the chart
+  tracker_.set_chart(&coast_);      // coast echoes are rejected by the chart
+  tracker_.set_current(&current_);  // drifting obstacles are forecast with the current belief (Eq. 18)
   s = planner_.configure(config.planner);
   if (s != Status::Ok) {
     line.put("planner configuration refused: ").put(to_string(s));

@@ -21,6 +21,10 @@ struct ObstacleForecast {
   float sigma_growth_m2_per_s = 0.0f;  // variance growth while unobserved (random walk)
   // Refinements from the tracker's constant-velocity filter (both zero = the plain random walk
   // above): 1-sigma velocity uncertainty at t0_s, and white-acceleration spectral density.
+  // sigma_v_mps is the linear growth rate of the 1-sigma: for an obstacle drifting with the water
+  // the tracker adds Eq. 18's radius update to it (B1-B3: drift_sigma_per_m times the believed
+  // drift speed, ObstacleTracker::drift_forecast); the velocity is then the chord of the
+  // current-driven path over the horizon.
   float sigma_v_mps = 0.0f;
   float accel_psd_m2_per_s3 = 0.0f;
   // Receding forecast horizon: beyond t0 + horizon_s the centre and the uncertainty are held at

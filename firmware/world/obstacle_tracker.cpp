@@ -76,6 +76,8 @@ Status ObstacleTracker::init(const ObstacleTrackerConfig& c, const OperatingVolu
   if (!(c.forecast_horizon_s > 0.0f)) return Status::InvalidArgument;
   if (!finite(c.coast_echo_margin_m)) return Status::NotFinite;
   if (c.coast_echo_margin_m < 0.0f) return Status::InvalidArgument;
+  if (!finite(c.drift_sigma_per_m)) return Status::NotFinite;
+  if (c.drift_sigma_per_m < 0.0f || c.drift_sigma_per_m > 1.0f) return Status::InvalidArgument;
   if (c.radius_smoothing > 1.0f || c.confirm_hits < 1) return Status::InvalidArgument;
   const float bounds[] = {v.north_min_m, v.north_max_m, v.east_min_m, v.east_max_m, v.depth_min_m, v.depth_max_m};
   for (float b : bounds)
@@ -151,7 +153,34 @@ ObstacleForecast ObstacleTracker::forecast_of(const ObstacleTrack& t) const {
   f.sigma_growth_m2_per_s = config_.pos_random_walk_m2_per_s;
   f.accel_psd_m2_per_s3 = config_.accel_psd_m2_per_s3;
   f.horizon_s = config_.forecast_horizon_s;
+  if (config_.drift_with_current && current_ != nullptr && current_->ready()) drift_forecast(f);
   return f;
+}
+
+// Eq. 18 with what the firmware has (docs/ocean-obstacles.md "Forecast with the current"): the
+// sonar gives the track's ground velocity, the current belief the water's; their difference is
+// the obstacle's own propulsion, taken as constant. The centre is integrated over the horizon
+// (midpoint rule, kDriftSteps steps) with the believed current along the way, and the forecast
+// keeps the constant-velocity form the cost reads: the chord from t0 to the horizon's end. The
+// radius update (B1-B3, U_R^C = the drift speed): 1-sigma + drift_sigma_per_m per metre drifted,
+// spread evenly over the horizon as a rate added to the linear growth sigma_v_mps (so the
+// boundary stays non-decreasing in time).
+void ObstacleTracker::drift_forecast(ObstacleForecast& f) const {
+  const float horizon = f.horizon_s;
+  const Vec3f c0 = current_->sample(f.position_m.x(), f.position_m.y(), f.position_m.z());
+  const Vec3f own = f.velocity_mps - c0;  // water-relative: the obstacle's propulsion
+  const float h = horizon / static_cast<float>(kDriftSteps);
+  Vec3f p = f.position_m;
+  float drifted_m = 0.0f;
+  for (int k = 0; k < kDriftSteps; ++k) {
+    const Vec3f mid = p + (0.5f * h) * (own + current_->sample(p.x(), p.y(), p.z()));
+    const Vec3f c_mid = current_->sample(mid.x(), mid.y(), mid.z());
+    p += h * (own + c_mid);
+    drifted_m += h * c_mid.norm();
+  }
+  if (!finite(p.x()) || !finite(p.y()) || !finite(p.z()) || !finite(drifted_m)) return;  // keep the plain forecast
+  f.velocity_mps = (p - f.position_m) / horizon;
+  f.sigma_v_mps += config_.drift_sigma_per_m * drifted_m / horizon;
 }
 
 ObstacleTracker::ContactVerdict ObstacleTracker::check_contact(const hal::SonarContact& c, const hal::NavEstimate& nav,

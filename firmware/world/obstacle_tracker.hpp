@@ -12,6 +12,7 @@
 #include "firmware/core/math.hpp"
 #include "firmware/core/status.hpp"
 #include "firmware/world/coast_map.hpp"
+#include "firmware/world/current_field.hpp"
 #include "firmware/world/obstacle_forecast.hpp"
 #include "hal/types.hpp"
 
@@ -56,6 +57,13 @@ struct ObstacleTrackerConfig {
   // planner keeps its coast margin (20 m by default) from land anyway, so an obstacle this close
   // to the coast changes no feasible path.
   float coast_echo_margin_m = 10.0f;
+  // Obstacles that drift with the water (Eq. 18, docs/ocean-obstacles.md "Forecast with the
+  // current"); off by default. On (and a current belief given by set_current), a forecast moves
+  // with the track's water-relative velocity (its filtered ground velocity minus the believed
+  // current at its centre) plus the believed current along the way, integrated over the forecast
+  // horizon, and its 1-sigma grows by drift_sigma_per_m per metre of believed drift (B1-B3).
+  bool drift_with_current = false;
+  float drift_sigma_per_m = 0.0f;  // in [0, 1]
 };
 
 // Everything rejected or dropped is counted here, never silently lost.
@@ -111,6 +119,9 @@ class ObstacleTracker {
   // The chart that tells coast echoes from obstacles (nullptr, or a map not ready: no check).
   // The map must outlive the tracker's use of it; it is only read.
   void set_chart(const CoastMap* chart) { chart_ = chart; }
+  // The current belief that drifting obstacles are forecast with (config drift_with_current;
+  // nullptr, or a field not ready: constant-velocity forecasts). Only read, at forecast time.
+  void set_current(const CurrentField* current) { current_ = current; }
 
   // One sonar ping with the navigation pose at the ping time. Predicts every track to
   // scan.time_us, converts and validates each contact (bad ones counted, never stored),
@@ -146,6 +157,8 @@ class ObstacleTracker {
   // Constant-velocity prediction of one track by dt_s (F P F^T + Q).
   void predict(ObstacleTrack& t, float dt_s) const;
   ObstacleForecast forecast_of(const ObstacleTrack& t) const;
+  // Steps of the drift integration over the horizon (midpoint rule; fixed, no allocation).
+  static constexpr int kDriftSteps = 8;
 
  private:
   enum class ContactVerdict : std::uint8_t { Ok, NotFinite, Range, Radius, Volume, Coast };
@@ -155,6 +168,7 @@ class ObstacleTracker {
   bool correct(ObstacleTrack& t, const Vec3f& z, const Matf<3, 3>& R, float radius_m);
   void start_track(const Vec3f& z, const Matf<3, 3>& R, float radius_m, hal::TimeUs t_us);
   void announce_all();
+  void drift_forecast(ObstacleForecast& f) const;
   // The steps of update(), in order (docs/ocean-obstacles.md "One ping").
   Status check_scan(const hal::SonarScan& scan, const hal::NavEstimate& nav) const;
   void convert_contacts(const hal::SonarScan& scan, const hal::NavEstimate& nav);
@@ -178,6 +192,7 @@ class ObstacleTracker {
   ObstacleTrackerStats stats_{};
   bool ready_ = false;
   const CoastMap* chart_ = nullptr;
+  const CurrentField* current_ = nullptr;
 };
 
 }  // namespace rdv::world

@@ -34,6 +34,10 @@ void validate(const ObstacleTruthParams& p) {
   require(std::isfinite(p.drift_gain), "drift_gain must be finite");
   require(p.dyn_noise_m2_per_s >= 0.0, "dyn_noise_m2_per_s must be >= 0");
   require(p.max_substep_s > 0.0, "max_substep_s must be > 0");
+  require(std::isfinite(p.drift_sigma_per_m) && p.drift_sigma_per_m >= 0.0,
+          "drift_sigma_per_m must be finite and >= 0");
+  require(p.drift_sigma_per_m == 0.0 || p.kind == ObstacleKind::Dynamic,
+          "drift_sigma_per_m applies to the dynamic kind only");
 }
 
 double reflect(double x, double lo, double hi) {
@@ -130,7 +134,8 @@ double ObstacleTruth::sigma_at(std::size_t i, double t_s) const {
     case ObstacleKind::QuasiStatic: return o.sigma0_m + p.sigma_rate_mps * t;
     case ObstacleKind::Moving:
       return std::sqrt(o.sigma0_m * o.sigma0_m + step_variance(p.step_min_m, p.step_max_m) * t / p.step_period_s);
-    case ObstacleKind::Dynamic: return std::sqrt(o.sigma0_m * o.sigma0_m + p.dyn_noise_m2_per_s * t);
+    case ObstacleKind::Dynamic:
+      return std::sqrt(o.sigma0_m * o.sigma0_m + p.dyn_noise_m2_per_s * t) + p.drift_sigma_per_m * o.drift_m;
   }
   return o.sigma0_m;
 }
@@ -147,9 +152,10 @@ void ObstacleTruth::keep_inside(TruthObstacle& o, const ObstacleTruthParams& p) 
 
 void ObstacleTruth::step_event(TruthObstacle& o, Entry& e) {
   const ObstacleTruthParams& p = e.params;
-  if (o.kind == ObstacleKind::QuasiStatic) {
+  if (o.kind == ObstacleKind::QuasiStatic || o.kind == ObstacleKind::Dynamic) {
     // Eq. 16: Theta_r ~ N(r0, Theta_Ur(t)): the apparent size is uncertain; clamped to the 2-sigma
-    // boundary (the paper's 98 % sphere) and to half the nominal radius.
+    // boundary (the paper's 98 % sphere) and to half the nominal radius. A dynamic obstacle's
+    // sigma(t) carries the B1-B3 growth (Eq. 18), so its radius changes with its position.
     const double z = e.motion.normal();
     o.radius_m = std::clamp(o.nominal_radius_m + o.sigma_m * z, 0.5 * o.nominal_radius_m, o.boundary_m());
   } else if (o.kind == ObstacleKind::Moving) {
@@ -163,6 +169,45 @@ void ObstacleTruth::step_event(TruthObstacle& o, Entry& e) {
   ++o.steps;
 }
 
+// Eq. 18 as docs/model.md fixes it: dp/dt = v_self + drift_gain * c(p), midpoint rule, plus the
+// white position noise X ~ N(0, sigma3) as N(0, q h) per horizontal axis per sub-step. The drift
+// distance D (B1-B3's U_R^C integrated: |drift_gain * c| at the midpoint, the same rule) feeds
+// the radius update through sigma_at.
+template <typename Drift>
+void ObstacleTruth::advance_dynamic(TruthObstacle& o, Entry& e, double dt_s, const Drift& drift) const {
+  const ObstacleTruthParams& p = e.params;
+  const int n = std::max(1, static_cast<int>(std::ceil(dt_s / p.max_substep_s - 1e-9)));
+  const double h = dt_s / n;
+  for (int s = 0; s < n && h > 0.0; ++s) {
+    const Vec3d v1 = o.self_velocity_mps + p.drift_gain * drift(o.position_m);
+    const Vec3d mid = o.position_m + 0.5 * h * v1;
+    const Vec3d c_mid = p.drift_gain * drift(mid);
+    const Vec3d v2 = o.self_velocity_mps + c_mid;
+    o.position_m += h * v2;
+    o.velocity_mps = v2;
+    o.drift_m += h * c_mid.norm();
+    if (p.dyn_noise_m2_per_s > 0.0) {
+      const double sd = std::sqrt(p.dyn_noise_m2_per_s * h);
+      o.position_m.x() += e.motion.normal(0.0, sd);
+      o.position_m.y() += e.motion.normal(0.0, sd);
+    }
+    keep_inside(o, p);
+  }
+}
+
+// Radius draws and random-walk steps at k * T for k = steps + 1 ... while k * T <= t1 (independent
+// of how time is chunked, except a dynamic sigma, whose drift part is the one integrated so far).
+void ObstacleTruth::radius_events(std::size_t i, double t1) {
+  TruthObstacle& o = obstacles_[i];
+  Entry& e = entries_[i];
+  for (;;) {
+    const double t_event = static_cast<double>(o.steps + 1) * e.params.step_period_s;
+    if (t_event > t1 + 1e-9) break;
+    o.sigma_m = sigma_at(i, t_event);
+    step_event(o, e);
+  }
+}
+
 void ObstacleTruth::advance(double dt_s, const CurrentFn& current) {
   if (!(dt_s >= 0.0) || !std::isfinite(dt_s)) throw std::invalid_argument("ObstacleTruth::advance: dt_s must be >= 0");
   const double t1 = time_s_ + dt_s;
@@ -172,31 +217,10 @@ void ObstacleTruth::advance(double dt_s, const CurrentFn& current) {
     Entry& e = entries_[i];
     const ObstacleTruthParams& p = e.params;
     if (o.kind == ObstacleKind::Dynamic) {
-      // Eq. 18 as docs/model.md fixes it: dp/dt = v_self + drift_gain * c(p), midpoint rule, plus the
-      // white position noise X ~ N(0, sigma3) as N(0, q h) per horizontal axis per sub-step.
-      const int n = std::max(1, static_cast<int>(std::ceil(dt_s / p.max_substep_s - 1e-9)));
-      const double h = dt_s / n;
-      for (int s = 0; s < n && h > 0.0; ++s) {
-        const Vec3d v1 = o.self_velocity_mps + p.drift_gain * drift(o.position_m);
-        const Vec3d mid = o.position_m + 0.5 * h * v1;
-        const Vec3d v2 = o.self_velocity_mps + p.drift_gain * drift(mid);
-        o.position_m += h * v2;
-        o.velocity_mps = v2;
-        if (p.dyn_noise_m2_per_s > 0.0) {
-          const double sd = std::sqrt(p.dyn_noise_m2_per_s * h);
-          o.position_m.x() += e.motion.normal(0.0, sd);
-          o.position_m.y() += e.motion.normal(0.0, sd);
-        }
-        keep_inside(o, p);
-      }
+      advance_dynamic(o, e, dt_s, drift);
+      if (p.drift_sigma_per_m > 0.0) radius_events(i, t1);  // Eq. 18's radius update (B1-B3)
     } else {
-      // Events at k * T for k = steps + 1 ... while k * T <= t1 (independent of how time is chunked).
-      for (;;) {
-        const double t_event = static_cast<double>(o.steps + 1) * p.step_period_s;
-        if (t_event > t1 + 1e-9) break;
-        o.sigma_m = sigma_at(i, t_event);
-        step_event(o, e);
-      }
+      radius_events(i, t1);
     }
   }
   time_s_ = t1;

@@ -66,6 +66,12 @@ struct ObstacleTruthParams {
   double drift_gain = 1.0;
   double dyn_noise_m2_per_s = 0.01;
   double max_substep_s = 1.0;  // midpoint integration step limit
+  // Radius update of Eq. 18 (B1-B3, docs/ocean-obstacles.md "Dynamic"): the 1-sigma grows by
+  // drift_sigma_per_m times the distance the current has carried the obstacle (U_R^C = the drift
+  // speed |drift_gain * c|), on top of the random-walk part; with it > 0 the apparent radius is
+  // also redrawn every step_period_s as N(r0, sigma(t)) clamped to [r0 / 2, r0 + 2 sigma(t)].
+  // 0 (the default) = no radius update.
+  double drift_sigma_per_m = 0.0;
 
   std::uint64_t seed = 1;
 };
@@ -81,6 +87,7 @@ struct TruthObstacle {
   double radius_m = 0.0;                     // apparent radius now (quasi-static: uncertain)
   double sigma0_m = 0.0;                     // 1-sigma at t = 0
   double sigma_m = 0.0;                      // 1-sigma now
+  double drift_m = 0.0;                      // dynamic: distance the current has carried it, int |gain c| dt
   long steps = 0;                            // random-walk / radius draws applied
   // The collision boundary the scenario intends: r0 + 2 sigma(t).
   double boundary_m() const { return nominal_radius_m + 2.0 * sigma_m; }
@@ -118,7 +125,8 @@ class ObstacleTruth {
 
   // The intended 1-sigma of obstacle i at time t_s >= 0 (closed form, for tests and plots):
   //   quasi-static sigma0 + rate t; moving sqrt(sigma0^2 + var_step t / T);
-  //   dynamic sqrt(sigma0^2 + q t).
+  //   dynamic sqrt(sigma0^2 + q t) + drift_sigma_per_m * D, D = drift_m so far (the current along
+  //   the way has no closed form, so this is exact at t = time_s() only).
   double sigma_at(std::size_t i, double t_s) const;
   // Per-axis variance of one moving step: (a^2 + a b + b^2) / 3.
   static double step_variance(double step_min_m, double step_max_m);
@@ -129,6 +137,9 @@ class ObstacleTruth {
     Pcg32 motion;
   };
   void step_event(TruthObstacle& o, Entry& e);
+  template <typename Drift>
+  void advance_dynamic(TruthObstacle& o, Entry& e, double dt_s, const Drift& drift) const;
+  void radius_events(std::size_t i, double t1);
   void keep_inside(TruthObstacle& o, const ObstacleTruthParams& p) const;
 
   std::vector<TruthObstacle> obstacles_;

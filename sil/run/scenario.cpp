@@ -99,9 +99,18 @@ ObstacleTruthParams read_obstacle_group(Fields f, const Scenario& s, std::size_t
   p.step_period_s = f.number("step_period_s", p.step_period_s, 0.1, 3600.0);
   p.step_min_m = f.number("step_min_m", p.step_min_m, 0.0, 100.0);
   p.step_max_m = f.number("step_max_m", p.step_max_m, p.step_min_m, 100.0);
-  p.speed_min_mps = f.number("speed_min_mps", p.speed_min_mps, 0.0, 5.0);
-  p.speed_max_mps = f.number("speed_max_mps", p.speed_max_mps, p.speed_min_mps, 5.0);
-  p.drift_gain = f.number("drift_gain", p.drift_gain, 0.0, 5.0);
+  // The self-propulsion, the current drift and the radius update are the dynamic kind's (Eq. 18):
+  // read (and resolved) for it only; given to another kind they would be ignored, so they are refused.
+  if (p.kind == ObstacleKind::Dynamic) {
+    p.speed_min_mps = f.number("speed_min_mps", p.speed_min_mps, 0.0, 5.0);
+    p.speed_max_mps = f.number("speed_max_mps", p.speed_max_mps, p.speed_min_mps, 5.0);
+    p.drift_gain = f.number("drift_gain", p.drift_gain, 0.0, 5.0);
+    p.drift_sigma_per_m = f.number("drift_sigma_per_m", p.drift_sigma_per_m, 0.0, 1.0);  // B1-B3
+  } else {
+    for (const char* key : {"speed_min_mps", "speed_max_mps", "drift_gain", "drift_sigma_per_m"})
+      if (f.has(key))
+        throw ScenarioError(f.path() + "." + key, "applies to kind \"dynamic\" only (this group is \"" + kind + "\")");
+  }
   p.seed = f.seed("seed", splitmix64(s.seed ^ (0x0B5700u + index)));
   f.finish();
   return p;
