@@ -155,6 +155,27 @@ TEST(ScenarioCheck, ObstaclesThatCannotBePlacedAreRefused) {
   check_loads(R"({"obstacles": [{"count": 2}, {"count": 3}]})");
 }
 
+TEST(ScenarioCheck, DynamicObstacleFieldsAreCheckedAtLoad) {
+  // Eq. 18's fields belong to the dynamic kind: on another kind they would be ignored.
+  check_refused(R"({"obstacles": [{"kind": "moving", "count": 1, "drift_sigma_per_m": 0.01}]})",
+                "obstacles[0].drift_sigma_per_m", "applies to kind \"dynamic\" only (this group is \"moving\")");
+  check_refused(R"({"obstacles": [{"count": 1}, {"kind": "quasi_static", "count": 1, "drift_gain": 1}]})",
+                "obstacles[1].drift_gain", "applies to kind \"dynamic\" only");
+  check_refused(R"({"obstacles": [{"kind": "moving", "count": 1, "speed_max_mps": 0.3}]})",
+                "obstacles[0].speed_max_mps", "applies to kind \"dynamic\" only");
+  check_refused(R"({"obstacles": [{"kind": "dynamic", "count": 1, "drift_sigma_per_m": -0.01}]})",
+                "obstacles[0].drift_sigma_per_m", "must be in [0, 1]");
+  check_refused(R"({"obstacles": [{"kind": "dynamic", "count": 1, "drift_sigma_per_m": 1.5}]})",
+                "obstacles[0].drift_sigma_per_m", "must be in [0, 1]");
+  check_refused(R"({"obstacles": [{"kind": "dynamic", "count": 1, "drift_sigma_per_m": "big"}]})",
+                "obstacles[0].drift_sigma_per_m", "must be a number");
+  const LoadResult r = load(
+      R"({"obstacles": [{"kind": "dynamic", "count": 2, "speed_max_mps": 0.2, "drift_gain": 1, "drift_sigma_per_m": 0.01}]})");
+  CHECK_TEXT(r.scenario.has_value(), r.error.c_str());
+  DOUBLES_EQUAL(0.01, r.scenario->obstacles[0].drift_sigma_per_m, 0.0);
+  CHECK(r.scenario->obstacles[0].kind == rdv::sil::ObstacleKind::Dynamic);
+}
+
 TEST(ScenarioCheck, RendezvousPointOnLandOnlyWarns) {
   const LoadResult r = load(R"({"rendezvous": {"point": [500, 500, 30]}})");
   CHECK_TEXT(r.scenario.has_value(), r.error.c_str());

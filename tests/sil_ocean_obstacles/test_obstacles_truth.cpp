@@ -80,6 +80,14 @@ TEST(ObstacleTruthDeterminism, BadParametersThrow) {
   p = ObstacleTruthParams{};
   p.north_max_m = -5.0;
   CHECK_THROWS(std::invalid_argument, ObstacleTruth{p});
+  p = params(ObstacleKind::Dynamic, 1, 1);
+  p.drift_sigma_per_m = -0.01;  // Eq. 18's radius update cannot shrink the boundary
+  CHECK_THROWS(std::invalid_argument, ObstacleTruth{p});
+  p.drift_sigma_per_m = std::nan("");
+  CHECK_THROWS(std::invalid_argument, ObstacleTruth{p});
+  p = params(ObstacleKind::Moving, 1, 1);
+  p.drift_sigma_per_m = 0.01;  // the dynamic kind's only
+  CHECK_THROWS(std::invalid_argument, ObstacleTruth{p});
   ObstacleTruth t(ObstacleTruthParams{});
   CHECK_THROWS(std::invalid_argument, t.advance(-1.0));
 }
@@ -258,4 +266,68 @@ TEST(ObstacleTruthDynamic, PositionNoiseGrowsLikeItsSigma) {
   DOUBLES_EQUAL(p.dyn_noise_m2_per_s * 400.0, d2 / t.size(), 0.2 * p.dyn_noise_m2_per_s * 400.0);
   const double s = t[0].sigma0_m;
   DOUBLES_EQUAL(std::sqrt(s * s + 0.05 * 400.0), t[0].sigma_m, 1e-9);
+}
+
+namespace {
+// A sheared current c = (0, a n, 0): Eq. 18 then has a closed form (below), and the midpoint rule
+// is exact for it (the velocity is linear in time along the path).
+constexpr double kShear = 2.0e-4;  // 1/s: 0.2 m/s per km of north
+Vec3d shear(double n, double, double) { return Vec3d(0.0, kShear * n, 0.0); }
+
+ObstacleTruthParams shear_params(double kappa) {
+  ObstacleTruthParams p = params(ObstacleKind::Dynamic, 6, 21);
+  p.dyn_noise_m2_per_s = 0.0;
+  p.drift_gain = 0.8;
+  p.drift_sigma_per_m = kappa;
+  p.north_min_m = p.east_min_m = -1e6;  // no wall within reach: no reflection
+  p.north_max_m = p.east_max_m = 1e6;
+  return p;
+}
+}  // namespace
+
+TEST(ObstacleTruthDynamic, Eq18MotionAndRadiusUpdateMatchAHandComputation) {
+  // By hand, with own velocity (vn, ve), gain g, start (n0, e0) and n > 0 along the way:
+  //   n(t) = n0 + vn t,   e(t) = e0 + ve t + g a (n0 t + vn t^2 / 2),
+  //   drift D(t) = int |g c| = g a (n0 t + vn t^2 / 2),   sigma(t) = sigma0 + kappa D(t).
+  const ObstacleTruthParams p = shear_params(0.01);
+  ObstacleTruth t(p);
+  const auto p0 = t.positions();
+  for (int k = 0; k < 60; ++k) t.advance(10.0, shear);  // 600 s in 1 s midpoint sub-steps
+  const double T = 600.0, g = p.drift_gain;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double vn = t[i].self_velocity_mps.x(), ve = t[i].self_velocity_mps.y();
+    const double n0 = p0[i].x(), e0 = p0[i].y();
+    CHECK(n0 > 0.0 && n0 + vn * T > 0.0);
+    const double drift = g * kShear * (n0 * T + 0.5 * vn * T * T);
+    DOUBLES_EQUAL(n0 + vn * T, t[i].position_m.x(), 1e-6);
+    DOUBLES_EQUAL(e0 + ve * T + drift, t[i].position_m.y(), 1e-6);
+    DOUBLES_EQUAL(drift, t[i].drift_m, 1e-6);
+    DOUBLES_EQUAL(t[i].sigma0_m + 0.01 * drift, t[i].sigma_m, 1e-6);
+    DOUBLES_EQUAL(t[i].nominal_radius_m + 2.0 * t[i].sigma_m, t[i].boundary_m(), 1e-9);
+  }
+}
+
+TEST(ObstacleTruthDynamic, RadiusIsRedrawnInsideTheGrowingBoundaryOnlyWithTheUpdate) {
+  ObstacleTruth with(shear_params(0.02)), without(shear_params(0.0));
+  std::vector<double> last_sigma(with.size(), 0.0);
+  bool radius_changed = false;
+  for (int k = 0; k < 150; ++k) {  // 600 s: a radius draw every 4 s
+    with.advance(4.0, shear);
+    without.advance(4.0, shear);
+    for (std::size_t i = 0; i < with.size(); ++i) {
+      const auto& o = with[i];
+      CHECK(o.sigma_m >= last_sigma[i]);  // the boundary never shrinks
+      last_sigma[i] = o.sigma_m;
+      CHECK(o.radius_m >= 0.5 * o.nominal_radius_m - 1e-12 && o.radius_m <= o.boundary_m() + 1e-12);
+      radius_changed = radius_changed || o.radius_m != o.nominal_radius_m;
+      // Without the update: the radius stays r0, sigma the random-walk part only, and the motion
+      // is the same (no position noise here, so the radius draws cannot shift it).
+      DOUBLES_EQUAL(without[i].nominal_radius_m, without[i].radius_m, 0.0);
+      DOUBLES_EQUAL(without[i].sigma0_m, without[i].sigma_m, 1e-12);
+      CHECK((o.position_m - without[i].position_m).norm() < 1e-9);
+    }
+  }
+  CHECK(radius_changed);
+  LONGS_EQUAL(150, with[0].steps);
+  LONGS_EQUAL(0, without[0].steps);
 }

@@ -545,3 +545,106 @@ TEST(ObstacleChange, ObstacleThatStartsMovingBreachesItsBoundary) {
   LONGS_EQUAL(1, g_tracker.stats().tracks_started);
   CHECK(t - t_start < 40);
 }
+
+// ---------------------------------------------------------------------------------------------
+// Eq. 18 with the current belief (docs/ocean-obstacles.md "Forecast with the current"): an
+// obstacle with its own propulsion, carried by a sheared current, forecast to the horizon.
+namespace {
+
+// The belief: c = (0, b + a n, 0), exact under trilinear sampling (linear in north).
+constexpr float kShearA = 1.0e-3f, kShearB = -1.2f;  // 0.3 m/s at 1500 m north, 0.1 m/s more per 100 m
+constexpr std::size_t kDriftNodes = 36 * 36 * 2;
+float g_du[kDriftNodes], g_dv[kDriftNodes], g_dw[kDriftNodes];
+rdv::world::CurrentField g_drift_field;
+
+void init_shear_field() {
+  rdv::hal::CurrentForecastView v;
+  v.nx = v.ny = 36;
+  v.nz = 2;
+  v.spacing_xy_m = 100.0f;
+  v.spacing_z_m = 500.0f;
+  for (std::size_t k = 0; k < 2; ++k)
+    for (std::size_t j = 0; j < 36; ++j)
+      for (std::size_t i = 0; i < 36; ++i) {
+        const std::size_t q = (k * 36 + j) * 36 + i;
+        g_du[q] = 0.0f;
+        g_dv[q] = kShearB + kShearA * 100.0f * static_cast<float>(i);
+        g_dw[q] = 0.0f;
+      }
+  v.u_mps = g_du;
+  v.v_mps = g_dv;
+  v.w_mps = g_dw;
+  LONGS_EQUAL(static_cast<int>(Status::Ok), static_cast<int>(g_drift_field.init(v)));
+}
+
+// Truth by hand: north n0 + vn t; east e0 + ve t + int (b + a n) = e0 + (ve + b + a n0) t + a vn t^2 / 2.
+Vec3d shear_truth(const Vec3d& p0, double vn, double ve, double t) {
+  const double a = kShearA, b = kShearB;
+  return Vec3d(p0.x() + vn * t, p0.y() + (ve + b + a * p0.x()) * t + 0.5 * a * vn * t * t, p0.z());
+}
+
+// Feeds 40 s of noise-free contacts of the drifting obstacle (track confirmed, velocity settled).
+void track_drifting(const Vec3d& p0, double vn, double ve) {
+  for (int k = 0; k <= 40; ++k) {
+    const double t = k;
+    const auto nav = nav_at(p0.x() - 120.0, p0.y() + (ve + kShearB + kShearA * p0.x()) * t, p0.z(), 0.0f, 0.0f, us(t));
+    update_ok(scan_of({contact_for(shear_truth(p0, vn, ve, t), nav, 12.0)}, us(t)), nav);
+  }
+}
+
+}  // namespace
+
+TEST_GROUP(ObstacleDrift){void setup() override{init_shear_field();
+}
+void teardown() override { g_tracker.set_current(nullptr); }
+}
+;
+
+TEST(ObstacleDrift, ForecastFollowsTheCurrentBeliefToTheHorizon) {
+  ObstacleTrackerConfig cfg;
+  cfg.drift_with_current = true;
+  cfg.drift_sigma_per_m = 0.01f;
+  init_default(cfg);
+  g_tracker.set_current(&g_drift_field);
+  const Vec3d p0(1500.0, 1500.0, 100.0);
+  const double vn = 1.0, ve = 0.0;  // own propulsion north, across the shear
+  track_drifting(p0, vn, ve);
+  const ObstacleForecast f = only_forecast();
+  const float t_end = f.t0_s + f.horizon_s;
+  const Vec3d truth = shear_truth(p0, vn, ve, static_cast<double>(t_end));
+  const double err_drift = (f.centre_at(t_end).cast<double>() - truth).norm();
+  // The same track forecast at constant velocity (drift off): the shear's curvature is missed.
+  g_tracker.set_current(nullptr);
+  const ObstacleForecast plain = only_forecast();
+  const double err_plain = (plain.centre_at(t_end).cast<double>() - truth).norm();
+  // Measured 2.4 m against 9.6 m: what is left is the constant-velocity filter's lag behind
+  // the accelerating track (its own velocity is estimated, not known).
+  CHECK(err_drift < 3.0);
+  CHECK(err_plain > 3.0 * err_drift);
+  // B1-B3 by hand: the 1-sigma rate gains kappa * D / H, D = int |c| over the forecast path,
+  // |c| = b + a n(s) (positive along it): D = (b + a n_t0) H + a vn H^2 / 2.
+  const double h = f.horizon_s, n_t0 = f.position_m.x();
+  const double drifted = (kShearB + kShearA * n_t0) * h + 0.5 * kShearA * vn * h * h;
+  DOUBLES_EQUAL(0.01 * drifted / h, f.sigma_v_mps - plain.sigma_v_mps, 1e-4);  // ~0.004 m/s
+  CHECK(f.boundary_at(t_end) > plain.boundary_at(t_end));
+}
+
+TEST(ObstacleDrift, OffByDefaultAndRefusedOutOfRange) {
+  init_default();  // drift_with_current false: the current belief is not used
+  g_tracker.set_current(&g_drift_field);
+  const Vec3d p0(1500.0, 1500.0, 100.0);
+  track_drifting(p0, 1.0, 0.0);
+  const ObstacleForecast f = only_forecast();
+  g_tracker.set_current(nullptr);
+  const ObstacleForecast plain = only_forecast();
+  CHECK(f.velocity_mps == plain.velocity_mps);
+  CHECK(f.sigma_v_mps == plain.sigma_v_mps);
+  static ObstacleTracker t;
+  ObstacleTrackerConfig cfg;
+  cfg.drift_sigma_per_m = -0.1f;
+  LONGS_EQUAL(static_cast<int>(Status::InvalidArgument), static_cast<int>(t.init(cfg, OperatingVolume{})));
+  cfg.drift_sigma_per_m = 1.5f;
+  LONGS_EQUAL(static_cast<int>(Status::InvalidArgument), static_cast<int>(t.init(cfg, OperatingVolume{})));
+  cfg.drift_sigma_per_m = kNaN;
+  LONGS_EQUAL(static_cast<int>(Status::NotFinite), static_cast<int>(t.init(cfg, OperatingVolume{})));
+}
