@@ -1,5 +1,6 @@
 // Zero heap allocations while the obstacle tracker runs: many pings with real, false and bad
-// contacts, track births and deaths, forecasts and acknowledgements, all with the counter armed.
+// contacts, track births and deaths, forecasts (drifting with a current belief, Eq. 18) and
+// acknowledgements, all with the counter armed.
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -14,12 +15,36 @@
 namespace {
 rdv::world::ObstacleTracker g_tracker;
 rdv::world::ObstacleForecast g_out[rdv::cap::kMaxTracks];
+rdv::world::CurrentField g_field;  // the belief drifting obstacles are forecast with (Eq. 18)
+float g_u[4 * 4 * 2], g_v[4 * 4 * 2], g_w[4 * 4 * 2];
+
+void init_field() {
+  for (int q = 0; q < 32; ++q) {
+    g_u[q] = 0.1f * static_cast<float>(q % 4);
+    g_v[q] = -0.2f + 0.05f * static_cast<float>(q / 4 % 4);
+    g_w[q] = 0.0f;
+  }
+  rdv::hal::CurrentForecastView v;
+  v.u_mps = g_u;
+  v.v_mps = g_v;
+  v.w_mps = g_w;
+  v.nx = v.ny = 4;
+  v.nz = 2;
+  v.spacing_xy_m = 1000.0f;
+  v.spacing_z_m = 500.0f;
+  LONGS_EQUAL(0, static_cast<int>(g_field.init(v)));
+}
 }  // namespace
 
 TEST_GROUP(ObstacleNoHeap){};
 
 TEST(ObstacleNoHeap, TrackingAllocatesNothing) {
-  LONGS_EQUAL(0, static_cast<int>(g_tracker.init(rdv::world::ObstacleTrackerConfig{}, rdv::world::OperatingVolume{})));
+  init_field();
+  rdv::world::ObstacleTrackerConfig cfg;
+  cfg.drift_with_current = true;  // the drift forecast's path too
+  cfg.drift_sigma_per_m = 0.01f;
+  LONGS_EQUAL(0, static_cast<int>(g_tracker.init(cfg, rdv::world::OperatingVolume{})));
+  g_tracker.set_current(&g_field);
   rdv::Pcg32 rng(3u, 4u);
   std::size_t written = 0;
   rdv::test::alloc_counter_arm();
