@@ -176,7 +176,7 @@ void ObstacleTracker::drift_forecast(ObstacleForecast& f) const {
     const Vec3f mid = p + (0.5f * h) * (own + current_->sample(p.x(), p.y(), p.z()));
     const Vec3f c_mid = current_->sample(mid.x(), mid.y(), mid.z());
     p += h * (own + c_mid);
-    drifted_m += h * c_mid.norm();
+    drifted_m += h * fm::sqrtf(c_mid.squaredNorm());
   }
   if (!finite(p.x()) || !finite(p.y()) || !finite(p.z()) || !finite(drifted_m)) return;  // keep the plain forecast
   f.velocity_mps = (p - f.position_m) / horizon;
