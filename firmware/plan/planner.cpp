@@ -42,7 +42,8 @@ Status Planner::configure(const PlannerConfig& config) {
   const Status s = basis_.init(config.control_points, config.degree, config.samples);
   if (s != Status::Ok) return s;
   if (config.control_points < 3) return Status::InvalidArgument;
-  if (config.max_control_points > cap::kMaxControlPoints) return Status::OutOfRange;
+  if (config.max_control_points > cap::kMaxControlPoints || config.fit_max_points > cap::kMaxControlPoints)
+    return Status::OutOfRange;
   if (config.route) {
     // The route keeps the cost's coast margin at its ends and 10 m more between them (room for
     // the B-spline, which cuts the corners of the route it is seeded from; plan/route.hpp).
@@ -136,6 +137,7 @@ Status Planner::begin(const PlanProblem& problem, const WorldView& world, bool w
   route_confirmed_ = route_confirming_ = false;
   route_no_obstacles_ = false;
   route_seeds_ = 0;
+  fit_ = Fit{};
   warm_started_ = false;
   // The route phase: every cold episode, and a warm one whose rendezvous point is not the flown
   // path's (a new rendezvous: the flown path says nothing about the way there).
@@ -182,14 +184,10 @@ Status Planner::start_optimizer(bool warm, bool seed_route) {
   return Status::Ok;
 }
 
-// The route's seeds (docs/planner.md "Using the route"): the interior control points at equal
-// time steps along the traced route (the B-spline's control polygon then follows the route), as
-// the first member; route_fraction of the population in all, the others perturbed around it
-// with a normalised std-dev rising linearly from 0 to route_sigma (near copies and wider
-// variations, for the optimizer to bend the path to the time window). Our own stream (rng_).
-std::uint16_t Planner::seed_from_route(std::uint16_t population) {
-  const std::uint8_t n = basis_.control_points();
-  Vec3f ctrl[cap::kMaxControlPoints];
+// Member 0 of the route's seeds: the interior control points at equal time steps along the
+// traced route (the B-spline's control polygon then follows the route); with the fit
+// (route_fit), then moved so that the spline fits the route in least squares.
+void Planner::route_seed_controls(std::uint8_t n, Vec3f* ctrl) const {
   ctrl[0] = problem_.start_m;
   ctrl[n - 1] = problem_.goal_m;
   const float total = route_path_.time_s();
@@ -197,8 +195,63 @@ std::uint16_t Planner::seed_from_route(std::uint16_t population) {
     const Result<Vec3f> p = route_path_.at_time(total * static_cast<float>(i) / static_cast<float>(n - 1));
     ctrl[i] = p.ok() ? p.value() : problem_.start_m;
   }
+  if (config_.route_fit && basis_.control_points() == n) fit_spline_to_route(ctrl);
+}
+
+// The seed's spline fitted to the route (a B-spline at equal time steps cuts the route's corners
+// by more than the route's extra margin where it winds): the route sampled at the spline's own
+// samples, at times proportional to the parameter (u_k T), and the interior control points moved
+// by progressive iterative approximation (each by its basis-weighted mean residual, a fixed
+// kFitIterations times), which converges to the least-squares fit; the ends stay X0 and Xf.
+void Planner::fit_spline_to_route(Vec3f* ctrl) const {
+  constexpr int kFitIterations = 24;
+  const std::uint8_t n = basis_.control_points();
+  const std::uint16_t s = basis_.samples();
+  Vec3f target[cap::kMaxSamples];
+  Vec3f at[cap::kMaxSamples];
+  const float total = route_path_.time_s();
+  for (std::uint16_t k = 0; k < s; ++k) {
+    const Result<Vec3f> p = route_path_.at_time(total * static_cast<float>(k) / static_cast<float>(s - 1));
+    if (!p.ok()) return;
+    target[k] = p.value();
+  }
+  for (int it = 0; it < kFitIterations; ++it) {
+    basis_.evaluate(ctrl, at);
+    Vec3f move[cap::kMaxControlPoints];
+    float weight[cap::kMaxControlPoints];
+    for (std::uint8_t i = 0; i < n; ++i) {
+      move[i] = Vec3f::Zero();
+      weight[i] = 0.0f;
+    }
+    for (std::uint16_t k = 0; k < s; ++k) {
+      const std::uint8_t f = basis_.first_nonzero(k);
+      for (std::uint8_t i = f; i <= f + basis_.degree() && i < n; ++i) {
+        const float w = basis_.weight(k, i);
+        move[i] += w * (target[k] - at[k]);
+        weight[i] += w;
+      }
+    }
+    for (std::uint8_t i = 1; i + 1 < n; ++i)
+      if (weight[i] > 0.0f) ctrl[i] += (1.0f / weight[i]) * move[i];
+  }
+}
+
+// The route's seeds (docs/planner.md "Seeding"): member 0 is the route at equal time steps, or
+// the fitted seed (its n and its bend) when the fit ran; route_fraction of the population in
+// all, the others perturbed around it with a normalised std-dev rising linearly from 0 to
+// route_sigma (near copies and wider variations, for the optimizer to bend the path to the time
+// window). Our own stream (rng_).
+std::uint16_t Planner::seed_from_route(std::uint16_t population) {
+  const std::uint8_t n = basis_.control_points();
+  Vec3f ctrl[cap::kMaxControlPoints];
+  if (fit_.best_n == n) {
+    for (std::uint8_t i = 0; i < n; ++i) ctrl[i] = fit_.base_m[i] + fit_.bend_m[i];
+  } else {
+    route_seed_controls(n, ctrl);
+  }
   const std::uint16_t dims = cost_.dims();
   cost_.normalise(ctrl, warm_);
+  for (std::uint16_t d = 0; d < dims; ++d) warm_[d] = warm_[d] < 0.0f ? 0.0f : (warm_[d] > 1.0f ? 1.0f : warm_[d]);
   std::uint16_t count = static_cast<std::uint16_t>(config_.route_fraction * static_cast<float>(population));
   if (count < 1) count = 1;
   for (std::uint16_t j = 1; j < count; ++j) {
@@ -212,8 +265,163 @@ std::uint16_t Planner::seed_from_route(std::uint16_t population) {
   return count;
 }
 
+// The episode's basis and cost at n control points (a cold episode's: the accepted path keeps
+// its own basis, flown_basis_).
+bool Planner::rebase(std::uint8_t n) {
+  if (n == basis_.control_points()) return true;
+  return basis_.init(n, config_.degree, config_.samples) == Status::Ok &&
+         cost_.configure(basis_, problem_, config_.limits, config_.weights, world_) == Status::Ok;
+}
+
+namespace {
+// What the seed breaks besides the time window: clearance, the state bounds, unflyable segments
+// (the window is the bend's concern, and the optimizer's).
+float shape_violation(const CostBreakdown& b) {
+  return b.collision + b.surge + b.sway + b.pitch + b.yaw_rate + (b.unflyable_segments > 0 ? 1.0f : 0.0f);
+}
+// A bend's score, lower is better: any shape violation ranks after every clear seed (1 + v);
+// a clear one by its distance to Tr, in [0, 1).
+float fit_score(const CostBreakdown& b, float tr_s) {
+  const float v = shape_violation(b);
+  if (!(v == 0.0f)) return 1.0f + (v < 1e30f ? v : 1e30f);
+  const float e = std::fabs(b.tf_s - tr_s);
+  return e / (tr_s + e);
+}
+}  // namespace
+
+// Member 0 as the optimizer will see it: normalised, clamped to the bounds, evaluated (counted).
+CostBreakdown Planner::fit_evaluate(const Vec3f* ctrl) {
+  float x[cap::kMaxDims];
+  cost_.normalise(ctrl, x);
+  for (std::uint16_t d = 0; d < cost_.dims(); ++d) x[d] = x[d] < 0.0f ? 0.0f : (x[d] > 1.0f ? 1.0f : x[d]);
+  ++fit_.evaluations;
+  return cost_.evaluate_detailed(x, nullptr);
+}
+
+// The number of control points, one candidate n per slice (one evaluation): the smallest n whose
+// member 0 breaks nothing but the window, else the least violating; then the bend.
+std::uint32_t Planner::fit_slice() {
+  const std::uint8_t most = config_.fit_max_points;  // at or below the first n: that n alone
+  bool done = !rebase(fit_.n);
+  if (!done) {
+    Vec3f ctrl[cap::kMaxControlPoints];
+    route_seed_controls(fit_.n, ctrl);
+    const float v = shape_violation(fit_evaluate(ctrl));
+    if (fit_.best_n == 0 || v < fit_.best_violation) {
+      fit_.best_n = fit_.n;
+      fit_.best_violation = v;
+    }
+    done = v == 0.0f || fit_.n >= most;
+    ++fit_.n;
+  }
+  if (!done) return 1;
+  if (fit_.best_n == 0 || !rebase(fit_.best_n)) {
+    fit_.best_n = 0;  // no fit: the plain seed at the configured n
+    if (!rebase(config_.control_points) || start_optimizer(false, true) != Status::Ok)
+      end_impossible(PlanOutcome::NoFeasiblePath);
+    return 1;
+  }
+  prepare_stretch();
+  phase_ = Phase::RouteStretch;
+  return 1;
+}
+
+// Each interior point's room to bend into: sideways from the route (its normal at the point),
+// on the side with more water, as far as the coast distance field keeps the route's margin
+// (sphere tracing, 0.7 of the clearance per step: the field is 1-Lipschitz in |dn| + |de|), at
+// most half the distance between the point's neighbours, inside the search volume.
+void Planner::prepare_stretch() {
+  const std::uint8_t n = fit_.best_n;
+  route_seed_controls(n, fit_.base_m);
+  const float need = config_.weights.coast_margin_m + config_.route_extra_margin_m;
+  for (std::uint8_t i = 0; i < n; ++i) fit_.side_m[i] = Vec3f::Zero();
+  for (std::uint8_t i = 1; i + 1 < n; ++i) {
+    const Vec3f t = fit_.base_m[i + 1] - fit_.base_m[i - 1];
+    const float len = std::sqrt(t.x() * t.x() + t.y() * t.y());
+    if (!(len > 1.0f)) continue;
+    const Vec3f normal(-t.y() / len, t.x() / len, 0.0f);
+    const float most = 0.5f * len;
+    float best = 0.0f;
+    for (int side = -1; side <= 1; side += 2) {
+      float r = 0.0f;
+      for (int k = 0; k < 16 && r < most; ++k) {
+        const Vec3f q = fit_.base_m[i] + (static_cast<float>(side) * r) * normal;
+        const float c = world_.coast->clearance_m(q.x(), q.y()) - need;
+        if (!(c > 1.0f)) break;
+        r += 0.7f * c;
+      }
+      if (r > most) r = most;
+      const Vec3f q = fit_.base_m[i] + (static_cast<float>(side) * r) * normal;
+      bool inside = true;
+      for (int a = 0; a < 2; ++a)
+        inside = inside && q[a] >= problem_.volume_min_m[a] && q[a] <= problem_.volume_max_m[a];
+      if (inside && r > best) {
+        best = r;
+        fit_.side_m[i] = (static_cast<float>(side) * r) * normal;
+      }
+    }
+  }
+  fit_.step = 0;
+  fit_.point = 0;
+  fit_.tried = 0;
+  for (std::uint8_t i = 0; i < n; ++i) fit_.bend_m[i] = Vec3f::Zero();
+  const CostBreakdown b = fit_evaluate(fit_.base_m);
+  fit_.best_score = fit_score(b, problem_.time_to_go_s);
+  fit_.late = b.tf_s > problem_.time_to_go_s;
+}
+
+// The bend, one evaluation per slice: point by point, the one with the most room first, a
+// share of 1, 1/2 or 1/4 of its room is tried and kept when it improves the score (clearer,
+// or clear and nearer Tr). It stops after fit_stretch_steps evaluations, when every point was
+// tried, once within a quarter of eps of Tr, or when the clear seed is late (bending only
+// lengthens).
+std::uint32_t Planner::stretch_slice() {
+  const float tr = problem_.time_to_go_s;
+  const float close = 0.25f * problem_.eps_s / (tr + 0.25f * problem_.eps_s);  // fit_score at eps / 4
+  const std::uint8_t n = fit_.best_n;
+  if (fit_.point == 0) {  // the untried point with the most room
+    float most = 0.0f;
+    for (std::uint8_t i = 1; i + 1 < n; ++i) {
+      const float r = fit_.side_m[i].squaredNorm();
+      if ((fit_.tried & (1u << i)) == 0 && r > most) {
+        most = r;
+        fit_.point = i;
+      }
+    }
+    fit_.level = 0;
+  }
+  const bool stop = fit_.point == 0 || fit_.step >= config_.fit_stretch_steps || fit_.best_score <= close ||
+                    (fit_.best_score < 1.0f && fit_.late);
+  if (stop) {
+    if (start_optimizer(false, true) != Status::Ok) end_impossible(PlanOutcome::NoFeasiblePath);
+    return 1;
+  }
+  const float share = fit_.level == 0 ? 1.0f : (fit_.level == 1 ? 0.5f : 0.25f);
+  Vec3f ctrl[cap::kMaxControlPoints];
+  for (std::uint8_t i = 0; i < n; ++i) ctrl[i] = fit_.base_m[i] + fit_.bend_m[i];
+  ctrl[fit_.point] = fit_.base_m[fit_.point] + share * fit_.side_m[fit_.point];
+  const CostBreakdown b = fit_evaluate(ctrl);
+  const float score = fit_score(b, tr);
+  ++fit_.step;
+  const bool better = score < fit_.best_score;
+  if (better) {
+    fit_.best_score = score;
+    fit_.late = b.tf_s > tr;
+    fit_.bend_m[fit_.point] = share * fit_.side_m[fit_.point];
+  }
+  if (better || fit_.level >= 2) {
+    fit_.tried |= 1u << fit_.point;
+    fit_.point = 0;
+  } else {
+    ++fit_.level;
+  }
+  return 1;
+}
+
 std::uint32_t Planner::slice() {
   if (outcome_ != PlanOutcome::Planning) return 0;
+  if (phase_ == Phase::RouteFit) return fit_slice();
+  if (phase_ == Phase::RouteStretch) return stretch_slice();
   if (phase_ != Phase::Optimize) return route_slice();
   const std::uint32_t done = optimizer_.step(config_.evaluations_per_slice);
   if (optimizer_.finished()) finish();
@@ -300,10 +508,13 @@ void Planner::route_verdict() {
       const std::uint32_t most =
           config_.max_control_points > config_.control_points ? config_.max_control_points : config_.control_points;
       if (n > most) n = most;
-      const bool rebased = n == basis_.control_points() ||
-                           (basis_.init(static_cast<std::uint8_t>(n), config_.degree, config_.samples) == Status::Ok &&
-                            cost_.configure(basis_, problem_, config_.limits, config_.weights, world_) == Status::Ok);
-      seeded = rebased;
+      seeded = rebase(static_cast<std::uint8_t>(n));
+      if (seeded && config_.route_fit) {
+        fit_.n = static_cast<std::uint8_t>(n);
+        (void)restore_route_margin();
+        phase_ = Phase::RouteFit;  // the optimizer starts when the fit ends
+        return;
+      }
     }
   } else {
     route_path_.count = 0;
@@ -340,7 +551,7 @@ void Planner::finish() {
   candidate_.t0_s = problem_.t0_s;
   candidate_.problem = problem_;
   candidate_.breakdown = cost_.evaluate_detailed(optimizer_.best(), nullptr);
-  candidate_.evaluations = optimizer_.evaluations();
+  candidate_.evaluations = optimizer_.evaluations() + fit_.evaluations;
   candidate_.first_feasible_evaluation = optimizer_.first_feasible_evaluation();
   candidate_.episode = episode_;
   candidate_.warm_started = warm_started_;

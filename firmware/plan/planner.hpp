@@ -54,6 +54,15 @@ struct PlannerConfig {
   // this (<= cap::kMaxControlPoints). At or below control_points (the default, 7: measured, more
   // points help DE and BBO and hurt FA; docs/planner.md "Using the route") the number stays fixed.
   std::uint8_t max_control_points = 7;
+  // The seed fitted by its own evaluation (docs/planner.md "Seeding"): a cold seeded episode
+  // evaluates member 0 (the route at equal time steps) at n, n + 1, ... up to fit_max_points and
+  // keeps the smallest n whose seed breaks no bound and no clearance (the least violating if none
+  // does: n stays 7 where the 7-point seed is clear), then bends it sideways into open water, in
+  // at most fit_stretch_steps evaluations, towards Tr. At most one n or one bend per slice; the
+  // evaluations count in the plan's (Plan::evaluations). false: the seed as before the fit.
+  bool route_fit = true;
+  std::uint8_t fit_max_points = cap::kMaxControlPoints;
+  std::uint8_t fit_stretch_steps = 40;
 };
 
 enum class PlanOutcome : std::uint8_t {
@@ -114,6 +123,8 @@ class Planner {
   float route_time_s() const { return route_time_s_; }
   bool route_confirmed() const { return route_confirmed_; }   // the verdict came from the 2nd search
   std::uint16_t route_seeds() const { return route_seeds_; }  // members seeded from the route
+  // The seed fit's cost evaluations this episode (in Plan::evaluations; 0: no fit).
+  std::uint32_t fit_evaluations() const { return fit_.evaluations; }
   RendezvousCost& cost() { return cost_; }
   std::uint32_t episodes() const { return episode_; }
   std::uint32_t rejected_plans() const { return rejected_; }
@@ -132,7 +143,30 @@ class Planner {
   void clear_current() { current_.valid = false; }
 
  private:
-  enum class Phase : std::uint8_t { Idle, RouteBegin, RouteStep, RouteVerdict, Optimize };
+  enum class Phase : std::uint8_t { Idle, RouteBegin, RouteStep, RouteVerdict, RouteFit, RouteStretch, Optimize };
+  // The seed fit's running state (one episode).
+  struct Fit {
+    std::uint8_t n = 0;       // the candidate n being evaluated
+    std::uint8_t best_n = 0;  // the least violating so far
+    float best_violation = 0.0f;
+    std::uint8_t step = 0;    // bend evaluations so far
+    std::uint8_t point = 0;   // the point being bent (0: pick the next)
+    std::uint8_t level = 0;   // its share being tried: 1, 1/2, 1/4 of its room
+    std::uint32_t tried = 0;  // points done (bit i)
+    float best_score = 0.0f;  // of the seed so far (fit_score)
+    bool late = false;        // the seed so far arrives after Tr
+    std::uint32_t evaluations = 0;
+    Vec3f base_m[cap::kMaxControlPoints];  // member 0 unbent (n = best_n)
+    Vec3f side_m[cap::kMaxControlPoints];  // each interior point's room: offset at a full bend
+    Vec3f bend_m[cap::kMaxControlPoints];  // the offsets kept
+  };
+  void route_seed_controls(std::uint8_t n, Vec3f* ctrl) const;
+  void fit_spline_to_route(Vec3f* ctrl) const;
+  std::uint32_t fit_slice();
+  std::uint32_t stretch_slice();
+  void prepare_stretch();
+  CostBreakdown fit_evaluate(const Vec3f* ctrl);
+  bool rebase(std::uint8_t n);
   void shift_current_to(const Vec3f& start, Vec3f* control_out) const;
   std::uint16_t seed_from_route(std::uint16_t population);
   std::uint32_t route_slice();
@@ -160,7 +194,8 @@ class Planner {
   std::uint16_t route_seeds_ = 0;
   bool route_confirming_ = false;    // the second search, at the end margin, is running
   bool route_no_obstacles_ = false;  // the search is redone without the obstacles
-  bool episode_warm_ = false;        // this episode starts from the flown path
+  Fit fit_{};
+  bool episode_warm_ = false;  // this episode starts from the flown path
   Pcg32 rng_{};
   float warm_[cap::kMaxPopulation * cap::kMaxDims] = {};
   PlanOutcome outcome_ = PlanOutcome::None;

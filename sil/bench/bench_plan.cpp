@@ -5,9 +5,10 @@
 // by the same time (Eq. 22) and re-sampled. Figures in docs/performance-planner.md.
 //   bench_plan [--instances 30] [--repeats 3] [--flight-s 200] [--current-dt-s 200] [--algo de]
 //              [--max-points 9] [--route-fraction 0.5] [--route-sigma 0.02] [--route-margin 30]
-//              [--verbose] [--no-witness] [--no-route | --ablation]   (options with a value first)
+//              [--verbose] [--no-witness] [--no-fit] [--no-route | --ablation]   (options with a value first)
 //   --no-witness: keep every connected start/goal pair; --no-route: the paper's planner alone
-//   (PlannerConfig::route = false); --ablation: each algorithm without, then with, the route
+//   (PlannerConfig::route = false); --no-fit: the route's seed without the fit (route_fit = false);
+//   --ablation: each algorithm without, then with, the route
 //   front-end in the same run, and a table of both (docs/planner.md "Using the route").
 #include <cmath>
 #include <cstdint>
@@ -59,6 +60,7 @@ struct Options {
   double flight_s = 200.0, current_dt_s = 200.0;
   std::string only;
   bool verbose = false;
+  bool fit = true;  // PlannerConfig::route_fit
   // The route front-end's settings (PlannerConfig; negative / 0: the firmware default).
   int max_points = 0;
   double route_fraction = -1.0, route_sigma = -1.0, route_margin_m = -1.0;
@@ -78,6 +80,7 @@ Stats run_algorithm(const bench::InstanceSet& set, const Options& o, plan::Algor
     cfg.optimizer.seed = inst.seed;
     cfg.evaluations_per_slice = 250;  // the scheduler slice; the episode runs slice after slice
     cfg.route = route;
+    cfg.route_fit = o.fit;
     if (o.max_points > 0) cfg.max_control_points = static_cast<std::uint8_t>(o.max_points);
     if (o.route_sigma >= 0.0) cfg.route_sigma = static_cast<float>(o.route_sigma);
     if (o.route_margin_m >= 0.0) cfg.route_extra_margin_m = static_cast<float>(o.route_margin_m);
@@ -103,11 +106,11 @@ Stats run_algorithm(const bench::InstanceSet& set, const Options& o, plan::Algor
       const plan::CostBreakdown& b = cand.breakdown;
       std::printf(
           "  [%s%s #%d] %s cost %.4g viol %.3g: coll %.3g surge %.3g sway %.3g pitch %.3g yaw %.3g window %.3g "
-          "tf %.0f Tr %.0f, min coast %.1f obst %.1f, first feasible %u, n %u, route %.0f s, gen0 %.3g/%.3g\n",
+          "tf %.0f Tr %.0f, min coast %.1f obst %.1f, first feasible %u, n %u, fit %u, route %.0f s, gen0 %.3g/%.3g\n",
           plan::to_string(algo), route ? "" : " no-route", i, b.feasible ? "FEAS" : "infs", b.total, b.violation,
           b.collision, b.surge, b.sway, b.pitch, b.yaw_rate, b.time_window, b.tf_s, inst.problem.time_to_go_s,
           b.min_coast_clearance_m, b.min_obstacle_clearance_m, cand.first_feasible_evaluation,
-          g_planner.episode_basis().control_points(), g_planner.route_time_s(),
+          g_planner.episode_basis().control_points(), g_planner.fit_evaluations(), g_planner.route_time_s(),
           g_planner.optimizer().records() > 0 ? g_planner.optimizer().record(0).best_cost : -1.0f,
           g_planner.optimizer().records() > 0 ? g_planner.optimizer().record(0).best_violation : -1.0f);
     }
@@ -182,6 +185,7 @@ int main(int argc, char** argv) {
   bool with_route = true, without_route = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--verbose")) o.verbose = true;
+    if (!std::strcmp(argv[i], "--no-fit")) o.fit = false;
     if (!std::strcmp(argv[i], "--no-route")) with_route = false, without_route = true;
     if (!std::strcmp(argv[i], "--ablation")) with_route = without_route = true;
   }

@@ -84,6 +84,7 @@ void ReportLogs::open(const std::string& dir, const run::Scenario& s, const maps
                   {"control_points", pc.control_points},
                   {"route", pc.route},
                   {"route_obstacles", pc.route_obstacles},
+                  {"route_fit", pc.route_fit},
                   {"max_control_points", pc.max_control_points},
                   {"samples", pc.samples},
                   {"evaluations_per_slice", pc.evaluations_per_slice}};

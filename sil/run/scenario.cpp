@@ -119,6 +119,7 @@ void read_planner(Fields f, Scenario& s) {
       f.integer("control_points", p.control_points, 3, static_cast<int>(cap::kMaxControlPoints)));
   p.route = f.boolean("route", p.route);
   p.route_obstacles = f.boolean("route_obstacles", p.route_obstacles);
+  p.route_fit = f.boolean("route_fit", p.route_fit);
   s.firmware.mission.horizon = f.boolean("horizon", s.firmware.mission.horizon);
   p.max_control_points = static_cast<std::uint8_t>(
       f.integer("max_control_points", p.max_control_points, 3, static_cast<int>(cap::kMaxControlPoints)));

@@ -6,7 +6,8 @@
 // cancelled; a passage open only at the cost's margin is not called closed; a reachable point
 // gets a route, one control point more per turn, and seeded members in the initial population;
 // tracked obstacles shape the route but never give a verdict; route = false is the paper's planner
-// alone.
+// alone; the seed fit keeps n = 7 where the 7-point seed is clear, raises n where the route winds
+// until the seed is, bends an early seed towards Tr, and counts its evaluations in the plan's.
 #include <cstdint>
 #include <cstring>
 
@@ -191,6 +192,7 @@ TEST(PlannerRoute, AReachablePointIsSeededFromTheRouteWithAPointPerTurn) {
   wall_with_far_gap();
   PlannerConfig c = config();
   c.max_control_points = 12;  // the route's turns choose the number (the default keeps 7)
+  c.route_fit = false;        // the turns rule alone (the seed fit is tested below)
   CHECK(g_planner.configure(c) == Status::Ok);
   CHECK(g_planner.begin(problem(kSouth, kNorth, 2700.0f), map_view(), false) == Status::Ok);
   run_episode(g_planner, c);
@@ -276,4 +278,74 @@ TEST(PlannerRoute, TheRouteGoesRoundATrackedObstacleAndObstaclesNeverGiveAVerdic
   LONGS_EQUAL(2, g_planner.route().count);
   CHECK(g_planner.route_seeds() > 0);
   LONGS_EQUAL(30 * 40, g_planner.optimizer().evaluations());
+}
+
+// A serpentine: two walls across the map, open at alternate ends, between the start (south)
+// and the point (north). The route winds round both walls' ends.
+void serpentine() {
+  water_everywhere();
+  land(120, 60, 130, 350);
+  land(220, 0, 230, 290);
+  init_map();
+}
+
+TEST(PlannerRoute, TheSeedFitKeepsSevenPointsWhereTheSevenPointSeedIsClear) {
+  water_everywhere();
+  init_map();
+  PlannerConfig c = config();
+  CHECK(g_planner.configure(c) == Status::Ok);
+  const Vec3f start(north_of_row(175), east_of_col(50), 50.0f), goal(north_of_row(175), east_of_col(250), 50.0f);
+  // 2 km of open water, 800 s at 2.5 m/s; Tr 860 s: the unbent seed is within eps / 4 of Tr.
+  CHECK(g_planner.begin(problem(start, goal, 860.0f, 300.0f), map_view(), false) == Status::Ok);
+  run_episode(g_planner, c);
+  LONGS_EQUAL(c.control_points, g_planner.episode_basis().control_points());
+  LONGS_EQUAL(2, g_planner.fit_evaluations());  // n = 7, then the unbent seed's score: no bend
+  LONGS_EQUAL(g_planner.optimizer().evaluations() + g_planner.fit_evaluations(),
+              g_planner.last_candidate().evaluations);
+  LONGS_EQUAL(1, g_planner.last_candidate().first_feasible_evaluation);  // member 0 is feasible
+}
+
+TEST(PlannerRoute, AWindingRouteRaisesThePointsUntilTheSeedIsClearAndTheSeedIsFeasible) {
+  serpentine();
+  PlannerConfig c = config();
+  CHECK(g_planner.configure(c) == Status::Ok);
+  const Vec3f start(north_of_row(320), east_of_col(30), 50.0f), goal(north_of_row(30), east_of_col(30), 50.0f);
+  CHECK(g_planner.begin(problem(start, goal, 2800.0f, 300.0f), map_view(), false) == Status::Ok);
+  run_episode(g_planner, c);
+  CHECK(g_planner.route().count >= 5);
+  const std::uint8_t n = g_planner.episode_basis().control_points();
+  CHECK(n > c.control_points);
+  CHECK(n <= c.fit_max_points);
+  CHECK(g_planner.outcome() == PlanOutcome::Feasible);
+  LONGS_EQUAL(1, g_planner.last_candidate().first_feasible_evaluation);
+  // Without the fit the same request's seed is the route at 7 equal time steps: not feasible.
+  c.route_fit = false;
+  CHECK(g_planner.configure(c) == Status::Ok);
+  CHECK(g_planner.begin(problem(start, goal, 2800.0f, 300.0f), map_view(), false) == Status::Ok);
+  run_episode(g_planner, c);
+  LONGS_EQUAL(c.control_points, g_planner.episode_basis().control_points());
+  LONGS_EQUAL(0, g_planner.fit_evaluations());
+  CHECK(g_planner.last_candidate().first_feasible_evaluation != 1);
+}
+
+TEST(PlannerRoute, AnEarlySeedIsBentTowardsTrInBoundedSlices) {
+  water_everywhere();
+  init_map();
+  PlannerConfig c = config();
+  CHECK(g_planner.configure(c) == Status::Ok);
+  const Vec3f start(north_of_row(175), east_of_col(50), 50.0f), goal(north_of_row(175), east_of_col(250), 50.0f);
+  // 800 s straight; Tr 1000 s, eps 60 s: the unbent seed is 200 s early, out of the window.
+  CHECK(g_planner.begin(problem(start, goal, 1000.0f, 60.0f), map_view(), false) == Status::Ok);
+  run_episode(g_planner, c);
+  LONGS_EQUAL(c.control_points, g_planner.episode_basis().control_points());
+  CHECK(g_planner.fit_evaluations() > 2);
+  CHECK(g_planner.fit_evaluations() <= 2u + c.fit_stretch_steps);
+  // A feasible path in the initial population (30 members): the bent seed or a near copy.
+  CHECK(g_planner.last_candidate().first_feasible_evaluation <= 30u);
+  // Without the fit no member of the initial population is in the window.
+  c.route_fit = false;
+  CHECK(g_planner.configure(c) == Status::Ok);
+  CHECK(g_planner.begin(problem(start, goal, 1000.0f, 60.0f), map_view(), false) == Status::Ok);
+  run_episode(g_planner, c);
+  CHECK(g_planner.last_candidate().first_feasible_evaluation > 30u);
 }
