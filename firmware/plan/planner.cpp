@@ -321,8 +321,7 @@ std::uint32_t Planner::fit_slice() {
       end_impossible(PlanOutcome::NoFeasiblePath);
     return 1;
   }
-  prepare_stretch();
-  phase_ = Phase::RouteStretch;
+  phase_ = Phase::RouteStretch;  // prepare_stretch() in the next slice: its own evaluation
   return 1;
 }
 
@@ -376,6 +375,11 @@ void Planner::prepare_stretch() {
 // tried, once within a quarter of eps of Tr, or when the clear seed is late (bending only
 // lengthens).
 std::uint32_t Planner::stretch_slice() {
+  if (!fit_.prepared) {
+    prepare_stretch();
+    fit_.prepared = true;
+    return 1;
+  }
   const float tr = problem_.time_to_go_s;
   const float close = 0.25f * problem_.eps_s / (tr + 0.25f * problem_.eps_s);  // fit_score at eps / 4
   const std::uint8_t n = fit_.best_n;

@@ -6,7 +6,8 @@
 // "Using the route"), in slices of `route_work_per_slice` node operations: it seeds part of the
 // initial population (going round the coast and the tracked obstacles), chooses the number of
 // control points, and gives an honest "impossible" (the point cannot be reached by water, or not
-// by Tr + eps; from the coast alone) without spending the budget.
+// by Tr + eps; from the coast alone) without spending the budget. A cold seeded episode then fits
+// the seed (route_fit: its number of points and a bend towards Tr, one evaluation per slice).
 // Owns: the B-spline bases (the episode's and the flown path's), the cost, the optimizer, the
 // route search and the accepted path. Never: allocates, reads the clock or sensors, or runs more
 // than `evaluations_per_slice` evaluations (or `route_work_per_slice` route operations) per slice.
@@ -155,6 +156,7 @@ class Planner {
     std::uint32_t tried = 0;  // points done (bit i)
     float best_score = 0.0f;  // of the seed so far (fit_score)
     bool late = false;        // the seed so far arrives after Tr
+    bool prepared = false;    // prepare_stretch() has run
     std::uint32_t evaluations = 0;
     Vec3f base_m[cap::kMaxControlPoints];  // member 0 unbent (n = best_n)
     Vec3f side_m[cap::kMaxControlPoints];  // each interior point's room: offset at a full bend

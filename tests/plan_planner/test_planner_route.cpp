@@ -336,7 +336,12 @@ TEST(PlannerRoute, AnEarlySeedIsBentTowardsTrInBoundedSlices) {
   const Vec3f start(north_of_row(175), east_of_col(50), 50.0f), goal(north_of_row(175), east_of_col(250), 50.0f);
   // 800 s straight; Tr 1000 s, eps 60 s: the unbent seed is 200 s early, out of the window.
   CHECK(g_planner.begin(problem(start, goal, 1000.0f, 60.0f), map_view(), false) == Status::Ok);
-  run_episode(g_planner, c);
+  std::uint32_t fitted = 0;  // at most one of the fit's evaluations per slice
+  while (g_planner.planning()) {
+    g_planner.slice();
+    CHECK(g_planner.fit_evaluations() <= fitted + 1u);
+    fitted = g_planner.fit_evaluations();
+  }
   LONGS_EQUAL(c.control_points, g_planner.episode_basis().control_points());
   CHECK(g_planner.fit_evaluations() > 2);
   CHECK(g_planner.fit_evaluations() <= 2u + c.fit_stretch_steps);
