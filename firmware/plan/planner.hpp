@@ -84,7 +84,7 @@ struct Plan {
   float t0_s = 0.0f;      // mission time at the first control point
   PlanProblem problem{};  // what it was planned for
   CostBreakdown breakdown{};
-  std::uint32_t evaluations = 0;  // spent on the episode that produced it
+  std::uint32_t evaluations = 0;  // spent on the episode that produced it (optimizer and seed fit)
   std::uint32_t first_feasible_evaluation = 0xffffffffu;
   std::uint32_t episode = 0;
   bool warm_started = false;
