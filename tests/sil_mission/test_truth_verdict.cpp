@@ -50,21 +50,28 @@ TEST(TruthVerdict, AnHonestMissionIsMetByBothAndTheyAgree) {
   CHECK(r.met_time_s >= r.truth.arrival_time_s);
   // arrival_error_s is the true arrival against Tr, not the time "met" was declared.
   DOUBLES_EQUAL(r.truth.arrival_time_s - r.tr_abs_s, r.arrival_error_s, 1e-9);
-  CHECK(r.firmware.met_time_s >= r.truth.arrival_time_s);
+  // The firmware judges arrival on its navigation estimate, a few metres off the truth: it may
+  // declare a little before the true vehicle is inside the radius (1.0 s here), never long before.
+  CHECK(r.firmware.met_time_s >= r.truth.arrival_time_s - 5.0);
   CHECK(r.truth.min_distance_in_window_m < 30.0);
   CHECK(r.truth.contacts.empty());
 }
 
 // A follower that starts 14 m from the point is there at once (true arrival at the request,
 // 500 s before Tr); it waits, and the rendezvous is met only when the window opens, at Tr - eps.
+// Its loiter circle is small, so that it is still inside the 30 m arrive radius when the first
+// plan is accepted (with the default 150 m circle it spirals out of it while planning).
 TEST(TruthVerdict, AnEarlyArrivalWaitsAndIsMetWhenTheWindowOpens) {
   Scenario s = tiny();
   s.rendezvous.point = std::array<double, 3>{700.0, 700.0, 20.0};
   s.follower.start = {690.0, 690.0, 20.0};
+  s.follower.loiter_radius_m = 5.0;
   const RunSummary r = fly(s);
   STRCMP_EQUAL("met", r.outcome.c_str());
   DOUBLES_EQUAL(s.rendezvous.request_time_s, r.truth.arrival_time_s, 1e-9);
-  DOUBLES_EQUAL(r.tr_abs_s - r.eps_s, r.met_time_s, 1e-9);
+  // Met when the window opens: at its first frame, or within a second of it, since the vehicle
+  // circles the point on its 25 m hold circle and the current can carry it just past 30 m.
+  CHECK(r.met_time_s >= r.tr_abs_s - r.eps_s && r.met_time_s <= r.tr_abs_s - r.eps_s + 1.0);
   CHECK(r.arrival_error_s < -r.eps_s);  // the true arrival, not the time met was declared
   CHECK_FALSE(r.verdict_disagrees);
 }
