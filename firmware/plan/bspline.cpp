@@ -59,6 +59,14 @@ Status BSplineBasis::init(std::uint8_t control_points, std::uint8_t degree, std:
     first_[k] = static_cast<std::uint8_t>(s - p);
     for (int j = 0; j <= p; ++j) w_[k][s - p + j] = static_cast<float>(nb[j]);
   }
+  for (int g = 0; g * 4 < samples; ++g) {
+    same_first_[g] = true;
+    for (int l = 0; l < 4; ++l) {
+      const int k = g * 4 + l < samples ? g * 4 + l : samples - 1;
+      if (first_[k] != first_[g * 4]) same_first_[g] = false;
+      for (int j = 0; j <= p && j <= kLaneDegree; ++j) wl_[g][j][l] = g * 4 + l < samples ? w_[k][first_[k] + j] : 0.0f;
+    }
+  }
   n_ = control_points;
   p_ = degree;
   s_ = samples;
@@ -75,6 +83,52 @@ void BSplineBasis::evaluate(const Vec3f* control, Vec3f* positions) const {
     simd::F4 acc = simd::splat(0.0f);
     for (int i = first; i <= first + p_; ++i) acc += w_[k][i] * c[i];
     positions[k] = Vec3f(acc[0], acc[1], acc[2]);
+  }
+}
+
+void BSplineBasis::evaluate_axes(const Vec3f* control, float* px, float* py, float* pz) const {
+  if (p_ > kLaneDegree) {  // not the planner's cubic: through evaluate(), the same bits
+    Vec3f pos[cap::kMaxSamples];
+    evaluate(control, pos);
+    for (std::uint16_t k = 0; k < s_; ++k) {
+      px[k] = pos[k].x();
+      py[k] = pos[k].y();
+      pz[k] = pos[k].z();
+    }
+    return;
+  }
+  // Four samples per lane group, one array per axis: lane l of each sum is evaluate()'s sum for
+  // sample 4g + l, 0 + b_first c_first + ... in increasing i (the same bits).
+  for (std::uint16_t g = 0; g * 4 < s_; ++g) {
+    const std::uint16_t k0 = static_cast<std::uint16_t>(4 * g);
+    simd::F4 ax = simd::splat(0.0f), ay = ax, az = ax;
+    if (same_first_[g]) {
+      const Vec3f* c = control + first_[k0];
+      for (int j = 0; j <= p_; ++j) {
+        const simd::F4 w = simd::load(wl_[g][j]);
+        ax += w * c[j].x();
+        ay += w * c[j].y();
+        az += w * c[j].z();
+      }
+    } else {
+      for (int j = 0; j <= p_; ++j) {
+        simd::F4 cx, cy, cz;
+        for (int l = 0; l < 4; ++l) {
+          const int k = k0 + l < s_ ? k0 + l : s_ - 1;
+          const Vec3f& c = control[first_[k] + j];
+          cx[l] = c.x();
+          cy[l] = c.y();
+          cz[l] = c.z();
+        }
+        const simd::F4 w = simd::load(wl_[g][j]);
+        ax += w * cx;
+        ay += w * cy;
+        az += w * cz;
+      }
+    }
+    simd::store(px + k0, ax);
+    simd::store(py + k0, ay);
+    simd::store(pz + k0, az);
   }
 }
 

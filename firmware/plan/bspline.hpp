@@ -24,6 +24,10 @@ class BSplineBasis {
   // control_points() entries. Sums only the degree+1 basis functions that are nonzero at u_k
   // (the others are exactly zero), in increasing i.
   void evaluate(const Vec3f* control, Vec3f* positions) const;
+  // The same sums one array per axis, four samples per lane group (issue 12): px[k], py[k], pz[k]
+  // get the bits of evaluate()'s positions[k]. Each array needs room for samples() rounded up to
+  // a multiple of four; the entries past samples() - 1 are unspecified.
+  void evaluate_axes(const Vec3f* control, float* px, float* py, float* pz) const;
 
   // B_control(u_sample); 0 for indices out of range.
   float weight(std::uint16_t sample, std::uint8_t control) const;
@@ -43,6 +47,13 @@ class BSplineBasis {
   float w_[cap::kMaxSamples][cap::kMaxControlPoints] = {};
   std::uint8_t first_[cap::kMaxSamples] = {};
   float knots_[kMaxKnots] = {};
+  // evaluate_axes for degree <= kLaneDegree: per group of four samples, the weight of window
+  // entry j in each lane (w_[k][first_[k] + j]; 0 past the last sample) and whether the four
+  // samples share one window (then each control point is one broadcast).
+  static constexpr int kLaneDegree = 3;
+  static constexpr std::size_t kGroups = (cap::kMaxSamples + 3) / 4;
+  float wl_[kGroups][kLaneDegree + 1][4] = {};
+  bool same_first_[kGroups] = {};
   std::uint8_t n_ = 0;
   std::uint8_t p_ = 0;
   std::uint16_t s_ = 0;

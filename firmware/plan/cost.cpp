@@ -204,7 +204,7 @@ struct RendezvousCost::Scratch {
   float coast_d[cap::kMaxSamples + simd::kLanes];  // coast clearance at each sample (1e30: no coast; padded)
   // Per segment, CoastMap::lipschitz_length_m of its horizontal extent; -1 for a segment too
   // short to fly, which the coast test skips. Written by the kinematics pass, which has d at hand.
-  float coast_len[cap::kMaxSamples];
+  float coast_len[cap::kMaxSamples + simd::kLanes];
   // The samples again, one array per axis and padded with the last sample to whole lane groups:
   // the kinematics pass loads four consecutive segments' ends from them.
   float px[cap::kMaxSamples + simd::kLanes], py[cap::kMaxSamples + simd::kLanes], pz[cap::kMaxSamples + simd::kLanes];
@@ -355,19 +355,57 @@ struct RendezvousCost::PathChunks {
   }
 }
 
-// The samples one array per axis, padded with the last sample to whole lane groups.
+// The samples (written one array per axis by BSplineBasis::evaluate_axes) as points too, and the
+// axis arrays padded with the last sample to whole lane groups.
 [[gnu::always_inline]] inline void RendezvousCost::pad_samples(Scratch& s) {
   const std::uint16_t n = s.samples;
-  for (std::uint16_t k = 0; k < n; ++k) {
-    s.px[k] = s.p[k].x();
-    s.py[k] = s.p[k].y();
-    s.pz[k] = s.p[k].z();
-  }
+  for (std::uint16_t k = 0; k < n; ++k) s.p[k] = Vec3f(s.px[k], s.py[k], s.pz[k]);
   for (std::uint16_t k = n; k < n + simd::kLanes; ++k) {
     s.px[k] = s.px[n - 1];
     s.py[k] = s.py[n - 1];
     s.pz[k] = s.pz[n - 1];
   }
+}
+
+// The sums of a group of four segments that are all flown and have their own heading (the usual
+// case): the yaw-rate test of yaw_rate() and the excess terms in lanes (the previous heading of
+// lane l is lane l - 1's), then added one segment at a time in path order, as before. A division
+// that excess_sq_of would skip gets a finite operand and its lane is not used.
+[[gnu::always_inline]] inline void RendezvousCost::group_sums(Scratch& s, Sums& sum, std::uint16_t k0, int lanes,
+                                                              const SegmentLanes& g) const {
+  using simd::F4;
+  const F4 zero = simd::splat(0.0f);
+  const F4 prev_c{sum.prev_cos_psi, g.cos_psi[0], g.cos_psi[1], g.cos_psi[2]};
+  const F4 prev_s{sum.prev_sin_psi, g.sin_psi[0], g.sin_psi[1], g.sin_psi[2]};
+  const F4 prev_dt{sum.prev_dt, g.dt[0], g.dt[1], g.dt[2]};
+  const F4 cross = prev_c * g.sin_psi - prev_s * g.cos_psi;
+  const F4 dot = prev_c * g.cos_psi + prev_s * g.sin_psi;
+  const F4 h = 0.5f * (prev_dt + g.dt);
+  const simd::I4 inside = (dot > 0.0f) & (simd::abs(cross) < kYawSafety * limits_.r_max_radps * h * dot);
+  const F4 ex_u = simd::select(g.over_u > 0.0f, (g.over_u * g.over_u) / (limits_.u_max_mps * limits_.u_max_mps), zero);
+  const F4 ex_v = simd::select(g.over_v > 0.0f, (g.over_v * g.over_v) / (limits_.v_max_mps * limits_.v_max_mps), zero);
+  const F4 an = g.dx < 0.0f ? -g.dx : g.dx, ae = g.dy < 0.0f ? -g.dy : g.dy;  // CoastMap::lipschitz_length_m
+  simd::store(s.coast_len + k0, an + ae);  // Scratch::coast_len is padded to whole lane groups
+  for (int l = 0; l < lanes; ++l) {
+    const std::uint16_t k = static_cast<std::uint16_t>(k0 + l);
+    sum.length += g.len[l];
+    if (g.unflyable[l]) {
+      ++sum.unflyable;
+      sum.sum_surge += 1.0f;
+    }
+    sum.sum_surge += ex_u[l];
+    sum.sum_sway += ex_v[l];
+    if (g.steep[l]) sum.sum_pitch += excess_sq(fm::atan2_fast(g.sin_th[l], g.cos_th[l]), limits_.theta_max_rad);
+    if ((l > 0 || sum.have_prev) && !inside[l]) {
+      const float r = h[l] > 0.0f ? fm::atan2_fast(cross[l], dot[l]) / h[l] : 0.0f;
+      sum.sum_yaw += excess_sq(r, limits_.r_max_radps);
+    }
+    s.t_at[k + 1] = s.t_at[k] + g.dt[l];
+  }
+  sum.prev_cos_psi = g.cos_psi[lanes - 1];
+  sum.prev_sin_psi = g.sin_psi[lanes - 1];
+  sum.prev_dt = g.dt[lanes - 1];
+  sum.have_prev = true;
 }
 
 // Pass 1 without a history (evaluate() and evaluate_detailed without one): the same sums, four
@@ -385,6 +423,11 @@ struct RendezvousCost::PathChunks {
     SegmentLanes g;
     segment_lanes(s, k0, g);
     const int lanes = n - 1 - k0 < simd::kLanes ? n - 1 - k0 : simd::kLanes;
+    const simd::I4 live = simd::I4{0, 1, 2, 3} < lanes;
+    if (!simd::any(live & ~(g.flown & g.heading))) {  // the usual group: every segment flown, with its heading
+      group_sums(s, sum, k0, lanes, g);
+      continue;
+    }
     for (int l = 0; l < lanes; ++l) {
       const std::uint16_t k = static_cast<std::uint16_t>(k0 + l);
       if (!g.flown[l]) {
@@ -707,7 +750,7 @@ CostBreakdown RendezvousCost::run_controls(const Vec3f* ctrl, TrajectoryHistory*
   ++evaluations_;
   Scratch s;
   s.samples = basis_->samples();
-  basis_->evaluate(ctrl, s.p);
+  basis_->evaluate_axes(ctrl, s.px, s.py, s.pz);
   pad_samples(s);
   Sums sum;
   if (history != nullptr)

@@ -151,6 +151,7 @@ class RendezvousCost final : public CostFunction {
   inline void kinematics_lanes(Scratch& s, Sums& sum) const;  // the same, four segments per step
   struct SegmentLanes;
   inline void segment_lanes(const Scratch& s, std::uint16_t k0, SegmentLanes& g) const;
+  inline void group_sums(Scratch& s, Sums& sum, std::uint16_t k0, int lanes, const SegmentLanes& g) const;
   inline void coast_depth_pass(Scratch& s, Sums& sum) const;
   static inline void pad_samples(Scratch& s);
   static inline void centre4(const world::ObstacleForecast& ob, simd::F4 t, simd::F4* c);
