@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 
 #include "firmware/plan/bspline.hpp"
 
@@ -151,6 +152,31 @@ TEST(BSplineBasis, EvaluateIsTheWeightedSum) {
   }
   // Equal z at every control point stays exactly that z along the curve (partition of unity).
   for (int k = 0; k < 64; ++k) DOUBLES_EQUAL(20.0, path[k].z(), 1e-5);
+}
+
+// evaluate_axes (four samples per lane group) gives evaluate()'s bits, for shapes where the lane
+// groups share one window, mix windows (S = 10, 50, 127), have degree > 3 (through evaluate) or a
+// partial last group; signed zeros and mixed signs included.
+TEST(BSplineBasis, EvaluateAxesHasTheBitsOfEvaluate) {
+  const int shapes[][3] = {{7, 3, 64}, {7, 3, 10}, {7, 3, 50}, {9, 3, 127},
+                           {5, 2, 33}, {8, 5, 61}, {2, 1, 2},  {16, 3, 128}};
+  static Vec3f path[rdv::cap::kMaxSamples];
+  static float px[rdv::cap::kMaxSamples + 4], py[rdv::cap::kMaxSamples + 4], pz[rdv::cap::kMaxSamples + 4];
+  for (const auto& sh : shapes) {
+    CHECK(g_basis.init(static_cast<std::uint8_t>(sh[0]), static_cast<std::uint8_t>(sh[1]),
+                       static_cast<std::uint16_t>(sh[2])) == Status::Ok);
+    Vec3f control[rdv::cap::kMaxControlPoints];
+    for (int i = 0; i < sh[0]; ++i)
+      control[i] = Vec3f(static_cast<float>(i * 301) * 1.1f, 0.37f * static_cast<float>(50 * i - 100),
+                         i % 2 == 0 ? -0.0f : 0.1f * static_cast<float>(i));
+    g_basis.evaluate(control, path);
+    g_basis.evaluate_axes(control, px, py, pz);
+    for (int k = 0; k < sh[2]; ++k) {
+      CHECK(std::memcmp(&px[k], &path[k].x(), sizeof(float)) == 0);
+      CHECK(std::memcmp(&py[k], &path[k].y(), sizeof(float)) == 0);
+      CHECK(std::memcmp(&pz[k], &path[k].z(), sizeof(float)) == 0);
+    }
+  }
 }
 
 TEST(BSplineBasis, KnotVectorIsClampedUniform) {
