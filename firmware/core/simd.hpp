@@ -50,6 +50,14 @@ inline F4 abs(F4 v) {
 // Lane masks (all ones = true) and the lane-wise choice m ? a : b.
 inline F4 select(I4 m, F4 a, F4 b) { return m ? a : b; }
 inline bool any(I4 m) { return (m[0] | m[1] | m[2] | m[3]) != 0; }
+// Bit l set where lane l of the mask is true (movmskps on SSE2): loops over the few true lanes.
+inline unsigned bits(I4 m) {
+#if defined(__SSE2__)
+  return static_cast<unsigned>(__builtin_ia32_movmskps(reinterpret_cast<F4>(m)));
+#else
+  return (m[0] != 0 ? 1u : 0u) | (m[1] != 0 ? 2u : 0u) | (m[2] != 0 ? 4u : 0u) | (m[3] != 0 ? 8u : 0u);
+#endif
+}
 
 // Integer truncation of each lane (cvttps2dq, fcvtzs); the caller keeps lanes within int32.
 inline I4 trunc_i(F4 v) { return __builtin_convertvector(v, I4); }

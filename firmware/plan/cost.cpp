@@ -565,13 +565,24 @@ struct RendezvousCost::PathChunks {
   }
 }
 
+// The parameters of ObstacleForecast::centre_at, broadcast once per obstacle (not per call).
+struct RendezvousCost::ObstacleLanes {
+  simd::F4 t0, horizon, pos[3], vel[3];
+  explicit ObstacleLanes(const world::ObstacleForecast& ob)
+      : t0(simd::splat(ob.t0_s)),
+        horizon(simd::splat(ob.horizon_s)),
+        pos{simd::splat(ob.position_m.x()), simd::splat(ob.position_m.y()), simd::splat(ob.position_m.z())},
+        vel{simd::splat(ob.velocity_mps.x()), simd::splat(ob.velocity_mps.y()), simd::splat(ob.velocity_mps.z())} {}
+};
+
 // Segments k0..k1-1 of one chunk against obstacle ob (docs/planner.md "Obstacles,
 // spatio-temporally"): in the obstacle's frame both move linearly within a segment, so the
 // closest approach is a point-to-segment distance, compared with the 2-sigma boundary at the
 // segment's end time plus the margin.
 template <bool kDetail>
 [[gnu::always_inline]] inline void RendezvousCost::chunk_segments(const Scratch& s, Sums& sum,
-                                                                  const world::ObstacleForecast& ob, std::uint16_t k0,
+                                                                  const world::ObstacleForecast& ob,
+                                                                  const ObstacleLanes& ol, std::uint16_t k0,
                                                                   std::uint16_t k1, float boundary_tb,
                                                                   bool monotone) const {
   using simd::F4;
@@ -589,8 +600,8 @@ template <bool kDetail>
   for (std::uint16_t g = k0; g < k1; g = static_cast<std::uint16_t>(g + simd::kLanes)) {
     const F4 ta = t0 + simd::load(s.t_at + g), tb = t0 + simd::load(s.t_at + g + 1);
     F4 ca[3], cb[3];
-    centre4(ob, ta, ca);
-    centre4(ob, tb, cb);
+    centre4(ol, ta, ca);
+    centre4(ol, tb, cb);
     const F4 ax = simd::load(s.px + g) - ca[0], ay = simd::load(s.py + g) - ca[1], az = simd::load(s.pz + g) - ca[2];
     const F4 bx = simd::load(s.px + g + 1) - cb[0], by = simd::load(s.py + g + 1) - cb[1];
     const F4 bz = simd::load(s.pz + g + 1) - cb[2];
@@ -616,12 +627,12 @@ template <bool kDetail>
 }
 
 // ObstacleForecast::centre_at at four times (the same operations per lane).
-[[gnu::always_inline]] inline void RendezvousCost::centre4(const world::ObstacleForecast& ob, simd::F4 t, simd::F4* c) {
-  const simd::F4 d = t - ob.t0_s;
-  simd::F4 el = simd::select(t > ob.t0_s, d, simd::splat(0.0f));  // elapsed()
-  el = simd::select(el < ob.horizon_s, el, simd::splat(ob.horizon_s));
-  const simd::F4 dt = simd::select(t < ob.t0_s, d, el);  // before t0: plain extrapolation
-  for (int a = 0; a < 3; ++a) c[a] = ob.position_m[a] + ob.velocity_mps[a] * dt;
+[[gnu::always_inline]] inline void RendezvousCost::centre4(const ObstacleLanes& ob, simd::F4 t, simd::F4* c) {
+  const simd::F4 d = t - ob.t0;
+  simd::F4 el = simd::select(t > ob.t0, d, simd::splat(0.0f));  // elapsed()
+  el = simd::select(el < ob.horizon, el, ob.horizon);
+  const simd::F4 dt = simd::select(t < ob.t0, d, el);  // before t0: plain extrapolation
+  for (int a = 0; a < 3; ++a) c[a] = ob.pos[a] + ob.vel[a] * dt;
 }
 
 // One obstacle against the whole path: culled first by the whole path's box, then chunk by
@@ -651,10 +662,11 @@ template <bool kDetail>
   // apart then means apart with the chunk's own boundary too (the same decision), and saves its
   // square root.
   const float margin = weights_.obstacle_margin_m;
+  const ObstacleLanes ol(ob);
   for (std::size_t c0 = 0; c0 < ch.count; c0 += simd::kLanes) {
     const simd::F4 ta = simd::load(ch.ta4 + c0), tb = simd::load(ch.tb4 + c0);
     simd::F4 cmid[3];
-    centre4(ob, 0.5f * (ta + tb), cmid);
+    centre4(ol, 0.5f * (ta + tb), cmid);
     const simd::F4 sweep = 0.5f * vel * (tb - ta);
     simd::I4 apart = simd::splat_i(0);
     if (monotone) {
@@ -663,16 +675,17 @@ template <bool kDetail>
         apart |= (cmid[a] + reach < simd::load(ch.lo4[a] + c0)) | (cmid[a] - reach > simd::load(ch.hi4[a] + c0));
     }
     const std::size_t lanes = ch.count - c0 < simd::kLanes ? ch.count - c0 : simd::kLanes;
-    for (std::size_t l = 0; l < lanes; ++l) {
-      if (apart[l]) continue;
-      const std::size_t chunk = c0 + l;
+    // Only the chunks left (usually none): their lanes' bits, lowest first (path order).
+    for (unsigned left = simd::bits(~apart) & ((1u << lanes) - 1u); left != 0; left &= left - 1u) {
+      const int l = __builtin_ctz(left);
+      const std::size_t chunk = c0 + static_cast<std::size_t>(l);
       const std::uint16_t k0 = static_cast<std::uint16_t>(chunk * kChunk);
       const std::uint16_t k1 = static_cast<std::uint16_t>((k0 + kChunk < n - 1) ? k0 + kChunk : n - 1);
       const float boundary_tb = ob.boundary_at(tb[l]);  // >= every segment's boundary in the chunk
       const float reach = sweep[l] + boundary_tb + margin;
       const Vec3f c(cmid[0][l], cmid[1][l], cmid[2][l]);
       if (box_apart(c, reach, ch.lo[chunk], ch.hi[chunk])) continue;  // far from this chunk
-      chunk_segments<kDetail>(s, sum, ob, k0, k1, boundary_tb, monotone);
+      chunk_segments<kDetail>(s, sum, ob, ol, k0, k1, boundary_tb, monotone);
     }
   }
 }

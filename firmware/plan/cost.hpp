@@ -154,11 +154,12 @@ class RendezvousCost final : public CostFunction {
   inline void group_sums(Scratch& s, Sums& sum, std::uint16_t k0, int lanes, const SegmentLanes& g) const;
   inline void coast_depth_pass(Scratch& s, Sums& sum) const;
   static inline void pad_samples(Scratch& s);
-  static inline void centre4(const world::ObstacleForecast& ob, simd::F4 t, simd::F4* c);
+  struct ObstacleLanes;  // one obstacle's forecast parameters, each in all four lanes
+  static inline void centre4(const ObstacleLanes& ob, simd::F4 t, simd::F4* c);
   inline void build_chunks(Scratch& s, PathChunks& ch) const;
   template <bool kDetail>
-  inline void chunk_segments(const Scratch& s, Sums& sum, const world::ObstacleForecast& ob, std::uint16_t k0,
-                             std::uint16_t k1, float boundary_tb, bool monotone) const;
+  inline void chunk_segments(const Scratch& s, Sums& sum, const world::ObstacleForecast& ob, const ObstacleLanes& ol,
+                             std::uint16_t k0, std::uint16_t k1, float boundary_tb, bool monotone) const;
   template <bool kDetail>
   inline void obstacle_terms(const Scratch& s, Sums& sum, const PathChunks& ch,
                              const world::ObstacleForecast& ob) const;
