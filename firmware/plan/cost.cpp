@@ -39,6 +39,8 @@ inline float excess_sq(float value, float limit) {  // max(0, |value| - limit)^2
 }
 // excess_sq from e = |value| - limit (computed in a lane).
 inline float excess_sq_of(float e, float limit) { return e > 0.0f ? (e * e) / (limit * limit) : 0.0f; }
+// Bits 0..lanes-1 set (lanes of a group that lie on the path; at most simd::kLanes).
+inline unsigned live_lanes(int lanes) { return lanes >= simd::kLanes ? (1u << simd::kLanes) - 1u : (1u << lanes) - 1u; }
 
 }  // namespace
 
@@ -502,27 +504,52 @@ struct RendezvousCost::PathChunks {
 // Pass 2, coast and depth clearance (Eq. 14, 7th term; docs/planner.md "Clearance along whole
 // segments"): the coast along every flown segment still ahead (the Lipschitz test, bisected
 // where it fails), then the coast and the depth limits at every sample still ahead.
+// The segment and sample tests run four at a time and only the lanes that fail them (usually
+// none) are handled one by one, lowest first, so the collision sum gets the same additions in
+// the same order. evaluate() does not report the minimum coast clearance, so without kDetail the
+// sample loop skips it.
+template <bool kDetail>
 [[gnu::always_inline]] inline void RendezvousCost::coast_depth_pass(Scratch& s, Sums& sum) const {
+  using simd::F4;
   const std::uint16_t n = s.samples;
   const float margin = weights_.coast_margin_m;
+  const float from = problem_.check_from_s;
   for (std::uint16_t k = 0; k < n; k = static_cast<std::uint16_t>(k + simd::kLanes)) {  // padded samples
-    const simd::F4 d = world_.coast != nullptr ? world_.coast->clearance4(simd::load(s.px + k), simd::load(s.py + k))
-                                               : simd::splat(1e30f);
+    const F4 d = world_.coast != nullptr ? world_.coast->clearance4(simd::load(s.px + k), simd::load(s.py + k))
+                                         : simd::splat(1e30f);
     simd::store(s.coast_d + k, d);
   }
+  for (std::uint16_t k = n; k < n + simd::kLanes; ++k) s.coast_d[k] = s.coast_d[n - 1];  // finite padding
   if (world_.coast != nullptr) {
-    for (std::uint16_t k = 0; k + 1 < n; ++k) {
-      if (s.coast_len[k] < 0.0f || !(s.t_at[k + 1] >= problem_.check_from_s)) continue;
-      // The first test of coast_segment_violation inline: most segments pass it and add 0.
-      const float da = s.coast_d[k] - margin, db = s.coast_d[k + 1] - margin;
-      if (!(da + db >= s.coast_len[k])) {
-        const float viol = coast_segment_violation(s.p[k], s.p[k + 1], da, db, kCoastSubdivisionDepth);
+    for (std::uint16_t k0 = 0; k0 + 1 < n; k0 = static_cast<std::uint16_t>(k0 + simd::kLanes)) {
+      // Per segment: flown, still ahead, and the first test of coast_segment_violation fails.
+      const F4 len = simd::load(s.coast_len + k0);
+      const F4 da = simd::load(s.coast_d + k0) - margin, db = simd::load(s.coast_d + k0 + 1) - margin;
+      const simd::I4 test = ~(len < 0.0f) & (simd::load(s.t_at + k0 + 1) >= from) & ~(da + db >= len);
+      for (unsigned left = simd::bits(test) & live_lanes(n - 1 - k0); left != 0; left &= left - 1u) {
+        const int l = __builtin_ctz(left);
+        const std::uint16_t k = static_cast<std::uint16_t>(k0 + l);
+        const float viol = coast_segment_violation(s.p[k], s.p[k + 1], da[l], db[l], kCoastSubdivisionDepth);
         sum.collision += viol * viol * inv_margin2_;
       }
     }
   }
+  if (!kDetail) {
+    for (std::uint16_t k0 = 0; k0 < n; k0 = static_cast<std::uint16_t>(k0 + simd::kLanes)) {
+      const F4 dm = simd::load(s.coast_d + k0) - margin, z = simd::load(s.pz + k0);
+      const F4 above = z - limits_.depth_min_m, below = limits_.depth_max_m - z;
+      const simd::I4 test = ~(simd::load(s.t_at + k0) < from) & ((dm < 0.0f) | (above < 0.0f) | (below < 0.0f));
+      for (unsigned left = simd::bits(test) & live_lanes(n - k0); left != 0; left &= left - 1u) {
+        const int l = __builtin_ctz(left);
+        if (dm[l] < 0.0f) sum.collision += dm[l] * dm[l] * inv_margin2_;
+        if (above[l] < 0.0f) sum.collision += above[l] * above[l] * inv_margin2_;
+        if (below[l] < 0.0f) sum.collision += below[l] * below[l] * inv_margin2_;
+      }
+    }
+    return;
+  }
   for (std::uint16_t k = 0; k < n; ++k) {
-    if (s.t_at[k] < problem_.check_from_s) continue;
+    if (s.t_at[k] < from) continue;
     if (s.coast_d[k] < sum.min_coast) sum.min_coast = s.coast_d[k];
     const float dm = s.coast_d[k] - margin;
     if (dm < 0.0f) sum.collision += dm * dm * inv_margin2_;
@@ -770,7 +797,11 @@ CostBreakdown RendezvousCost::run_controls(const Vec3f* ctrl, TrajectoryHistory*
     kinematics_pass(s, sum, history);
   else
     kinematics_lanes(s, sum);
-  coast_depth_pass(s, sum);
+  // Finite padding for the lane tests of the later passes (their lanes past the path are unused).
+  for (std::uint16_t k = s.samples; k < s.samples + simd::kLanes; ++k) s.t_at[k] = s.t_at[s.samples - 1];
+  for (std::uint16_t k = static_cast<std::uint16_t>(s.samples - 1); k < s.samples + simd::kLanes; ++k)
+    s.coast_len[k] = -1.0f;
+  coast_depth_pass<kDetail>(s, sum);
   obstacle_pass<kDetail>(s, sum);
   CostBreakdown out = assemble(s, sum);
   if (history != nullptr) finish_history(s, *history);

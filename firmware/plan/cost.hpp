@@ -152,6 +152,7 @@ class RendezvousCost final : public CostFunction {
   struct SegmentLanes;
   inline void segment_lanes(const Scratch& s, std::uint16_t k0, SegmentLanes& g) const;
   inline void group_sums(Scratch& s, Sums& sum, std::uint16_t k0, int lanes, const SegmentLanes& g) const;
+  template <bool kDetail>
   inline void coast_depth_pass(Scratch& s, Sums& sum) const;
   static inline void pad_samples(Scratch& s);
   struct ObstacleLanes;  // one obstacle's forecast parameters, each in all four lanes
