@@ -421,40 +421,54 @@ struct RendezvousCost::PathChunks {
 [[gnu::always_inline]] inline void RendezvousCost::kinematics_lanes(Scratch& s, Sums& sum) const {
   const std::uint16_t n = s.samples;
   s.t_at[0] = 0.0f;
-  for (std::uint16_t k0 = 0; k0 + 1 < n; k0 = static_cast<std::uint16_t>(k0 + simd::kLanes)) {
-    SegmentLanes g;
-    segment_lanes(s, k0, g);
-    const int lanes = n - 1 - k0 < simd::kLanes ? n - 1 - k0 : simd::kLanes;
-    const simd::I4 live = simd::I4{0, 1, 2, 3} < lanes;
-    if (!simd::any(live & ~(g.flown & g.heading))) {  // the usual group: every segment flown, with its heading
-      group_sums(s, sum, k0, lanes, g);
+  // Four lane groups (16 segments) at a time: their lane arithmetic first, with no branch in
+  // between, so that the divisions and square roots of different groups overlap; then the
+  // groups' sums in path order.
+  constexpr std::uint16_t kBlock = 4 * simd::kLanes;
+  for (std::uint16_t b0 = 0; b0 + 1 < n; b0 = static_cast<std::uint16_t>(b0 + kBlock)) {
+    SegmentLanes g[kBlock / simd::kLanes];
+    int groups = 0;
+    for (std::uint16_t k0 = b0; k0 + 1 < n && k0 < b0 + kBlock; k0 = static_cast<std::uint16_t>(k0 + simd::kLanes))
+      segment_lanes(s, k0, g[groups++]);
+    for (int q = 0; q < groups; ++q) group_in_order(s, sum, static_cast<std::uint16_t>(b0 + q * simd::kLanes), g[q]);
+  }
+}
+
+// The sums of one lane group in path order: group_sums for the usual group, else segment by
+// segment (a segment too short to fly, or one whose heading falls back on the previous one).
+[[gnu::always_inline]] inline void RendezvousCost::group_in_order(Scratch& s, Sums& sum, std::uint16_t k0,
+                                                                  const SegmentLanes& g) const {
+  const std::uint16_t n = s.samples;
+  const int lanes = n - 1 - k0 < simd::kLanes ? n - 1 - k0 : simd::kLanes;
+  const simd::I4 live = simd::I4{0, 1, 2, 3} < lanes;
+  if (!simd::any(live & ~(g.flown & g.heading))) {  // the usual group: every segment flown, with its heading
+    group_sums(s, sum, k0, lanes, g);
+    return;
+  }
+  for (int l = 0; l < lanes; ++l) {
+    const std::uint16_t k = static_cast<std::uint16_t>(k0 + l);
+    if (!g.flown[l]) {
+      s.coast_len[k] = -1.0f;
+      s.t_at[k + 1] = s.t_at[k] + 0.0f;
       continue;
     }
-    for (int l = 0; l < lanes; ++l) {
-      const std::uint16_t k = static_cast<std::uint16_t>(k0 + l);
-      if (!g.flown[l]) {
-        s.coast_len[k] = -1.0f;
-        s.t_at[k + 1] = s.t_at[k] + 0.0f;
-        continue;
-      }
-      s.coast_len[k] = world::CoastMap::lipschitz_length_m(g.dx[l], g.dy[l]);
-      SegmentState st;
-      if (!g.heading[l]) {
-        st.c = Vec3f(g.cx[l], g.cy[l], g.cz[l]);
-        s.t_at[k + 1] = s.t_at[k] + fly_segment(sum, Vec3f(g.dx[l], g.dy[l], g.dz[l]), g.len2[l], false, st);
-        continue;
-      }
-      sum.length += g.len[l];
-      if (g.unflyable[l]) {
-        ++sum.unflyable;
-        sum.sum_surge += 1.0f;
-      }
-      sum.sum_surge += excess_sq_of(g.over_u[l], limits_.u_max_mps);
-      sum.sum_sway += excess_sq_of(g.over_v[l], limits_.v_max_mps);
-      if (g.steep[l]) sum.sum_pitch += excess_sq(fm::atan2_fast(g.sin_th[l], g.cos_th[l]), limits_.theta_max_rad);
-      yaw_rate(sum, g.cos_psi[l], g.sin_psi[l], g.dt[l], false, st);
-      s.t_at[k + 1] = s.t_at[k] + g.dt[l];
+    s.coast_len[k] = world::CoastMap::lipschitz_length_m(g.dx[l], g.dy[l]);
+    SegmentState st;
+    if (!g.heading[l]) {
+      st.c = Vec3f(g.cx[l], g.cy[l], g.cz[l]);
+      s.t_at[k + 1] = s.t_at[k] + fly_segment(sum, Vec3f(g.dx[l], g.dy[l], g.dz[l]), g.len2[l], false, st);
+      continue;
     }
+    sum.length += g.len[l];
+    if (g.unflyable[l]) {
+      ++sum.unflyable;
+      sum.sum_surge += 1.0f;
+    }
+    sum.sum_surge += excess_sq_of(g.over_u[l], limits_.u_max_mps);
+    sum.sum_sway += excess_sq_of(g.over_v[l], limits_.v_max_mps);
+    if (g.steep[l]) sum.sum_pitch += excess_sq(fm::atan2_fast(g.sin_th[l], g.cos_th[l]), limits_.theta_max_rad);
+    yaw_rate(sum, g.cos_psi[l], g.sin_psi[l], g.dt[l], false, st);
+    s.t_at[k + 1] = s.t_at[k] + g.dt[l];
   }
 }
 

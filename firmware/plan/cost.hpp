@@ -151,6 +151,7 @@ class RendezvousCost final : public CostFunction {
   inline void kinematics_lanes(Scratch& s, Sums& sum) const;  // the same, four segments per step
   struct SegmentLanes;
   inline void segment_lanes(const Scratch& s, std::uint16_t k0, SegmentLanes& g) const;
+  inline void group_in_order(Scratch& s, Sums& sum, std::uint16_t k0, const SegmentLanes& g) const;
   inline void group_sums(Scratch& s, Sums& sum, std::uint16_t k0, int lanes, const SegmentLanes& g) const;
   template <bool kDetail>
   inline void coast_depth_pass(Scratch& s, Sums& sum) const;
