@@ -61,10 +61,11 @@ Status BSplineBasis::init(std::uint8_t control_points, std::uint8_t degree, std:
   }
   for (int g = 0; g * 4 < samples; ++g) {
     same_first_[g] = true;
+    const int k0 = g * 4;
     for (int l = 0; l < 4; ++l) {
-      const int k = g * 4 + l < samples ? g * 4 + l : samples - 1;
-      if (first_[k] != first_[g * 4]) same_first_[g] = false;
-      for (int j = 0; j <= p && j <= kLaneDegree; ++j) wl_[g][j][l] = g * 4 + l < samples ? w_[k][first_[k] + j] : 0.0f;
+      const int k = k0 + l < samples ? k0 + l : samples - 1;
+      if (first_[k] != first_[k0]) same_first_[g] = false;
+      for (int j = 0; j <= p && j <= kLaneDegree; ++j) wl_[g][j][l] = k0 + l < samples ? w_[k][first_[k] + j] : 0.0f;
     }
   }
   n_ = control_points;
