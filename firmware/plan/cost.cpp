@@ -39,6 +39,8 @@ inline float excess_sq(float value, float limit) {  // max(0, |value| - limit)^2
 }
 // excess_sq from e = |value| - limit (computed in a lane).
 inline float excess_sq_of(float e, float limit) { return e > 0.0f ? (e * e) / (limit * limit) : 0.0f; }
+// Bits 0..lanes-1 set (lanes of a group that lie on the path; at most simd::kLanes).
+inline unsigned live_lanes(int lanes) { return lanes >= simd::kLanes ? (1u << simd::kLanes) - 1u : (1u << lanes) - 1u; }
 
 }  // namespace
 
@@ -204,7 +206,7 @@ struct RendezvousCost::Scratch {
   float coast_d[cap::kMaxSamples + simd::kLanes];  // coast clearance at each sample (1e30: no coast; padded)
   // Per segment, CoastMap::lipschitz_length_m of its horizontal extent; -1 for a segment too
   // short to fly, which the coast test skips. Written by the kinematics pass, which has d at hand.
-  float coast_len[cap::kMaxSamples];
+  float coast_len[cap::kMaxSamples + simd::kLanes];
   // The samples again, one array per axis and padded with the last sample to whole lane groups:
   // the kinematics pass loads four consecutive segments' ends from them.
   float px[cap::kMaxSamples + simd::kLanes], py[cap::kMaxSamples + simd::kLanes], pz[cap::kMaxSamples + simd::kLanes];
@@ -355,19 +357,57 @@ struct RendezvousCost::PathChunks {
   }
 }
 
-// The samples one array per axis, padded with the last sample to whole lane groups.
+// The samples (written one array per axis by BSplineBasis::evaluate_axes) as points too, and the
+// axis arrays padded with the last sample to whole lane groups.
 [[gnu::always_inline]] inline void RendezvousCost::pad_samples(Scratch& s) {
   const std::uint16_t n = s.samples;
-  for (std::uint16_t k = 0; k < n; ++k) {
-    s.px[k] = s.p[k].x();
-    s.py[k] = s.p[k].y();
-    s.pz[k] = s.p[k].z();
-  }
+  for (std::uint16_t k = 0; k < n; ++k) s.p[k] = Vec3f(s.px[k], s.py[k], s.pz[k]);
   for (std::uint16_t k = n; k < n + simd::kLanes; ++k) {
     s.px[k] = s.px[n - 1];
     s.py[k] = s.py[n - 1];
     s.pz[k] = s.pz[n - 1];
   }
+}
+
+// The sums of a group of four segments that are all flown and have their own heading (the usual
+// case): the yaw-rate test of yaw_rate() and the excess terms in lanes (the previous heading of
+// lane l is lane l - 1's), then added one segment at a time in path order, as before. A division
+// that excess_sq_of would skip gets a finite operand and its lane is not used.
+[[gnu::always_inline]] inline void RendezvousCost::group_sums(Scratch& s, Sums& sum, std::uint16_t k0, int lanes,
+                                                              const SegmentLanes& g) const {
+  using simd::F4;
+  const F4 zero = simd::splat(0.0f);
+  const F4 prev_c{sum.prev_cos_psi, g.cos_psi[0], g.cos_psi[1], g.cos_psi[2]};
+  const F4 prev_s{sum.prev_sin_psi, g.sin_psi[0], g.sin_psi[1], g.sin_psi[2]};
+  const F4 prev_dt{sum.prev_dt, g.dt[0], g.dt[1], g.dt[2]};
+  const F4 cross = prev_c * g.sin_psi - prev_s * g.cos_psi;
+  const F4 dot = prev_c * g.cos_psi + prev_s * g.sin_psi;
+  const F4 h = 0.5f * (prev_dt + g.dt);
+  const simd::I4 inside = (dot > 0.0f) & (simd::abs(cross) < kYawSafety * limits_.r_max_radps * h * dot);
+  const F4 ex_u = simd::select(g.over_u > 0.0f, (g.over_u * g.over_u) / (limits_.u_max_mps * limits_.u_max_mps), zero);
+  const F4 ex_v = simd::select(g.over_v > 0.0f, (g.over_v * g.over_v) / (limits_.v_max_mps * limits_.v_max_mps), zero);
+  const F4 an = g.dx < 0.0f ? -g.dx : g.dx, ae = g.dy < 0.0f ? -g.dy : g.dy;  // CoastMap::lipschitz_length_m
+  simd::store(s.coast_len + k0, an + ae);  // Scratch::coast_len is padded to whole lane groups
+  for (int l = 0; l < lanes; ++l) {
+    const std::uint16_t k = static_cast<std::uint16_t>(k0 + l);
+    sum.length += g.len[l];
+    if (g.unflyable[l]) {
+      ++sum.unflyable;
+      sum.sum_surge += 1.0f;
+    }
+    sum.sum_surge += ex_u[l];
+    sum.sum_sway += ex_v[l];
+    if (g.steep[l]) sum.sum_pitch += excess_sq(fm::atan2_fast(g.sin_th[l], g.cos_th[l]), limits_.theta_max_rad);
+    if ((l > 0 || sum.have_prev) && !inside[l]) {
+      const float r = h[l] > 0.0f ? fm::atan2_fast(cross[l], dot[l]) / h[l] : 0.0f;
+      sum.sum_yaw += excess_sq(r, limits_.r_max_radps);
+    }
+    s.t_at[k + 1] = s.t_at[k] + g.dt[l];
+  }
+  sum.prev_cos_psi = g.cos_psi[lanes - 1];
+  sum.prev_sin_psi = g.sin_psi[lanes - 1];
+  sum.prev_dt = g.dt[lanes - 1];
+  sum.have_prev = true;
 }
 
 // Pass 1 without a history (evaluate() and evaluate_detailed without one): the same sums, four
@@ -381,35 +421,54 @@ struct RendezvousCost::PathChunks {
 [[gnu::always_inline]] inline void RendezvousCost::kinematics_lanes(Scratch& s, Sums& sum) const {
   const std::uint16_t n = s.samples;
   s.t_at[0] = 0.0f;
-  for (std::uint16_t k0 = 0; k0 + 1 < n; k0 = static_cast<std::uint16_t>(k0 + simd::kLanes)) {
-    SegmentLanes g;
-    segment_lanes(s, k0, g);
-    const int lanes = n - 1 - k0 < simd::kLanes ? n - 1 - k0 : simd::kLanes;
-    for (int l = 0; l < lanes; ++l) {
-      const std::uint16_t k = static_cast<std::uint16_t>(k0 + l);
-      if (!g.flown[l]) {
-        s.coast_len[k] = -1.0f;
-        s.t_at[k + 1] = s.t_at[k] + 0.0f;
-        continue;
-      }
-      s.coast_len[k] = world::CoastMap::lipschitz_length_m(g.dx[l], g.dy[l]);
-      SegmentState st;
-      if (!g.heading[l]) {
-        st.c = Vec3f(g.cx[l], g.cy[l], g.cz[l]);
-        s.t_at[k + 1] = s.t_at[k] + fly_segment(sum, Vec3f(g.dx[l], g.dy[l], g.dz[l]), g.len2[l], false, st);
-        continue;
-      }
-      sum.length += g.len[l];
-      if (g.unflyable[l]) {
-        ++sum.unflyable;
-        sum.sum_surge += 1.0f;
-      }
-      sum.sum_surge += excess_sq_of(g.over_u[l], limits_.u_max_mps);
-      sum.sum_sway += excess_sq_of(g.over_v[l], limits_.v_max_mps);
-      if (g.steep[l]) sum.sum_pitch += excess_sq(fm::atan2_fast(g.sin_th[l], g.cos_th[l]), limits_.theta_max_rad);
-      yaw_rate(sum, g.cos_psi[l], g.sin_psi[l], g.dt[l], false, st);
-      s.t_at[k + 1] = s.t_at[k] + g.dt[l];
+  // Four lane groups (16 segments) at a time: their lane arithmetic first, with no branch in
+  // between, so that the divisions and square roots of different groups overlap; then the
+  // groups' sums in path order.
+  constexpr std::uint16_t kBlock = 4 * simd::kLanes;
+  for (std::uint16_t b0 = 0; b0 + 1 < n; b0 = static_cast<std::uint16_t>(b0 + kBlock)) {
+    SegmentLanes g[kBlock / simd::kLanes];
+    int groups = 0;
+    for (std::uint16_t k0 = b0; k0 + 1 < n && k0 < b0 + kBlock; k0 = static_cast<std::uint16_t>(k0 + simd::kLanes))
+      segment_lanes(s, k0, g[groups++]);
+    for (int q = 0; q < groups; ++q) group_in_order(s, sum, static_cast<std::uint16_t>(b0 + q * simd::kLanes), g[q]);
+  }
+}
+
+// The sums of one lane group in path order: group_sums for the usual group, else segment by
+// segment (a segment too short to fly, or one whose heading falls back on the previous one).
+[[gnu::always_inline]] inline void RendezvousCost::group_in_order(Scratch& s, Sums& sum, std::uint16_t k0,
+                                                                  const SegmentLanes& g) const {
+  const std::uint16_t n = s.samples;
+  const int lanes = n - 1 - k0 < simd::kLanes ? n - 1 - k0 : simd::kLanes;
+  const simd::I4 live = simd::I4{0, 1, 2, 3} < lanes;
+  if (!simd::any(live & ~(g.flown & g.heading))) {  // the usual group: every segment flown, with its heading
+    group_sums(s, sum, k0, lanes, g);
+    return;
+  }
+  for (int l = 0; l < lanes; ++l) {
+    const std::uint16_t k = static_cast<std::uint16_t>(k0 + l);
+    if (!g.flown[l]) {
+      s.coast_len[k] = -1.0f;
+      s.t_at[k + 1] = s.t_at[k] + 0.0f;
+      continue;
     }
+    s.coast_len[k] = world::CoastMap::lipschitz_length_m(g.dx[l], g.dy[l]);
+    SegmentState st;
+    if (!g.heading[l]) {
+      st.c = Vec3f(g.cx[l], g.cy[l], g.cz[l]);
+      s.t_at[k + 1] = s.t_at[k] + fly_segment(sum, Vec3f(g.dx[l], g.dy[l], g.dz[l]), g.len2[l], false, st);
+      continue;
+    }
+    sum.length += g.len[l];
+    if (g.unflyable[l]) {
+      ++sum.unflyable;
+      sum.sum_surge += 1.0f;
+    }
+    sum.sum_surge += excess_sq_of(g.over_u[l], limits_.u_max_mps);
+    sum.sum_sway += excess_sq_of(g.over_v[l], limits_.v_max_mps);
+    if (g.steep[l]) sum.sum_pitch += excess_sq(fm::atan2_fast(g.sin_th[l], g.cos_th[l]), limits_.theta_max_rad);
+    yaw_rate(sum, g.cos_psi[l], g.sin_psi[l], g.dt[l], false, st);
+    s.t_at[k + 1] = s.t_at[k] + g.dt[l];
   }
 }
 
@@ -459,27 +518,52 @@ struct RendezvousCost::PathChunks {
 // Pass 2, coast and depth clearance (Eq. 14, 7th term; docs/planner.md "Clearance along whole
 // segments"): the coast along every flown segment still ahead (the Lipschitz test, bisected
 // where it fails), then the coast and the depth limits at every sample still ahead.
+// The segment and sample tests run four at a time and only the lanes that fail them (usually
+// none) are handled one by one, lowest first, so the collision sum gets the same additions in
+// the same order. evaluate() does not report the minimum coast clearance, so without kDetail the
+// sample loop skips it.
+template <bool kDetail>
 [[gnu::always_inline]] inline void RendezvousCost::coast_depth_pass(Scratch& s, Sums& sum) const {
+  using simd::F4;
   const std::uint16_t n = s.samples;
   const float margin = weights_.coast_margin_m;
+  const float from = problem_.check_from_s;
   for (std::uint16_t k = 0; k < n; k = static_cast<std::uint16_t>(k + simd::kLanes)) {  // padded samples
-    const simd::F4 d = world_.coast != nullptr ? world_.coast->clearance4(simd::load(s.px + k), simd::load(s.py + k))
-                                               : simd::splat(1e30f);
+    const F4 d = world_.coast != nullptr ? world_.coast->clearance4(simd::load(s.px + k), simd::load(s.py + k))
+                                         : simd::splat(1e30f);
     simd::store(s.coast_d + k, d);
   }
+  for (std::uint16_t k = n; k < n + simd::kLanes; ++k) s.coast_d[k] = s.coast_d[n - 1];  // finite padding
   if (world_.coast != nullptr) {
-    for (std::uint16_t k = 0; k + 1 < n; ++k) {
-      if (s.coast_len[k] < 0.0f || !(s.t_at[k + 1] >= problem_.check_from_s)) continue;
-      // The first test of coast_segment_violation inline: most segments pass it and add 0.
-      const float da = s.coast_d[k] - margin, db = s.coast_d[k + 1] - margin;
-      if (!(da + db >= s.coast_len[k])) {
-        const float viol = coast_segment_violation(s.p[k], s.p[k + 1], da, db, kCoastSubdivisionDepth);
+    for (std::uint16_t k0 = 0; k0 + 1 < n; k0 = static_cast<std::uint16_t>(k0 + simd::kLanes)) {
+      // Per segment: flown, still ahead, and the first test of coast_segment_violation fails.
+      const F4 len = simd::load(s.coast_len + k0);
+      const F4 da = simd::load(s.coast_d + k0) - margin, db = simd::load(s.coast_d + k0 + 1) - margin;
+      const simd::I4 test = ~(len < 0.0f) & (simd::load(s.t_at + k0 + 1) >= from) & ~(da + db >= len);
+      for (unsigned left = simd::bits(test) & live_lanes(n - 1 - k0); left != 0; left &= left - 1u) {
+        const int l = __builtin_ctz(left);
+        const std::uint16_t k = static_cast<std::uint16_t>(k0 + l);
+        const float viol = coast_segment_violation(s.p[k], s.p[k + 1], da[l], db[l], kCoastSubdivisionDepth);
         sum.collision += viol * viol * inv_margin2_;
       }
     }
   }
+  if (!kDetail) {
+    for (std::uint16_t k0 = 0; k0 < n; k0 = static_cast<std::uint16_t>(k0 + simd::kLanes)) {
+      const F4 dm = simd::load(s.coast_d + k0) - margin, z = simd::load(s.pz + k0);
+      const F4 above = z - limits_.depth_min_m, below = limits_.depth_max_m - z;
+      const simd::I4 test = ~(simd::load(s.t_at + k0) < from) & ((dm < 0.0f) | (above < 0.0f) | (below < 0.0f));
+      for (unsigned left = simd::bits(test) & live_lanes(n - k0); left != 0; left &= left - 1u) {
+        const int l = __builtin_ctz(left);
+        if (dm[l] < 0.0f) sum.collision += dm[l] * dm[l] * inv_margin2_;
+        if (above[l] < 0.0f) sum.collision += above[l] * above[l] * inv_margin2_;
+        if (below[l] < 0.0f) sum.collision += below[l] * below[l] * inv_margin2_;
+      }
+    }
+    return;
+  }
   for (std::uint16_t k = 0; k < n; ++k) {
-    if (s.t_at[k] < problem_.check_from_s) continue;
+    if (s.t_at[k] < from) continue;
     if (s.coast_d[k] < sum.min_coast) sum.min_coast = s.coast_d[k];
     const float dm = s.coast_d[k] - margin;
     if (dm < 0.0f) sum.collision += dm * dm * inv_margin2_;
@@ -522,13 +606,24 @@ struct RendezvousCost::PathChunks {
   }
 }
 
+// The parameters of ObstacleForecast::centre_at, broadcast once per obstacle (not per call).
+struct RendezvousCost::ObstacleLanes {
+  simd::F4 t0, horizon, pos[3], vel[3];
+  explicit ObstacleLanes(const world::ObstacleForecast& ob)
+      : t0(simd::splat(ob.t0_s)),
+        horizon(simd::splat(ob.horizon_s)),
+        pos{simd::splat(ob.position_m.x()), simd::splat(ob.position_m.y()), simd::splat(ob.position_m.z())},
+        vel{simd::splat(ob.velocity_mps.x()), simd::splat(ob.velocity_mps.y()), simd::splat(ob.velocity_mps.z())} {}
+};
+
 // Segments k0..k1-1 of one chunk against obstacle ob (docs/planner.md "Obstacles,
 // spatio-temporally"): in the obstacle's frame both move linearly within a segment, so the
 // closest approach is a point-to-segment distance, compared with the 2-sigma boundary at the
 // segment's end time plus the margin.
 template <bool kDetail>
 [[gnu::always_inline]] inline void RendezvousCost::chunk_segments(const Scratch& s, Sums& sum,
-                                                                  const world::ObstacleForecast& ob, std::uint16_t k0,
+                                                                  const world::ObstacleForecast& ob,
+                                                                  const ObstacleLanes& ol, std::uint16_t k0,
                                                                   std::uint16_t k1, float boundary_tb,
                                                                   bool monotone) const {
   using simd::F4;
@@ -546,8 +641,8 @@ template <bool kDetail>
   for (std::uint16_t g = k0; g < k1; g = static_cast<std::uint16_t>(g + simd::kLanes)) {
     const F4 ta = t0 + simd::load(s.t_at + g), tb = t0 + simd::load(s.t_at + g + 1);
     F4 ca[3], cb[3];
-    centre4(ob, ta, ca);
-    centre4(ob, tb, cb);
+    centre4(ol, ta, ca);
+    centre4(ol, tb, cb);
     const F4 ax = simd::load(s.px + g) - ca[0], ay = simd::load(s.py + g) - ca[1], az = simd::load(s.pz + g) - ca[2];
     const F4 bx = simd::load(s.px + g + 1) - cb[0], by = simd::load(s.py + g + 1) - cb[1];
     const F4 bz = simd::load(s.pz + g + 1) - cb[2];
@@ -573,12 +668,12 @@ template <bool kDetail>
 }
 
 // ObstacleForecast::centre_at at four times (the same operations per lane).
-[[gnu::always_inline]] inline void RendezvousCost::centre4(const world::ObstacleForecast& ob, simd::F4 t, simd::F4* c) {
-  const simd::F4 d = t - ob.t0_s;
-  simd::F4 el = simd::select(t > ob.t0_s, d, simd::splat(0.0f));  // elapsed()
-  el = simd::select(el < ob.horizon_s, el, simd::splat(ob.horizon_s));
-  const simd::F4 dt = simd::select(t < ob.t0_s, d, el);  // before t0: plain extrapolation
-  for (int a = 0; a < 3; ++a) c[a] = ob.position_m[a] + ob.velocity_mps[a] * dt;
+[[gnu::always_inline]] inline void RendezvousCost::centre4(const ObstacleLanes& ob, simd::F4 t, simd::F4* c) {
+  const simd::F4 d = t - ob.t0;
+  simd::F4 el = simd::select(t > ob.t0, d, simd::splat(0.0f));  // elapsed()
+  el = simd::select(el < ob.horizon, el, ob.horizon);
+  const simd::F4 dt = simd::select(t < ob.t0, d, el);  // before t0: plain extrapolation
+  for (int a = 0; a < 3; ++a) c[a] = ob.pos[a] + ob.vel[a] * dt;
 }
 
 // One obstacle against the whole path: culled first by the whole path's box, then chunk by
@@ -608,10 +703,11 @@ template <bool kDetail>
   // apart then means apart with the chunk's own boundary too (the same decision), and saves its
   // square root.
   const float margin = weights_.obstacle_margin_m;
+  const ObstacleLanes ol(ob);
   for (std::size_t c0 = 0; c0 < ch.count; c0 += simd::kLanes) {
     const simd::F4 ta = simd::load(ch.ta4 + c0), tb = simd::load(ch.tb4 + c0);
     simd::F4 cmid[3];
-    centre4(ob, 0.5f * (ta + tb), cmid);
+    centre4(ol, 0.5f * (ta + tb), cmid);
     const simd::F4 sweep = 0.5f * vel * (tb - ta);
     simd::I4 apart = simd::splat_i(0);
     if (monotone) {
@@ -620,16 +716,17 @@ template <bool kDetail>
         apart |= (cmid[a] + reach < simd::load(ch.lo4[a] + c0)) | (cmid[a] - reach > simd::load(ch.hi4[a] + c0));
     }
     const std::size_t lanes = ch.count - c0 < simd::kLanes ? ch.count - c0 : simd::kLanes;
-    for (std::size_t l = 0; l < lanes; ++l) {
-      if (apart[l]) continue;
-      const std::size_t chunk = c0 + l;
+    // Only the chunks left (usually none): their lanes' bits, lowest first (path order).
+    for (unsigned left = simd::bits(~apart) & ((1u << lanes) - 1u); left != 0; left &= left - 1u) {
+      const int l = __builtin_ctz(left);
+      const std::size_t chunk = c0 + static_cast<std::size_t>(l);
       const std::uint16_t k0 = static_cast<std::uint16_t>(chunk * kChunk);
       const std::uint16_t k1 = static_cast<std::uint16_t>((k0 + kChunk < n - 1) ? k0 + kChunk : n - 1);
       const float boundary_tb = ob.boundary_at(tb[l]);  // >= every segment's boundary in the chunk
       const float reach = sweep[l] + boundary_tb + margin;
       const Vec3f c(cmid[0][l], cmid[1][l], cmid[2][l]);
       if (box_apart(c, reach, ch.lo[chunk], ch.hi[chunk])) continue;  // far from this chunk
-      chunk_segments<kDetail>(s, sum, ob, k0, k1, boundary_tb, monotone);
+      chunk_segments<kDetail>(s, sum, ob, ol, k0, k1, boundary_tb, monotone);
     }
   }
 }
@@ -707,14 +804,18 @@ CostBreakdown RendezvousCost::run_controls(const Vec3f* ctrl, TrajectoryHistory*
   ++evaluations_;
   Scratch s;
   s.samples = basis_->samples();
-  basis_->evaluate(ctrl, s.p);
+  basis_->evaluate_axes(ctrl, s.px, s.py, s.pz);
   pad_samples(s);
   Sums sum;
   if (history != nullptr)
     kinematics_pass(s, sum, history);
   else
     kinematics_lanes(s, sum);
-  coast_depth_pass(s, sum);
+  // Finite padding for the lane tests of the later passes (their lanes past the path are unused).
+  for (std::uint16_t k = s.samples; k < s.samples + simd::kLanes; ++k) s.t_at[k] = s.t_at[s.samples - 1];
+  for (std::uint16_t k = static_cast<std::uint16_t>(s.samples - 1); k < s.samples + simd::kLanes; ++k)
+    s.coast_len[k] = -1.0f;
+  coast_depth_pass<kDetail>(s, sum);
   obstacle_pass<kDetail>(s, sum);
   CostBreakdown out = assemble(s, sum);
   if (history != nullptr) finish_history(s, *history);
