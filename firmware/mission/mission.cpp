@@ -70,6 +70,12 @@ Status Mission::configure(const MissionConfig& config) {
   last_loiter_check_s_ = -1e9f;
   last_evade_check_s_ = -1e9f;
   guidance_.loiter(config.loiter_centre_m, config.loiter_radius_m);
+  // The first circle keeps the coast as every later one (go_loiter): a follower started 45 m off
+  // a skerry ran aground on it at t = 20 s, before any request (tight-window set, oygarden_maze).
+  // Only the coast: a start near the volume's edge keeps its circle as before.
+  const Vec3f& c = config.loiter_centre_m;
+  if (coast_.ready() && !(coast_.clearance_m(c.x(), c.y()) >= config.loiter_radius_m + config.point_clearance_m))
+    go_loiter(c);
   configured_ = true;
   return Status::Ok;
 }

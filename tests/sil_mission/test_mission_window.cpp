@@ -300,6 +300,26 @@ TEST(MissionWindow, ACancelledFollowerNearTheCoastLoitersClearOfIt) {
   CHECK(c.x() > near_shore.x());  // moved away from the shore
 }
 
+// The same shore, the follower started 50 m off it: its very first circle (before any request)
+// is moved clear of the coast too, not centred on the start.
+TEST(MissionWindow, AFollowerStartedNearTheCoastLoitersClearOfIt) {
+  init_lagoon();
+  Window w(MissionConfig{}.replan_iterations, g_lagoon);
+  const Vec3f near_shore(600.0f, 755.0f, 50.0f);
+  MissionConfig mc;
+  mc.volume_max_m = Vec3f(1500.0f, 1500.0f, 200.0f);
+  mc.loiter_centre_m = near_shore;
+  CHECK(w.mission.configure(mc) == Status::Ok);
+  CHECK(w.mission.state() == MissionState::Loiter);
+  CHECK(g_guidance.mode() == GuidanceMode::Loiter);
+  const Vec3f c = g_guidance.loiter_centre_m();
+  CHECK(g_lagoon.clearance_m(c.x(), c.y()) >= mc.loiter_radius_m + mc.point_clearance_m);
+  CHECK(c.x() > near_shore.x());
+  mc.loiter_centre_m = Vec3f(200.0f, 750.0f, 50.0f);  // open water 200 m south of the ring: stays put
+  CHECK(w.mission.configure(mc) == Status::Ok);
+  CHECK(g_guidance.loiter_centre_m() == mc.loiter_centre_m);
+}
+
 // ---------------------------------------------------------------------------------------------
 TEST_GROUP(MissionRequests){};
 
