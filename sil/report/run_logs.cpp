@@ -111,13 +111,16 @@ void ReportLogs::plan_accepted(double t_s, std::size_t plan_index, const plan::P
   if (!f_) return;
   // The optimizer still holds this episode's records when the planner has not begun another
   // one (the mission task starts episodes before the planner task runs, never after it in a
-  // frame); otherwise the records would belong to a later episode and are not written.
-  const bool records_ok =
-      d.episodes == cur.episode && d.record_count > 0 && d.records[d.record_count - 1].evaluations == cur.evaluations;
+  // frame); otherwise the records would belong to a later episode and are not written. The
+  // plan's evaluations also count the route seed fit's, which come before the optimizer's
+  // (Plan::evaluations): the records are shifted by them, so that they end at the plan's count.
+  const std::uint32_t last_eval = d.record_count > 0 ? d.records[d.record_count - 1].evaluations : 0;
+  const bool records_ok = d.episodes == cur.episode && d.record_count > 0 && last_eval <= cur.evaluations;
+  const std::uint32_t fit_evals = records_ok ? cur.evaluations - last_eval : 0;
   if (records_ok) {
     for (std::uint16_t i = 0; i < d.record_count; ++i) {
       const plan::IterationRecord& r = d.records[i];
-      f_->convergence.row(fixed(t_s, 3), plan_index, cur.episode, i * d.record_stride, r.evaluations,
+      f_->convergence.row(fixed(t_s, 3), plan_index, cur.episode, i * d.record_stride, r.evaluations + fit_evals,
                           general(static_cast<double>(r.best_cost), kCostDigits),
                           general(static_cast<double>(r.best_violation), kCostDigits));
     }
