@@ -244,7 +244,12 @@ void Mission::go_loiter(const Vec3f& pos) {
   last_loiter_check_s_ = -1e9f;
   const float radius = config_.loiter_radius_m;
   if (!placeable(loiter_centre_, radius) && !move_off_coast(loiter_centre_, radius)) {
-    loiter_centre_ = Vec3f(pos.x(), pos.y(), config_.loiter_centre_m.z());
+    // No room for the loiter circle: the hold circle, itself moved off the coast when it would
+    // cross it (a follower cancelled 20 m off a skerry ran aground on its 25 m hold circle).
+    const Vec3f here(pos.x(), pos.y(), config_.loiter_centre_m.z());
+    loiter_centre_ = here;
+    const float hold_r = guidance_.hold_radius_m();
+    if (!placeable(loiter_centre_, hold_r) && !move_off_coast(loiter_centre_, hold_r)) loiter_centre_ = here;
     loiter_holding_ = true;
     guidance_.hold(loiter_centre_);
     return;

@@ -320,6 +320,29 @@ TEST(MissionWindow, AFollowerStartedNearTheCoastLoitersClearOfIt) {
   CHECK(g_guidance.loiter_centre_m() == mc.loiter_centre_m);
 }
 
+// Cancelled 20 m off the lagoon's shore with a loiter circle too large for the lagoon: the vehicle
+// holds, on the small hold circle, and that one is moved off the shore too (the maze's FA run 2 ran
+// aground on a 25 m hold circle centred 20 m from a skerry).
+TEST(MissionWindow, AFollowerWithNoRoomToLoiterHoldsClearOfTheCoast) {
+  init_lagoon();
+  Window w(MissionConfig{}.replan_iterations, g_lagoon);
+  MissionConfig mc;
+  mc.volume_max_m = Vec3f(1500.0f, 1500.0f, 200.0f);
+  mc.loiter_centre_m = Vec3f(200.0f, 750.0f, 50.0f);
+  mc.loiter_radius_m = 300.0f;  // no 300 m circle fits in the 400 m lagoon
+  CHECK(w.mission.configure(mc) == Status::Ok);
+  const Vec3f near_shore(570.0f, 750.0f, 50.0f);  // the lagoon's south shore is at north 550 m
+  w.mission.on_request(request(1, Vec3f(1300.0f, 750.0f, 50.0f), 1000.0f), 0.0f);
+  w.mission.tick(at(near_shore), 0.0f);
+  while (g_planner.planning()) (void)g_planner.slice();
+  w.mission.tick(at(near_shore), 1.0f);
+  CHECK(w.mission.state() == MissionState::Loiter);
+  CHECK(g_guidance.mode() == GuidanceMode::Hold);
+  const Vec3f c = g_guidance.loiter_centre_m();
+  CHECK(g_lagoon.clearance_m(c.x(), c.y()) >= g_guidance.hold_radius_m() + mc.point_clearance_m);
+  CHECK(c.x() > near_shore.x());
+}
+
 // ---------------------------------------------------------------------------------------------
 TEST_GROUP(MissionRequests){};
 
