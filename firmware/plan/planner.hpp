@@ -131,7 +131,8 @@ class Planner {
   std::uint32_t rejected_plans() const { return rejected_; }
 
   // Re-evaluates the path being flown in the latest `world`, from mission time `now_s` on (the
-  // part already flown is not checked): a predicted collision or bound violation is a trigger.
+  // part already flown is not checked): a predicted collision is a trigger (the state bounds and
+  // the window on the path ahead are read by plan/path_check.hpp from sample_current).
   Result<CostBreakdown> check_current(float now_s, const WorldView& world);
   // Samples the accepted path (positions, times and states in `world`) for guidance and plots.
   Result<CostBreakdown> sample_current(const WorldView& world, TrajectoryHistory& out);
