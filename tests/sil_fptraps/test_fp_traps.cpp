@@ -20,6 +20,7 @@
 #include "sil/run/runner.hpp"
 #include "sil/run/scenario.hpp"
 
+#include "tests/support/scenario_files.hpp"
 #include "tests/support/sil_group.hpp"
 
 using rdv::test::SilGroup;
@@ -225,12 +226,6 @@ TEST(FpTrapScopeBounds, TheDefaultIsOnInDebugBuildsOnly) {
 
 namespace {
 
-Scenario must_load(const std::string& rel) {
-  LoadResult r = load_scenario(std::string(RDV_SOURCE_DIR) + "/" + rel);
-  if (!r.scenario) FAIL(r.error.c_str());
-  return *r.scenario;
-}
-
 // Runs the mission with traps in a child; the child reports outcome, frames and armed scopes.
 void mission_with_traps(const Scenario& s, const std::string& expect_outcome) {
   const Child c = in_child([&s] {
@@ -268,7 +263,7 @@ TEST_GROUP_BASE(FpTrapTinyMission, SilGroup){};
 
 TEST(FpTrapTinyMission, EveryOptimizerCompletesWithTrapsOn) {
   for (const char* algo : {"pso", "bbo", "de", "fa"}) {
-    Scenario s = must_load("tests/sil_campaign/tiny.json");
+    Scenario s = rdv::test::load_or_fail("tests/sil_campaign/tiny.json");
     CHECK_TRUE(set_algorithm(s, algo));
     mission_with_traps(s, "met");
   }
@@ -277,5 +272,5 @@ TEST(FpTrapTinyMission, EveryOptimizerCompletesWithTrapsOn) {
 TEST_GROUP_BASE(FpTrapCoastalMission, SilGroup){};
 
 TEST(FpTrapCoastalMission, SmokeScenario4CompletesWithTrapsOn) {
-  mission_with_traps(must_load("scenarios/scenario4.json"), "met");
+  mission_with_traps(rdv::test::load_or_fail("scenarios/scenario4.json"), "met");
 }

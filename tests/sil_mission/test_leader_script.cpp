@@ -15,19 +15,16 @@
 #include "sil/run/runner.hpp"
 #include "sil/run/scenario.hpp"
 
+#include "tests/support/scenario_files.hpp"
 #include "tests/support/sil_group.hpp"
 
 using namespace rdv::sil::run;
 
 namespace {
 
-std::string src(const std::string& rel) { return std::string(RDV_SOURCE_DIR) + "/" + rel; }
+using rdv::test::source_path;
 
-Scenario tiny() {
-  LoadResult r = load_scenario(src("tests/sil_campaign/tiny.json"));
-  if (!r.scenario) FAIL(r.error.c_str());
-  return *r.scenario;
-}
+Scenario tiny() { return rdv::test::load_or_fail("tests/sil_campaign/tiny.json"); }
 
 void move_rendezvous(Scenario& s) {
   s.rendezvous.new_request_time_s = 150.0;
@@ -111,7 +108,7 @@ TEST(LeaderScript, ASilentLeaderSendsNoHeartbeatAndNeverMovesTheRendezvous) {
 }
 
 TEST(LeaderScript, AScenarioThatMovesTheRendezvousBeforeAskingForItIsRefused) {
-  const std::string path = src("tests/sil_mission/data/bad_moved_before_request.json");
+  const std::string path = source_path("tests/sil_mission/data/bad_moved_before_request.json");
   const LoadResult r = load_scenario(path);
   CHECK_FALSE(r.scenario.has_value());
   CHECK_TEXT(r.error.find(path + ": rendezvous.new_request_time_s: must not be before request_time_s (20.0 s)") !=

@@ -12,19 +12,14 @@
 #include "sil/run/runner.hpp"
 #include "sil/run/scenario.hpp"
 
+#include "tests/support/scenario_files.hpp"
 #include "tests/support/sil_group.hpp"
 
 using namespace rdv::sil::run;
 
 namespace {
 
-std::string src(const std::string& rel) { return std::string(RDV_SOURCE_DIR) + "/" + rel; }
-
-Scenario tiny() {
-  LoadResult r = load_scenario(src("tests/sil_campaign/tiny.json"));
-  if (!r.scenario) FAIL(r.error.c_str());
-  return *r.scenario;
-}
+Scenario tiny() { return rdv::test::load_or_fail("tests/sil_campaign/tiny.json"); }
 
 RunSummary fly(const Scenario& s) {
   RunOptions o;  // no files: the summary is what is graded
