@@ -60,6 +60,6 @@ endif()
 # The seed writer (not a test): build/<dir>/tests/fuzz/fuzz_make_seeds <corpus dir> <source dir>
 if(RDV_BUILD_SIL)
   add_executable(fuzz_make_seeds make_seeds.cpp)
-  target_link_libraries(fuzz_make_seeds PRIVATE rdv_fw_comms rdv_sil_maps)
+  target_link_libraries(fuzz_make_seeds PRIVATE rdv_fw_comms rdv_fw_wire rdv_sil_maps)
   target_include_directories(fuzz_make_seeds PRIVATE ${PROJECT_SOURCE_DIR})
 endif()

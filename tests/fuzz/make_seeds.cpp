@@ -1,9 +1,11 @@
 // tests/fuzz/make_seeds.cpp — writes the seed corpus of the fuzz targets (tests/fuzz/corpus/):
 // real encoded frames of every message type and a link record (fuzz_frame_decoder), plausible
 // HADCP/sonar records in the fuzz_hadcp_sonar input format, small valid PGM + metadata pairs
-// (fuzz_map_loader; one is the default map downsampled). The scenario seeds are the shipped
-// scenarios/*.json, copied by hand. Run once after a format change:
-//   build/h-fuzz/tests/fuzz/fuzz_make_seeds tests/fuzz/corpus
+// (fuzz_map_loader; one is the default map downsampled), and one message of each kind of the
+// vehicle protocol (fuzz_wire_vehicle, fuzz_wire_simulator) from the real wire encoders, so a
+// layout change (a wire::kProtocolVersion bump) is one re-run away. The scenario seeds are the
+// shipped scenarios/*.json, copied by hand. Run once after a format change:
+//   build/fuzz/tests/fuzz/fuzz_make_seeds tests/fuzz/corpus .
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -17,6 +19,7 @@
 #include "firmware/comms/authenticator.hpp"
 #include "firmware/comms/frame_codec.hpp"
 #include "firmware/comms/link.hpp"
+#include "firmware/wire/wire.hpp"
 #include "hal/interfaces.hpp"
 #include "sil/maps/map_loader.hpp"
 #include "tests/fuzz/fuzz_support.hpp"
@@ -309,6 +312,199 @@ void map_seeds(const std::string& source_dir) {
   }
 }
 
+// --- fuzz_wire_vehicle, fuzz_wire_simulator: one message of each kind, as the peer encodes it --
+// Their input is a selector byte (the message: its value modulo the target's message count),
+// then the payload without its 8-byte header.
+constexpr std::size_t kWireBuf = wire::kHeaderBytes + wire::kMaxPayloadBytes;
+
+void wire_seed(const char* target, const char* name, std::uint8_t selector, const std::uint8_t* msg, std::size_t n) {
+  if (n < wire::kHeaderBytes) {
+    std::fprintf(stderr, "encoding the %s seed %s failed\n", target, name);
+    std::exit(1);
+  }
+  std::vector<std::uint8_t> bytes{selector};
+  bytes.insert(bytes.end(), msg + wire::kHeaderBytes, msg + n);
+  write(target, name, bytes);
+}
+
+wire::LogLine log_line(const char* component, const char* text) {
+  wire::LogLine l;
+  l.level = hal::LogLevel::Info;
+  std::snprintf(l.component, sizeof(l.component), "%s", component);
+  std::snprintf(l.text, sizeof(l.text), "%s", text);
+  return l;
+}
+
+hal::ModemFrame counting_frame(hal::TimeUs t, std::uint8_t length) {
+  hal::ModemFrame f{};
+  f.time_us = t;
+  f.length = length;
+  for (std::uint8_t i = 0; i < length; ++i) f.bytes[i] = i;
+  return f;
+}
+
+const hal::NavEstimate kSeedNav{1000, 1000.5, 2000.25, 30.0, 0.5f, 0.01f, 1.2f, 0.3f, 0.0f, 2.0f, true};
+
+world::ObstacleForecast seed_forecast() {
+  world::ObstacleForecast f{};
+  f.track_id = 7;
+  f.position_m = Vec3f(100.0f, 200.0f, 30.0f);
+  f.velocity_mps = Vec3f(0.1f, 0.0f, 0.0f);
+  f.radius_m = 10.0f;
+  f.sigma0_m = 5.0f;
+  f.sigma_growth_m2_per_s = 3.0f;
+  f.sigma_v_mps = 0.1f;
+  f.accel_psd_m2_per_s3 = 0.01f;
+  f.horizon_s = 600.0f;
+  return f;
+}
+
+// A frame reply with a setpoint, a transmitted frame, two log lines, the telemetry (protocol 2:
+// with the current estimate at the app's nav) and one track; with `plan`, a plan report with
+// two records, one forecast and a 3 x 3 x 2 current grid.
+void frame_reply_seed(std::uint8_t* buf, const char* name, bool plan) {
+  static wire::FrameOut f;
+  f = wire::FrameOut{};
+  f.time_us = 50000;
+  f.commands = 1;
+  f.command = hal::AutopilotSetpoint{50000, 0.5f, 1.5f, 30.0f};
+  f.tx = 1;
+  f.tx_frame[0] = counting_frame(9000, 32);
+  f.logs = 2;
+  f.log[0] = log_line("event", "type=plan_accepted t=12.000 request=1 tf=1700.0");
+  f.log[1] = log_line("telemetry", "state=transit");
+  wire::Telemetry& t = f.telemetry;
+  t.mission_state = 2;
+  t.has_request = true;
+  t.frames_pending = 1;
+  t.replans = 3;
+  t.cross_track_m = 1.5f;
+  t.nav = kSeedNav;
+  t.setpoint = f.command;
+  t.current_north_mps = 0.12f;
+  t.current_east_mps = -0.05f;
+  f.have_tracks = true;
+  f.tracks = 1;
+  f.track[0] = seed_forecast();
+  if (plan) {
+    wire::PlanReport& p = f.plan;
+    f.have_plan = true;
+    p.episodes = 2;
+    p.record_stride = 10;
+    p.records = 2;
+    p.record[0] = plan::IterationRecord{120.5f, 3.0f, 100};
+    p.record[1] = plan::IterationRecord{98.25f, 0.0f, 1100};
+    p.tracker_ready = true;
+    p.forecasts = 1;
+    p.forecast[0] = seed_forecast();
+    p.current_ready = true;
+    p.grid.nx = 3;
+    p.grid.ny = 3;
+    p.grid.nz = 2;
+    p.grid.spacing_xy_m = 1000.0f;
+    p.grid.spacing_z_m = 100.0f;
+    for (std::size_t i = 0; i < 18; ++i) {
+      p.u[i] = 0.1f * static_cast<float>(i % 3);
+      p.v[i] = -0.05f;
+      p.w[i] = 0.0f;
+    }
+  }
+  wire_seed("fuzz_wire_simulator", name, 4, buf, wire::encode_frame_reply(f, buf, kWireBuf));
+}
+
+// What the simulator reads (fuzz_wire_simulator.cpp: 0 hello_ack, 1 start_ack, 2 final, 3 error,
+// 4 frame_reply).
+void wire_simulator_seeds(std::uint8_t* buf) {
+  const char* t = "fuzz_wire_simulator";
+  wire::Hello refused;  // an older vehicle refusing our version
+  refused.version = static_cast<std::uint16_t>(wire::kProtocolVersion - 1);
+  refused.fingerprint = 0x12345678;
+  refused.accepted = false;
+  std::snprintf(refused.reason, sizeof(refused.reason), "protocol version mismatch");
+  wire_seed(t, "hello_ack", 0, buf, wire::encode_hello(wire::MessageType::HelloAck, refused, buf, kWireBuf));
+  static wire::StartAck ack;
+  ack.logs = 1;
+  ack.log[0] = log_line("app", "init complete");
+  wire_seed(t, "start_ack", 1, buf, wire::encode_start_ack(ack, buf, kWireBuf));
+  wire::Final fin;
+  fin.link.sent = 12;
+  fin.link.acked = 10;
+  fin.link.received = 9;
+  fin.tasks = 2;
+  fin.task[0] = sched::TaskStats{100, 0, 1, 2, 900, 40000};
+  fin.task[1] = sched::TaskStats{20, 1, 0, 0, 5000, 60000};
+  wire_seed(t, "final", 2, buf, wire::encode_final(fin, buf, kWireBuf));
+  wire_seed(t, "error", 3, buf, wire::encode_error("malformed frame message", buf, kWireBuf));
+  frame_reply_seed(buf, "frame_reply", false);
+  frame_reply_seed(buf, "frame_reply_plan", true);
+}
+
+// What the vehicle reads (fuzz_wire_vehicle.cpp: 0 hello, 1 mission_start, 2 frame).
+void wire_vehicle_seeds(std::uint8_t* buf) {
+  const char* t = "fuzz_wire_vehicle";
+  wire::Hello hello;
+  hello.fingerprint = 0x12345678;
+  wire_seed(t, "hello", 0, buf, wire::encode_hello(wire::MessageType::Hello, hello, buf, kWireBuf));
+  // A 4 x 5 all-water map at 100 m with a UTM origin, a 2 x 2 x 1 forecast, the default
+  // configuration and a 32-digit key.
+  std::uint8_t water[20];
+  std::memset(water, 0xFF, sizeof(water));
+  hal::MapView map{};
+  map.rows = 4;
+  map.cols = 5;
+  map.cell_m = 100.0f;
+  map.origin_north_m = 400.0;
+  map.utm_easting0_m = 500000.0;
+  map.utm_northing0_m = 4000000.0;
+  map.utm_zone = 33;
+  map.water = water;
+  const float u[4] = {0.1f, 0.1f, 0.1f, 0.1f}, zero[4] = {};
+  hal::CurrentForecastView grid{};
+  grid.nx = 2;
+  grid.ny = 2;
+  grid.nz = 1;
+  grid.spacing_xy_m = 1000.0f;
+  grid.spacing_z_m = 1.0f;
+  grid.u_mps = u;
+  grid.v_mps = zero;
+  grid.w_mps = zero;
+  static const app::AppConfig config{};
+  const char* key = "7f3a9c21e4b05d6890a1b2c3d4e5f607";
+  wire_seed(t, "mission_start_small", 1, buf,
+            wire::encode_mission_start(map, grid, config, key, std::strlen(key), buf, kWireBuf));
+  static wire::FrameIn empty, full;
+  wire_seed(t, "frame_empty", 2, buf, wire::encode_frame(empty, buf, kWireBuf));
+  // Navigation, two scans (two contacts, none), a three-cell profile and two received frames.
+  full.time_us = 50000;
+  full.modem_busy = true;
+  full.want_tracks = true;
+  full.have_nav = true;
+  full.nav = kSeedNav;
+  full.scans = 2;
+  full.scan[0].time_us = 5000;
+  full.scan[0].count = 2;
+  full.scan[0].contacts[0] = hal::SonarContact{50.0f, 0.0f, 0.0f, 3.0f};
+  full.scan[0].contacts[1] = hal::SonarContact{51.0f, 0.1f, 0.0f, 3.0f};
+  full.scan[1].time_us = 5000;
+  full.profiles = 1;
+  full.profile[0].time_us = 7000;
+  full.profile[0].beam_heading_rad = 1.0f;
+  full.profile[0].depth_m = 30.0f;
+  full.profile[0].count = 3;
+  for (std::uint8_t i = 0; i < 3; ++i)
+    full.profile[0].cells[i] = hal::HadcpCell{4.0f * static_cast<float>(i + 1), 0.2f, -0.1f, 0.9f};
+  full.rx = 2;
+  full.rx_frame[0] = counting_frame(9000, 32);
+  full.rx_frame[1] = counting_frame(9000, 5);
+  wire_seed(t, "frame_full", 2, buf, wire::encode_frame(full, buf, kWireBuf));
+}
+
+void wire_seeds() {
+  std::vector<std::uint8_t> buf(kWireBuf);
+  wire_simulator_seeds(buf.data());
+  wire_vehicle_seeds(buf.data());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -320,6 +516,7 @@ int main(int argc, char** argv) {
   frame_seeds();
   hadcp_sonar_seeds();
   map_seeds(argv[2]);
+  wire_seeds();
   std::printf("seeds written under %s\n", g_dir.c_str());
   return 0;
 }
