@@ -1,6 +1,13 @@
 # tests/fuzz: libFuzzer targets, one per untrusted input (docs/reliability.md, "Fuzzing"), built
 # by the `fuzz` preset (clang, ASan + UBSan, RDV_BUILD_FUZZ=ON). Each target has a seed corpus in
 # corpus/<target>/ and a bounded CTest smoke run that fails on any crash or sanitizer report.
+# The scenario dictionary holds every quoted word of the scenario reader (check_dict.cmake): a file
+# check, fast, in every preset with tests (the fuzz targets below need the fuzz preset).
+add_test(NAME fuzz_dict.scenario_reader_words
+  COMMAND ${CMAKE_COMMAND} -DREADER=${PROJECT_SOURCE_DIR}/sil/run/scenario.cpp
+          -DDICT=${CMAKE_CURRENT_SOURCE_DIR}/scenario.dict -P ${CMAKE_CURRENT_SOURCE_DIR}/check_dict.cmake)
+set_tests_properties(fuzz_dict.scenario_reader_words PROPERTIES LABELS fuzz_dict)
+
 if(NOT RDV_BUILD_FUZZ)
   return()
 endif()
