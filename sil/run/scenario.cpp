@@ -123,6 +123,15 @@ ObstacleTruthParams read_obstacle_group(Fields f, const Scenario& s, std::size_t
   return p;
 }
 
+// The firmware's obstacle tracker: whether it forecasts tracks with its current belief (Eq. 18 on
+// the vehicle), by default exactly when a group drifts with the water.
+void read_tracker(Fields f, Scenario& s) {
+  bool drifting = false;
+  for (const ObstacleTruthParams& g : s.obstacles) drifting = drifting || drifts_with_water(g);
+  s.firmware.tracker.drift_with_current = f.boolean("drift_with_current", drifting);
+  f.finish();
+}
+
 void read_planner(Fields f, Scenario& s) {
   plan::PlannerConfig& p = s.firmware.planner;
   s.algorithm = f.choice("algorithm", s.algorithm, {"pso", "bbo", "de", "fa"});
@@ -306,6 +315,10 @@ bool apply_fault_options(Scenario& s, const std::vector<std::string>& items, std
   return true;
 }
 
+bool drifts_with_water(const ObstacleTruthParams& g) {
+  return g.kind == ObstacleKind::Dynamic && g.count > 0 && g.drift_gain > 0.0;
+}
+
 bool set_algorithm(Scenario& s, const std::string& name) {
   using plan::Algorithm;
   if (name == "pso")
@@ -381,6 +394,7 @@ LoadResult load_scenario_text(const std::string& text, const std::string& path) 
     read_currents(top.object("currents"), s);
     std::size_t gi = 0;
     for (Fields g : top.objects("obstacles")) s.obstacles.push_back(read_obstacle_group(std::move(g), s, gi++));
+    read_tracker(top.object("tracker"), s);  // after the obstacles: its default depends on them
 
     Fields fo = top.object("follower");
     s.follower.start = fo.has("start") ? vec3(fo, "start", kBig) : s.follower.start;

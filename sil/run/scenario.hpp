@@ -78,7 +78,9 @@ struct Scenario {
   sim::HadcpParams hadcp;
   sim::NavigationParams navigation;
   sim::ModemChannelParams modem;
-  app::AppConfig firmware;  // planner (algorithm, budget), limits, weights, mission, link, tracker
+  // planner (algorithm, budget), limits, weights, mission, link, tracker (tracker.drift_with_current:
+  // forecast obstacles with the current belief; default: the scenario has a group drifts_with_water)
+  app::AppConfig firmware;
   std::string algorithm = "de";
   std::string link_key_hex;      // 32 hex digits: the pre-shared SipHash-2-4 key of both vehicles (issue 7)
   bool insecure_no_key = false;  // modem.insecure_no_key: no key, the link unauthenticated (development)
@@ -103,6 +105,10 @@ LoadResult load_scenario_text(const std::string& text, const std::string& path);
 // Re-derives every component seed from `seed` (the CLI's --seed).
 void reseed(Scenario& s, std::uint64_t seed);
 bool set_algorithm(Scenario& s, const std::string& name);
+// A dynamic group that the water carries (count > 0, drift_gain > 0): such a group makes the
+// firmware's drift forecast (tracker.drift_with_current) on by default, and gives the tracker its
+// drift_sigma_per_m (firmware_config in sil/run/world.cpp).
+bool drifts_with_water(const ObstacleTruthParams& g);
 // `rdv-sim run --fault KEY=VALUE`: the same fields as the scenario's "faults" object, read by the
 // same strict reader (VALUE is JSON: a number, or an array such as [600,120]). Returns false
 // with "--fault KEY: reason" on a bad item.

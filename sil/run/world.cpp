@@ -123,13 +123,12 @@ app::AppConfig firmware_config(const Scenario& s, double extent_n, double extent
   cfg.guidance.speed_mps = s.firmware.planner.limits.speed_mps;
   cfg.tracker.max_range_m = static_cast<float>(s.sonar.max_range_m + 100.0);
   // What the firmware knows of the obstacles' model (docs/ocean-obstacles.md "Forecast with the
-  // current"): that some drift with the water (Eq. 18) and their radius-growth coefficient
-  // (B1-B3); never an obstacle's state, which it estimates from sonar.
+  // current"): that some drift with the water (Eq. 18; the scenario's tracker.drift_with_current,
+  // on by default when a group drifts_with_water) and their radius-growth coefficient (B1-B3);
+  // never an obstacle's state, which it estimates from sonar.
   for (const ObstacleTruthParams& g : s.obstacles)
-    if (g.kind == ObstacleKind::Dynamic && g.count > 0 && g.drift_gain > 0.0) {
-      cfg.tracker.drift_with_current = true;
+    if (drifts_with_water(g))
       cfg.tracker.drift_sigma_per_m = std::max(cfg.tracker.drift_sigma_per_m, static_cast<float>(g.drift_sigma_per_m));
-    }
   if (s.faults.planner_budget_scale != 1.0)  // a busier CPU: fewer cost evaluations per slice
     cfg.planner.evaluations_per_slice = std::max<std::uint32_t>(
         1u, static_cast<std::uint32_t>(std::lround(cfg.planner.evaluations_per_slice * s.faults.planner_budget_scale)));

@@ -18,6 +18,7 @@
 #include "sil/run/runner.hpp"
 #include "sil/run/scenario.hpp"
 #include "sil/run/scenario_check.hpp"
+#include "sil/run/world.hpp"
 
 #include "tests/support/sil_group.hpp"
 
@@ -174,6 +175,36 @@ TEST(ScenarioCheck, DynamicObstacleFieldsAreCheckedAtLoad) {
   CHECK_TEXT(r.scenario.has_value(), r.error.c_str());
   DOUBLES_EQUAL(0.01, r.scenario->obstacles[0].drift_sigma_per_m, 0.0);
   CHECK(r.scenario->obstacles[0].kind == rdv::sil::ObstacleKind::Dynamic);
+}
+
+// tracker.drift_with_current reaches the firmware's tracker as loaded: by default on exactly when a
+// group drifts with the water (the rule firmware_config had before the switch), else as given.
+bool tracker_drifts(const std::string& text, float* drift_sigma_per_m = nullptr) {
+  const LoadResult r = load(text);
+  CHECK_TEXT(r.scenario.has_value(), (text + " -> " + r.error).c_str());
+  std::string error;
+  const std::unique_ptr<World> w = build_world(*r.scenario, RunOptions{}, error);
+  CHECK_TEXT(w != nullptr && w->app != nullptr, (text + " -> " + error).c_str());
+  const rdv::world::ObstacleTrackerConfig& c = w->app->tracker().config();
+  CHECK_EQUAL(r.scenario->firmware.tracker.drift_with_current, c.drift_with_current);
+  if (drift_sigma_per_m != nullptr) *drift_sigma_per_m = c.drift_sigma_per_m;
+  return c.drift_with_current;
+}
+
+TEST(ScenarioCheck, TrackerDriftSwitchReachesTheFirmwareTracker) {
+  const std::string water = R"("map": {"open_water": true})";
+  const std::string drifting =
+      R"("obstacles": [{"kind": "dynamic", "count": 2, "speed_max_mps": 0.2, "drift_gain": 1, "drift_sigma_per_m": 0.01}])";
+  float sigma = 0.0f;
+  CHECK(tracker_drifts("{" + water + ", " + drifting + "}", &sigma));
+  DOUBLES_EQUAL(0.01, sigma, 1e-9);
+  CHECK(!tracker_drifts("{" + water + "}"));
+  CHECK(!tracker_drifts("{" + water + R"(, "obstacles": [{"kind": "dynamic", "count": 2, "drift_gain": 0}]})"));
+  CHECK(!tracker_drifts("{" + water + ", " + drifting + R"(, "tracker": {"drift_with_current": false}})"));
+  CHECK(tracker_drifts("{" + water + R"(, "tracker": {"drift_with_current": true}})"));
+  check_refused(R"({"tracker": {"drift_with_current": 1}})", "tracker.drift_with_current", "must be true or false");
+  check_refused(R"({"tracker": {"drift_with_currents": true}})", "tracker.drift_with_currents", "unknown field");
+  check_refused(R"({"tracker": true})", "tracker", "must be a JSON object");
 }
 
 TEST(ScenarioCheck, RendezvousPointOnLandOnlyWarns) {
