@@ -1,13 +1,14 @@
 // The app's navigation sanity check (VehicleApp::task_navigation): an estimate with a NaN or
 // infinite position or heading is never stored, the last good one stays, and each refusal is
-// counted (sensor_rejections). The real VehicleApp on minimal HAL fakes in open water, a few
-// frames; one of the rules of tests/mutations.txt (scripts/mutation-probe.sh).
+// counted (sensor_rejections). The real VehicleApp on the HAL fakes of tests/support/app_fakes.hpp
+// in open water, a few frames; one of the rules of tests/mutations.txt (scripts/mutation-probe.sh).
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <limits>
 
 #include "firmware/app/vehicle_app.hpp"
+#include "tests/support/app_fakes.hpp"
 
 #include <CppUTest/TestHarness.h>
 
@@ -17,30 +18,6 @@ using namespace rdv;
 
 constexpr std::uint16_t kSide = 100;  // 1 km x 1 km of water at 10 m cells
 
-struct Clock final : hal::Clock {
-  hal::TimeUs t = 0;
-  hal::TimeUs now_us() const override { return t; }
-};
-struct Nav final : hal::Navigation {
-  hal::NavEstimate est{};
-  bool latest(hal::NavEstimate& out) override {
-    out = est;
-    return true;
-  }
-};
-struct Sonar final : hal::Sonar {
-  bool poll(hal::SonarScan&) override { return false; }
-};
-struct Hadcp final : hal::Hadcp {
-  bool poll(hal::HadcpProfile&) override { return false; }
-};
-struct Modem final : hal::Modem {
-  bool receive(hal::ModemFrame&) override { return false; }
-  bool transmit(const hal::ModemFrame&) override { return true; }
-};
-struct Autopilot final : hal::Autopilot {
-  void command(const hal::AutopilotSetpoint&) override {}
-};
 struct Log final : hal::LogSink {
   int no_key_errors = 0;      // Error lines saying the link has no key
   int insecure_warnings = 0;  // Warn lines saying INSECURE
@@ -50,46 +27,19 @@ struct Log final : hal::LogSink {
     if (level == hal::LogLevel::Warn && std::strstr(text, "INSECURE") != nullptr) ++insecure_warnings;
   }
 };
-struct Data final : hal::MissionData {
-  std::uint8_t water[kSide * kSide];
-  float u[4 * 4 * 2] = {}, v[4 * 4 * 2] = {}, w[4 * 4 * 2] = {};
-  Data() {
-    for (std::uint8_t& c : water) c = 255;
-  }
-  hal::MapView map() const override {
-    hal::MapView m;
-    m.water = water;
-    m.rows = kSide;
-    m.cols = kSide;
-    m.cell_m = 10.0f;
-    m.origin_north_m = kSide * 10.0f;
-    return m;
-  }
-  hal::CurrentForecastView current_forecast() const override {
-    hal::CurrentForecastView f;
-    f.u_mps = u;
-    f.v_mps = v;
-    f.w_mps = w;
-    f.nx = 4;
-    f.ny = 4;
-    f.nz = 2;
-    f.spacing_xy_m = 300.0f;
-    f.spacing_z_m = 200.0f;
-    return f;
-  }
-  std::size_t load(std::uint16_t, std::uint8_t*, std::size_t) override { return 0; }
-  bool store(std::uint16_t, const std::uint8_t*, std::size_t) override { return true; }
-};
+
+// All water, no current.
+using Data = test::GridMissionData<kSide, 4, 2>;
 
 // Static storage, as on the vehicle (the app holds the coast map and the planner).
-Clock g_clock;
-Nav g_nav;
-Sonar g_sonar;
-Hadcp g_hadcp;
-Modem g_modem;
-Autopilot g_ap;
+test::ManualClock g_clock;
+test::HeldNavigation g_nav;
+test::OneShotSonar g_sonar;
+test::OneShotHadcp g_hadcp;
+test::StackModem g_modem;
+test::LatchAutopilot g_ap;
 Log g_log;
-Data g_data;
+Data g_data(10.0f, 300.0f, 200.0f);
 app::VehicleApp g_app(app::VehicleHal{g_clock, g_nav, g_sonar, g_hadcp, g_modem, g_ap, g_log, g_data});
 
 void run_frames(int n) {

@@ -1,7 +1,7 @@
 // Zero heap allocations in the whole vehicle firmware, init included: the real VehicleApp (map and
 // distance field, current estimate with HADCP updates, obstacle tracking, comms link, mission,
 // guidance and full plans and re-plans with each of the four optimizers) runs thousands of
-// scheduler frames against allocation-free HAL fakes while the process-wide counter is armed.
+// scheduler frames against allocation-free HAL fakes (tests/support/app_fakes.hpp) while the process-wide counter is armed.
 // No CppUTest macro runs while it is armed (CppUTest itself allocates).
 #include <cmath>
 #include <cstdint>
@@ -12,6 +12,7 @@
 #include "firmware/comms/frame_codec.hpp"
 #include "firmware/core/fmath.hpp"
 #include "tests/heap/alloc_counter.hpp"
+#include "tests/support/app_fakes.hpp"
 
 #include <CppUTest/TestHarness.h>
 
@@ -22,128 +23,34 @@ using namespace rdv;
 constexpr std::uint16_t kSide = 100;  // 1 km x 1 km at 10 m cells
 constexpr float kCell = 10.0f;
 
-struct Clock final : hal::Clock {
-  hal::TimeUs t = 0;
-  hal::TimeUs now_us() const override { return t; }
-};
-
 // The vehicle: flies the commanded heading at the commanded speed (no dynamics: this test is
-// about memory, not control), seen by a perfect navigator.
-struct Nav final : hal::Navigation {
-  hal::NavEstimate est{};
-  bool latest(hal::NavEstimate& out) override {
-    out = est;
-    return true;
-  }
-};
-
-struct Sonar final : hal::Sonar {
-  hal::SonarScan scan{};
-  bool pending = false;
-  bool poll(hal::SonarScan& out) override {
-    if (!pending) return false;
-    out = scan;
-    pending = false;
-    return true;
-  }
-};
-
-struct Hadcp final : hal::Hadcp {
-  hal::HadcpProfile profile{};
-  bool pending = false;
-  bool poll(hal::HadcpProfile& out) override {
-    if (!pending) return false;
-    out = profile;
-    pending = false;
-    return true;
-  }
-};
-
-struct Modem final : hal::Modem {
-  hal::ModemFrame rx[4];
-  int rx_count = 0;
-  int transmitted = 0;
-  bool receive(hal::ModemFrame& out) override {
-    if (rx_count == 0) return false;
-    out = rx[--rx_count];
-    return true;
-  }
-  bool transmit(const hal::ModemFrame&) override {
-    ++transmitted;
-    return true;
-  }
-};
-
-struct Autopilot final : hal::Autopilot {
-  hal::AutopilotSetpoint sp{};
-  void command(const hal::AutopilotSetpoint& s) override { sp = s; }
-};
-
+// about memory, not control), seen by a perfect navigator (g_nav, moved by fly_frame).
 struct Log final : hal::LogSink {
   int lines = 0;
   void write(hal::LogLevel, const char*, const char*) override { ++lines; }
 };
 
-struct Data final : hal::MissionData {
-  std::uint8_t water[kSide * kSide];
-  float u[6 * 6 * 2], v[6 * 6 * 2], w[6 * 6 * 2];
-  std::uint8_t record[64] = {};  // the link's record (docs/security.md), up to 4 peers: 49 bytes
-  std::size_t record_len = 0;
-  bool have_record = false;
-  Data() {
+// An 80 m islet mid-map and a uniform current of (0.15, -0.1) m/s on a 6 x 6 x 2 grid.
+struct Data final : test::GridMissionData<kSide, 6, 2> {
+  Data() : GridMissionData(kCell, 200.0f, 200.0f) {
     for (int r = 0; r < kSide; ++r)
       for (int c = 0; c < kSide; ++c) {
         const float dn = static_cast<float>(r - 45), de = static_cast<float>(c - 55);
-        water[r * kSide + c] = (dn * dn + de * de < 64.0f) ? 0 : 255;  // an 80 m islet mid-map
+        if (dn * dn + de * de < 64.0f) water[r * kSide + c] = 0;
       }
-    for (int i = 0; i < 72; ++i) {
+    for (std::size_t i = 0; i < kNodes; ++i) {
       u[i] = 0.15f;
       v[i] = -0.1f;
-      w[i] = 0.0f;
     }
-  }
-  hal::MapView map() const override {
-    hal::MapView m;
-    m.water = water;
-    m.rows = kSide;
-    m.cols = kSide;
-    m.cell_m = kCell;
-    m.origin_north_m = kSide * kCell;
-    return m;
-  }
-  hal::CurrentForecastView current_forecast() const override {
-    hal::CurrentForecastView f;
-    f.u_mps = u;
-    f.v_mps = v;
-    f.w_mps = w;
-    f.nx = 6;
-    f.ny = 6;
-    f.nz = 2;
-    f.spacing_xy_m = 200.0f;
-    f.spacing_z_m = 200.0f;
-    return f;
-  }
-  std::size_t load(std::uint16_t, std::uint8_t* out, std::size_t cap) override {
-    if (!have_record) return 0;
-    const std::size_t n = record_len < cap ? record_len : cap;
-    std::memcpy(out, record, n);
-    return n;
-  }
-  bool store(std::uint16_t, const std::uint8_t* d, std::size_t n) override {
-    if (n > sizeof record) return false;
-    std::memcpy(record, d, n);
-    record_len = n;
-    have_record = true;
-    return true;
   }
 };
 
-Clock g_clock;
-Nav g_nav;
-Sonar g_sonar;
-Hadcp g_hadcp;
-Modem g_modem;
-Autopilot g_ap;
+test::ManualClock g_clock;
+test::HeldNavigation g_nav;
+test::OneShotSonar g_sonar;
+test::OneShotHadcp g_hadcp;
+test::StackModem g_modem;
+test::LatchAutopilot g_ap;
 Log g_log;
 Data g_data;
 app::VehicleApp g_app(app::VehicleHal{g_clock, g_nav, g_sonar, g_hadcp, g_modem, g_ap, g_log, g_data});
