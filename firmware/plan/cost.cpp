@@ -418,19 +418,27 @@ struct RendezvousCost::PathChunks {
 // never used. The sums are then added segment by segment in path order, exactly as before. A
 // segment whose heading falls back on the previous one (|water velocity| <= 1e-6) goes through
 // fly_segment itself.
-[[gnu::always_inline]] inline void RendezvousCost::kinematics_lanes(Scratch& s, Sums& sum) const {
-  const std::uint16_t n = s.samples;
-  s.t_at[0] = 0.0f;
+// With a batch (count candidates of equal sample count, evaluate_batch), each block's lane
+// arithmetic runs for every candidate before any candidate's sums: the candidates' chains are
+// independent, so more of them overlap. Each candidate's own operations are unchanged.
+template <int kCount>
+[[gnu::always_inline]] inline void RendezvousCost::kinematics_lanes(Scratch* s, Sums* sum) const {
+  const std::uint16_t n = s[0].samples;
+  for (int c = 0; c < kCount; ++c) s[c].t_at[0] = 0.0f;
   // Four lane groups (16 segments) at a time: their lane arithmetic first, with no branch in
   // between, so that the divisions and square roots of different groups overlap; then the
   // groups' sums in path order.
   constexpr std::uint16_t kBlock = 4 * simd::kLanes;
   for (std::uint16_t b0 = 0; b0 + 1 < n; b0 = static_cast<std::uint16_t>(b0 + kBlock)) {
-    SegmentLanes g[kBlock / simd::kLanes];
+    SegmentLanes g[kCount][kBlock / simd::kLanes];
     int groups = 0;
-    for (std::uint16_t k0 = b0; k0 + 1 < n && k0 < b0 + kBlock; k0 = static_cast<std::uint16_t>(k0 + simd::kLanes))
-      segment_lanes(s, k0, g[groups++]);
-    for (int q = 0; q < groups; ++q) group_in_order(s, sum, static_cast<std::uint16_t>(b0 + q * simd::kLanes), g[q]);
+    for (std::uint16_t k0 = b0; k0 + 1 < n && k0 < b0 + kBlock; k0 = static_cast<std::uint16_t>(k0 + simd::kLanes)) {
+      for (int c = 0; c < kCount; ++c) segment_lanes(s[c], k0, g[c][groups]);
+      ++groups;
+    }
+    for (int c = 0; c < kCount; ++c)
+      for (int q = 0; q < groups; ++q)
+        group_in_order(s[c], sum[c], static_cast<std::uint16_t>(b0 + q * simd::kLanes), g[c][q]);
   }
 }
 
@@ -799,6 +807,13 @@ template <bool kDetail>
   }
 }
 
+// Finite padding for the lane tests of the later passes (their lanes past the path are unused).
+[[gnu::always_inline]] inline void RendezvousCost::pad_after_kinematics(Scratch& s) {
+  for (std::uint16_t k = s.samples; k < s.samples + simd::kLanes; ++k) s.t_at[k] = s.t_at[s.samples - 1];
+  for (std::uint16_t k = static_cast<std::uint16_t>(s.samples - 1); k < s.samples + simd::kLanes; ++k)
+    s.coast_len[k] = -1.0f;
+}
+
 template <bool kDetail>
 CostBreakdown RendezvousCost::run_controls(const Vec3f* ctrl, TrajectoryHistory* history) {
   ++evaluations_;
@@ -810,16 +825,58 @@ CostBreakdown RendezvousCost::run_controls(const Vec3f* ctrl, TrajectoryHistory*
   if (history != nullptr)
     kinematics_pass(s, sum, history);
   else
-    kinematics_lanes(s, sum);
-  // Finite padding for the lane tests of the later passes (their lanes past the path are unused).
-  for (std::uint16_t k = s.samples; k < s.samples + simd::kLanes; ++k) s.t_at[k] = s.t_at[s.samples - 1];
-  for (std::uint16_t k = static_cast<std::uint16_t>(s.samples - 1); k < s.samples + simd::kLanes; ++k)
-    s.coast_len[k] = -1.0f;
+    kinematics_lanes<1>(&s, &sum);
+  pad_after_kinematics(s);
   coast_depth_pass<kDetail>(s, sum);
   obstacle_pass<kDetail>(s, sum);
   CostBreakdown out = assemble(s, sum);
   if (history != nullptr) finish_history(s, *history);
   return out;
+}
+
+void RendezvousCost::evaluate_batch(const float* const* x, int count, std::uint16_t dims, float* cost,
+                                    float* violation) {
+  bool together = simd::kVectorUnit && count == kCostBatch && dims == dims_ && basis_ != nullptr;
+  for (int c = 0; together && c < count; ++c)
+    for (std::uint16_t d = 0; d < dims_; ++d) together = together && std::isfinite(x[c][d]);
+  if (!together) {  // a short batch, a bad candidate (run()'s early exit) or no vector unit
+    CostFunction::evaluate_batch(x, count, dims, cost, violation);
+    return;
+  }
+  run_batch(x, cost, violation);
+}
+
+// kCostBatch candidates of evaluate(): the B-spline and the kinematics side by side (above), then
+// the clearance passes and the assembly one candidate after the other.
+void RendezvousCost::run_batch(const float* const* x, float* cost, float* violation) {
+  Scratch s[kCostBatch];
+  Sums sum[kCostBatch];
+  for (int c = 0; c < kCostBatch; ++c) {
+    Vec3f ctrl[cap::kMaxControlPoints];
+    control_points(x[c], ctrl);
+    s[c].samples = basis_->samples();
+    basis_->evaluate_axes(ctrl, s[c].px, s[c].py, s[c].pz);
+    pad_samples(s[c]);
+  }
+  kinematics_lanes<kCostBatch>(s, sum);
+  for (int c = 0; c < kCostBatch; ++c) {
+    pad_after_kinematics(s[c]);
+    coast_depth_pass<false>(s[c], sum[c]);
+  }
+  // Obstacle by obstacle, every candidate: each candidate's collision sum still receives its
+  // obstacles' terms in obstacle order, after its coast and depth terms.
+  if (world_.obstacle_count > 0) {
+    PathChunks ch[kCostBatch];
+    for (int c = 0; c < kCostBatch; ++c) build_chunks(s[c], ch[c]);
+    for (std::size_t o = 0; o < world_.obstacle_count; ++o)
+      for (int c = 0; c < kCostBatch; ++c) obstacle_terms<false>(s[c], sum[c], ch[c], world_.obstacles[o]);
+  }
+  for (int c = 0; c < kCostBatch; ++c) {
+    ++evaluations_;
+    const CostBreakdown b = assemble(s[c], sum[c]);
+    cost[c] = b.total;
+    violation[c] = b.violation;
+  }
 }
 
 }  // namespace rdv::plan
