@@ -155,10 +155,14 @@ class RendezvousCost final : public CostFunction {
   inline float fly_segment(Sums& sum, const Vec3f& d, float len2, bool detail, SegmentState& st) const;
   inline void yaw_rate(Sums& sum, float cos_psi, float sin_psi, float dt, bool detail, SegmentState& st) const;
   inline void kinematics_pass(Scratch& s, Sums& sum, TrajectoryHistory* history) const;
-  template <int kCount>  // the same, four segments per step, for kCount candidates side by side
-  inline void kinematics_lanes(Scratch* s, Sums* sum) const;
+  inline void kinematics_lanes(Scratch& s, Sums& sum) const;  // the same, four segments per step
   struct SegmentLanes;
+  // The same for kCostBatch candidates, one per lane; false (start over) on an unusual segment.
+  inline bool kinematics_candidates(Scratch* s, Sums* sum) const;
+  inline simd::F4 yaw_terms(simd::F4 prev_c, simd::F4 prev_s, simd::F4 prev_dt, const SegmentLanes& g) const;
   inline void segment_lanes(const Scratch& s, std::uint16_t k0, SegmentLanes& g) const;
+  inline void segment_math(simd::F4 ax, simd::F4 ay, simd::F4 az, simd::F4 bx, simd::F4 by, simd::F4 bz,
+                           SegmentLanes& g) const;
   inline void group_in_order(Scratch& s, Sums& sum, std::uint16_t k0, const SegmentLanes& g) const;
   inline void group_sums(Scratch& s, Sums& sum, std::uint16_t k0, int lanes, const SegmentLanes& g) const;
   template <bool kDetail>

@@ -160,7 +160,8 @@ void expect_same(const TrajectoryHistory& f, const TrajectoryHistory& r) {
 
 // The x of every kCostBatch evaluations again, as one evaluate_batch (the optimizers' path; its
 // candidates run side by side): each result has the reference's bits, and the cost counts one
-// evaluation per candidate. Every sixth batch has a NaN coordinate in one candidate.
+// evaluation per candidate. Every sixth batch has a NaN coordinate in one candidate, and every
+// sixth another candidate whose first segments are too short to fly.
 void check_batch(int r, const float* x, float jr, float vr, float (*batch_x)[15], float* batch_j, float* batch_v) {
   const int b = r % kCostBatch;
   std::memcpy(batch_x[b], x, sizeof batch_x[b]);
@@ -170,6 +171,13 @@ void check_batch(int r, const float* x, float jr, float vr, float (*batch_x)[15]
   if ((r / kCostBatch) % 6 == 5) {
     batch_x[1][4] = std::nanf("");
     batch_j[1] = g_ref.evaluate(batch_x[1], 15, batch_v[1]);
+  }
+  if ((r / kCostBatch) % 6 == 2) {  // control points 1 to 3 on X0: segments too short to fly
+    Vec3f ctrl[7];
+    g_fast.control_points(batch_x[2], ctrl);
+    ctrl[1] = ctrl[2] = ctrl[3] = ctrl[0];
+    g_fast.normalise(ctrl, batch_x[2]);
+    batch_j[2] = g_ref.evaluate(batch_x[2], 15, batch_v[2]);
   }
   const float* xs[kCostBatch];
   for (int c = 0; c < kCostBatch; ++c) xs[c] = batch_x[c];
