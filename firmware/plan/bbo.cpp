@@ -98,8 +98,8 @@ void Optimizer::bbo_member(std::uint16_t i) {
 // a cost until the next generation's ranking: a batch is exact.
 void Optimizer::bbo_batch(std::uint16_t k) {
   if (cursor_ == 0) bbo_begin_generation();
-  std::uint16_t slot[kCostBatch];
-  const float* xs[kCostBatch];
+  std::uint16_t slot[kCostBatch] = {};
+  const float* xs[kCostBatch] = {};
   float c[kCostBatch] = {}, v[kCostBatch] = {};  // v = 0 before each call, as in evaluate()
   for (std::uint16_t b = 0; b < k; ++b) {
     slot[b] = order_[settings_.bbo.keep + cursor_ + b];

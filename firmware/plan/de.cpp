@@ -100,8 +100,8 @@ void Optimizer::de_member(std::uint16_t i) {
 // just replaced is rebuilt from the population as de_member would see it and evaluated again
 // (the first evaluation is discarded: it costs time, not budget, and changes no result).
 void Optimizer::de_batch(std::uint16_t k) {
-  DeDraw dr[kCostBatch];
-  const float* xs[kCostBatch];
+  DeDraw dr[kCostBatch] = {};
+  const float* xs[kCostBatch] = {};
   float c[kCostBatch] = {}, v[kCostBatch] = {};  // v = 0 before each call, as in evaluate()
   for (std::uint16_t b = 0; b < k; ++b) {
     de_draw(static_cast<std::uint16_t>(cursor_ + b), dr[b]);

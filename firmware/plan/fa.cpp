@@ -19,7 +19,7 @@ void Optimizer::fa_member(std::uint16_t i) {
 // member order, and an evaluation draws nothing: moving k members first and then evaluating
 // them as one batch gives the bits of k fa_member calls.
 void Optimizer::fa_batch(std::uint16_t k) {
-  const float* xs[kCostBatch];
+  const float* xs[kCostBatch] = {};
   float c[kCostBatch] = {}, v[kCostBatch] = {};  // v = 0 before each call, as in evaluate()
   for (std::uint16_t b = 0; b < k; ++b) {
     fa_move(static_cast<std::uint16_t>(cursor_ + b));

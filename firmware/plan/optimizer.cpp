@@ -147,7 +147,7 @@ std::uint32_t Optimizer::advance_batch(std::uint32_t room) {
 
 // The initial population: its members are independent (Eq. 25 drew them all at start).
 void Optimizer::initial_batch(std::uint16_t k) {
-  const float* xs[kCostBatch];
+  const float* xs[kCostBatch] = {};
   float c[kCostBatch] = {}, v[kCostBatch] = {};  // v = 0 before each call, as in evaluate()
   for (std::uint16_t b = 0; b < k; ++b) xs[b] = pos_[cursor_ + b];
   cost_fn_->evaluate_batch(xs, k, settings_.dims, c, v);

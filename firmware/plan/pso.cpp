@@ -80,7 +80,7 @@ void Optimizer::pso_batch(std::uint16_t k) {
   const std::uint16_t d = settings_.dims;
   float r[kCostBatch][2 * kD];
   float x0[kCostBatch][kD], v0[kCostBatch][kD];
-  const float* xs[kCostBatch];
+  const float* xs[kCostBatch] = {};
   float c[kCostBatch] = {}, v[kCostBatch] = {};  // v = 0 before each call, as in evaluate()
   for (std::uint16_t b = 0; b < k; ++b) {
     const auto i = static_cast<std::uint16_t>(cursor_ + b);
