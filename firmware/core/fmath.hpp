@@ -13,8 +13,6 @@
 #include <cstring>
 #include <limits>
 
-#include "firmware/core/simd.hpp"
-
 namespace rdv::fm {
 
 inline constexpr double kPi = 3.14159265358979311600e+00;
@@ -273,37 +271,6 @@ inline float atan2_fast(float y, float x) {
   if (swap) a = 1.57079632679f - a;
   if (__builtin_signbit(x)) a = 3.14159265359f - a;
   return yneg ? -a : a;
-}
-
-// atan2_fast in four lanes with the same operations in every lane, hence the same bits: the two
-// quotients become one division of selected operands (the same quotient), and a lane with
-// x = y = 0 divides 0 / 1 instead (no invalid-operation trap) and takes the scalar's answer.
-inline simd::F4 atan2_fast4(simd::F4 y, simd::F4 x) {
-  using simd::F4;
-  using simd::I4;
-  const F4 zero = simd::splat(0.0f);
-  const F4 ax = simd::select(x < 0.0f, -x, x);  // as the scalar's x < 0 ? -x : x (-0 stays -0)
-  const F4 ay = simd::select(y < 0.0f, -y, y);
-  const I4 yneg = reinterpret_cast<I4>(y) < 0;  // __builtin_signbit of each lane
-  const I4 xneg = reinterpret_cast<I4>(x) < 0;
-  const I4 both_zero = (ax == 0.0f) & (ay == 0.0f);
-  const F4 a0 = simd::select(xneg, simd::splat(3.14159265359f), zero);
-  const I4 swap = ay > ax;
-  const F4 z = simd::select(swap, ax, ay) / simd::select(both_zero, simd::splat(1.0f), simd::select(swap, ay, ax));
-  const F4 z2 = z * z;
-  F4 p = simd::splat(0.0028662257f);
-  p = p * z2 - 0.0161657367f;
-  p = p * z2 + 0.0429096138f;
-  p = p * z2 - 0.0752896400f;
-  p = p * z2 + 0.1065626393f;
-  p = p * z2 - 0.1420889944f;
-  p = p * z2 + 0.1999355085f;
-  p = p * z2 - 0.3333314528f;
-  F4 a = z + z * z2 * p;
-  a = simd::select(swap, 1.57079632679f - a, a);
-  a = simd::select(xneg, 3.14159265359f - a, a);
-  a = simd::select(both_zero, a0, a);
-  return simd::select(yneg, -a, a);
 }
 
 // Fast float exp for hot loops (the firefly attraction of Eq. 31, ~N^2 D calls per generation):

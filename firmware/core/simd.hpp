@@ -16,13 +16,6 @@
 namespace rdv::simd {
 
 constexpr int kLanes = 4;
-// A vector unit behind the lanes (SSE2, NEON): work for several candidates side by side pays
-// only there; the Cortex-M7 keeps the plain one-at-a-time path (RendezvousCost::evaluate_batch).
-#if defined(__SSE2__) || defined(__aarch64__)
-constexpr bool kVectorUnit = true;
-#else
-constexpr bool kVectorUnit = false;
-#endif
 typedef float F4 __attribute__((vector_size(16)));         // NOLINT(modernize-use-using): GCC attribute
 typedef std::int32_t I4 __attribute__((vector_size(16)));  // NOLINT(modernize-use-using): lane masks, indices
 

@@ -3,8 +3,7 @@
 // Each generation: rank the habitats by cost; the best `keep` stay unchanged (elitism, not
 // re-evaluated); the next `new_from_migration` ranks are rebuilt by migration; the remaining
 // ranks by migration followed by mutation. Only the rebuilt habitats are evaluated, so a
-// generation costs population - keep evaluations. The evaluations of a generation are
-// independent, so they go to the cost in batches (bbo_batch), with the same results.
+// generation costs population - keep evaluations.
 #include "firmware/plan/optimizer.hpp"
 
 namespace rdv::plan {
@@ -92,24 +91,6 @@ void Optimizer::bbo_begin_generation() {
 void Optimizer::bbo_member(std::uint16_t i) {
   const std::uint16_t slot = order_[settings_.bbo.keep + i];
   cost_[slot] = evaluate(pos_[slot], viol_[slot]);
-}
-
-// The new habitats of a generation were all built before its first evaluation and nothing reads
-// a cost until the next generation's ranking: a batch is exact.
-void Optimizer::bbo_batch(std::uint16_t k) {
-  if (cursor_ == 0) bbo_begin_generation();
-  std::uint16_t slot[kCostBatch] = {};
-  const float* xs[kCostBatch] = {};
-  float c[kCostBatch] = {}, v[kCostBatch] = {};  // v = 0 before each call, as in evaluate()
-  for (std::uint16_t b = 0; b < k; ++b) {
-    slot[b] = order_[settings_.bbo.keep + cursor_ + b];
-    xs[b] = pos_[slot[b]];
-  }
-  cost_fn_->evaluate_batch(xs, k, settings_.dims, c, v);
-  for (std::uint16_t b = 0; b < k; ++b) {
-    cost_[slot[b]] = accept(pos_[slot[b]], c[b], v[b]);
-    viol_[slot[b]] = v[b];
-  }
 }
 
 }  // namespace rdv::plan

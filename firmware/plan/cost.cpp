@@ -39,12 +39,6 @@ inline float excess_sq(float value, float limit) {  // max(0, |value| - limit)^2
 }
 // excess_sq from e = |value| - limit (computed in a lane).
 inline float excess_sq_of(float e, float limit) { return e > 0.0f ? (e * e) / (limit * limit) : 0.0f; }
-// excess_sq in every lane (the same operations; a lane at or below the limit divides and is
-// then replaced by 0).
-inline simd::F4 excess_sq4(simd::F4 value, float limit) {
-  const simd::F4 e = simd::abs(value) - limit;
-  return simd::select(e > 0.0f, (e * e) / (limit * limit), simd::splat(0.0f));
-}
 // Bits 0..lanes-1 set (lanes of a group that lie on the path; at most simd::kLanes).
 inline unsigned live_lanes(int lanes) { return lanes >= simd::kLanes ? (1u << simd::kLanes) - 1u : (1u << lanes) - 1u; }
 
@@ -440,76 +434,6 @@ struct RendezvousCost::PathChunks {
   }
 }
 
-// Pass 1 for kCostBatch candidates in lanes (evaluate_batch): lane c is candidate c, one segment
-// per step. Each lane does fly_segment's operations in segment_lanes' order, and every sum of a
-// candidate is its own lane of a running vector, added segment by segment in path order: the
-// bits of kinematics_lanes. Only the usual case runs here (every segment flown, with its own
-// heading); at the first segment that is not, it returns false and the caller starts over with
-// kinematics_lanes for each candidate.
-[[gnu::always_inline]] inline bool RendezvousCost::kinematics_candidates(Scratch* s, Sums* sum) const {
-  using simd::F4;
-  const std::uint16_t n = s[0].samples;
-  const F4 zero = simd::splat(0.0f), one = simd::splat(1.0f);
-  F4 length = zero, surge = zero, sway = zero, pitch = zero, yaw = zero, t = zero;
-  F4 prev_c = zero, prev_s = zero, prev_dt = zero;
-  simd::I4 unflyable = simd::splat_i(0);
-  const auto at = [s](auto axis, std::uint16_t k) {  // sample k of every candidate, one axis
-    return F4{(s[0].*axis)[k], (s[1].*axis)[k], (s[2].*axis)[k], (s[3].*axis)[k]};
-  };
-  static_assert(kCostBatch == simd::kLanes, "one lane per candidate");
-  for (int c = 0; c < kCostBatch; ++c) s[c].t_at[0] = 0.0f;
-  F4 ax = at(&Scratch::px, 0), ay = at(&Scratch::py, 0), az = at(&Scratch::pz, 0);
-  for (std::uint16_t k = 0; k + 1 < n; ++k) {
-    const auto k1 = static_cast<std::uint16_t>(k + 1);
-    const F4 bx = at(&Scratch::px, k1), by = at(&Scratch::py, k1), bz = at(&Scratch::pz, k1);
-    SegmentLanes g;
-    segment_math(ax, ay, az, bx, by, bz, g);
-    if (simd::any(~(g.flown & g.heading))) return false;
-    ax = bx, ay = by, az = bz;
-    length += g.len;
-    unflyable -= g.unflyable;  // a true lane is -1
-    surge += simd::select(g.unflyable, one, zero);
-    surge += simd::select(g.over_u > 0.0f, (g.over_u * g.over_u) / (limits_.u_max_mps * limits_.u_max_mps), zero);
-    sway += simd::select(g.over_v > 0.0f, (g.over_v * g.over_v) / (limits_.v_max_mps * limits_.v_max_mps), zero);
-    if (simd::any(g.steep))
-      pitch += simd::select(g.steep, excess_sq4(fm::atan2_fast4(g.sin_th, g.cos_th), limits_.theta_max_rad), zero);
-    if (k > 0) yaw += yaw_terms(prev_c, prev_s, prev_dt, g);
-    prev_c = g.cos_psi, prev_s = g.sin_psi, prev_dt = g.dt;
-    t = t + g.dt;
-    const F4 an = g.dx < 0.0f ? -g.dx : g.dx, ae = g.dy < 0.0f ? -g.dy : g.dy;  // CoastMap::lipschitz_length_m
-    const F4 coast_len = an + ae;
-    for (int c = 0; c < kCostBatch; ++c) {
-      s[c].t_at[k1] = t[c];
-      s[c].coast_len[k] = coast_len[c];
-    }
-  }
-  for (int c = 0; c < kCostBatch; ++c) {
-    Sums& m = sum[c];
-    m.length = length[c], m.sum_surge = surge[c], m.sum_sway = sway[c], m.sum_pitch = pitch[c], m.sum_yaw = yaw[c];
-    m.unflyable = static_cast<std::uint16_t>(unflyable[c]);
-    m.prev_cos_psi = prev_c[c], m.prev_sin_psi = prev_s[c], m.prev_dt = prev_dt[c];
-    m.have_prev = n > 1;
-  }
-  return true;
-}
-
-// yaw_rate()'s terms of one segment per lane, from the previous segment's heading and time in
-// the same lane (group_sums' test; the lane atan2 only if some lane's turn is not certainly
-// inside r_max, and its terms only for those lanes).
-[[gnu::always_inline]] inline simd::F4 RendezvousCost::yaw_terms(simd::F4 prev_c, simd::F4 prev_s, simd::F4 prev_dt,
-                                                                 const SegmentLanes& g) const {
-  using simd::F4;
-  const F4 cross = prev_c * g.sin_psi - prev_s * g.cos_psi;
-  const F4 dot = prev_c * g.cos_psi + prev_s * g.sin_psi;
-  const F4 h = 0.5f * (prev_dt + g.dt);
-  const simd::I4 inside = (dot > 0.0f) & (simd::abs(cross) < kYawSafety * limits_.r_max_radps * h * dot);
-  const F4 zero = simd::splat(0.0f);
-  if (!simd::any(~inside)) return zero;
-  const simd::I4 ahead = h > 0.0f;
-  const F4 r = simd::select(ahead, fm::atan2_fast4(cross, dot) / simd::select(ahead, h, simd::splat(1.0f)), zero);
-  return simd::select(inside, zero, excess_sq4(r, limits_.r_max_radps));
-}
-
 // The sums of one lane group in path order: group_sums for the usual group, else segment by
 // segment (a segment too short to fly, or one whose heading falls back on the previous one).
 [[gnu::always_inline]] inline void RendezvousCost::group_in_order(Scratch& s, Sums& sum, std::uint16_t k0,
@@ -551,15 +475,10 @@ struct RendezvousCost::PathChunks {
 // fly_segment's per-segment quantities for segments k0..k0+3, one per lane (padded samples).
 [[gnu::always_inline]] inline void RendezvousCost::segment_lanes(const Scratch& s, std::uint16_t k0,
                                                                  SegmentLanes& g) const {
-  segment_math(simd::load(s.px + k0), simd::load(s.py + k0), simd::load(s.pz + k0), simd::load(s.px + k0 + 1),
-               simd::load(s.py + k0 + 1), simd::load(s.pz + k0 + 1), g);
-}
-
-// The same for any four segments a -> b, one per lane.
-[[gnu::always_inline]] inline void RendezvousCost::segment_math(simd::F4 ax, simd::F4 ay, simd::F4 az, simd::F4 bx,
-                                                                simd::F4 by, simd::F4 bz, SegmentLanes& g) const {
   using simd::F4;
   const F4 zero = simd::splat(0.0f), one = simd::splat(1.0f);
+  const F4 ax = simd::load(s.px + k0), ay = simd::load(s.py + k0), az = simd::load(s.pz + k0);
+  const F4 bx = simd::load(s.px + k0 + 1), by = simd::load(s.py + k0 + 1), bz = simd::load(s.pz + k0 + 1);
   g.dx = bx - ax;
   g.dy = by - ay;
   g.dz = bz - az;
@@ -880,13 +799,6 @@ template <bool kDetail>
   }
 }
 
-// Finite padding for the lane tests of the later passes (their lanes past the path are unused).
-[[gnu::always_inline]] inline void RendezvousCost::pad_after_kinematics(Scratch& s) {
-  for (std::uint16_t k = s.samples; k < s.samples + simd::kLanes; ++k) s.t_at[k] = s.t_at[s.samples - 1];
-  for (std::uint16_t k = static_cast<std::uint16_t>(s.samples - 1); k < s.samples + simd::kLanes; ++k)
-    s.coast_len[k] = -1.0f;
-}
-
 template <bool kDetail>
 CostBreakdown RendezvousCost::run_controls(const Vec3f* ctrl, TrajectoryHistory* history) {
   ++evaluations_;
@@ -899,66 +811,15 @@ CostBreakdown RendezvousCost::run_controls(const Vec3f* ctrl, TrajectoryHistory*
     kinematics_pass(s, sum, history);
   else
     kinematics_lanes(s, sum);
-  pad_after_kinematics(s);
+  // Finite padding for the lane tests of the later passes (their lanes past the path are unused).
+  for (std::uint16_t k = s.samples; k < s.samples + simd::kLanes; ++k) s.t_at[k] = s.t_at[s.samples - 1];
+  for (std::uint16_t k = static_cast<std::uint16_t>(s.samples - 1); k < s.samples + simd::kLanes; ++k)
+    s.coast_len[k] = -1.0f;
   coast_depth_pass<kDetail>(s, sum);
   obstacle_pass<kDetail>(s, sum);
   CostBreakdown out = assemble(s, sum);
   if (history != nullptr) finish_history(s, *history);
   return out;
-}
-
-void RendezvousCost::evaluate_batch(const float* const* x, int count, std::uint16_t dims, float* cost,
-                                    float* violation) {
-  bool together = simd::kVectorUnit && count == kCostBatch && dims == dims_ && basis_ != nullptr;
-  for (int c = 0; together && c < count; ++c)
-    for (std::uint16_t d = 0; d < dims_; ++d) together = together && std::isfinite(x[c][d]);
-  if (!together) {  // a short batch, a bad candidate (run()'s early exit) or no vector unit
-    CostFunction::evaluate_batch(x, count, dims, cost, violation);
-    return;
-  }
-  run_batch(x, cost, violation);
-}
-
-// kCostBatch candidates of evaluate(): the B-spline and the kinematics side by side (above), then
-// the clearance passes and the assembly one candidate after the other.
-void RendezvousCost::run_batch(const float* const* x, float* cost, float* violation) {
-  if constexpr (!simd::kVectorUnit) {  // the Cortex-M7 build keeps no copy of the lane code
-    CostFunction::evaluate_batch(x, kCostBatch, dims_, cost, violation);
-  } else {
-    Scratch s[kCostBatch];
-    Sums sum[kCostBatch];
-    for (int c = 0; c < kCostBatch; ++c) {
-      Vec3f ctrl[cap::kMaxControlPoints];
-      control_points(x[c], ctrl);
-      s[c].samples = basis_->samples();
-      basis_->evaluate_axes(ctrl, s[c].px, s[c].py, s[c].pz);
-      pad_samples(s[c]);
-    }
-    if (!kinematics_candidates(s, sum)) {
-      for (int c = 0; c < kCostBatch; ++c) {
-        sum[c] = Sums{};
-        kinematics_lanes(s[c], sum[c]);
-      }
-    }
-    for (int c = 0; c < kCostBatch; ++c) {
-      pad_after_kinematics(s[c]);
-      coast_depth_pass<false>(s[c], sum[c]);
-    }
-    // Obstacle by obstacle, every candidate: each candidate's collision sum still receives its
-    // obstacles' terms in obstacle order, after its coast and depth terms.
-    if (world_.obstacle_count > 0) {
-      PathChunks ch[kCostBatch];
-      for (int c = 0; c < kCostBatch; ++c) build_chunks(s[c], ch[c]);
-      for (std::size_t o = 0; o < world_.obstacle_count; ++o)
-        for (int c = 0; c < kCostBatch; ++c) obstacle_terms<false>(s[c], sum[c], ch[c], world_.obstacles[o]);
-    }
-    for (int c = 0; c < kCostBatch; ++c) {
-      ++evaluations_;
-      const CostBreakdown b = assemble(s[c], sum[c]);
-      cost[c] = b.total;
-      violation[c] = b.violation;
-    }
-  }
 }
 
 }  // namespace rdv::plan

@@ -113,12 +113,6 @@ class RendezvousCost final : public CostFunction {
 
   // CostFunction: J of Eq. 14 for x in [0,1]^dims; violation >= 0.
   float evaluate(const float* x, std::uint16_t dims, float& violation) override;
-  // CostFunction: the candidates' passes interleaved where they overlap (the same bits as
-  // evaluate() for each; docs/performance-planner.md "Issue 12, third round"). Without a vector
-  // unit (Cortex-M7) one evaluate() after the other.
-  bool wants_batches() const override { return simd::kVectorUnit; }
-  void evaluate_batch(const float* const* x, int count, std::uint16_t dims, float* cost, float* violation) override;
-  void discard_evaluations(std::uint32_t n) override { evaluations_ -= n < evaluations_ ? n : evaluations_; }
   // The same evaluation, with every term, and optionally the state histories.
   CostBreakdown evaluate_detailed(const float* x, TrajectoryHistory* history = nullptr);
   // The same for a path given by its control points in metres (n = basis().control_points()),
@@ -142,7 +136,6 @@ class RendezvousCost final : public CostFunction {
   CostBreakdown run(const float* x, TrajectoryHistory* history);
   template <bool kDetail>
   CostBreakdown run_controls(const Vec3f* ctrl, TrajectoryHistory* history);
-  void run_batch(const float* const* x, float* cost, float* violation);
   float coast_segment_violation(const Vec3f& a, const Vec3f& b, float da, float db, int depth) const;
 
   // run_controls in passes, in this order (defined and inlined in cost.cpp; docs/planner.md
@@ -157,12 +150,7 @@ class RendezvousCost final : public CostFunction {
   inline void kinematics_pass(Scratch& s, Sums& sum, TrajectoryHistory* history) const;
   inline void kinematics_lanes(Scratch& s, Sums& sum) const;  // the same, four segments per step
   struct SegmentLanes;
-  // The same for kCostBatch candidates, one per lane; false (start over) on an unusual segment.
-  inline bool kinematics_candidates(Scratch* s, Sums* sum) const;
-  inline simd::F4 yaw_terms(simd::F4 prev_c, simd::F4 prev_s, simd::F4 prev_dt, const SegmentLanes& g) const;
   inline void segment_lanes(const Scratch& s, std::uint16_t k0, SegmentLanes& g) const;
-  inline void segment_math(simd::F4 ax, simd::F4 ay, simd::F4 az, simd::F4 bx, simd::F4 by, simd::F4 bz,
-                           SegmentLanes& g) const;
   inline void group_in_order(Scratch& s, Sums& sum, std::uint16_t k0, const SegmentLanes& g) const;
   inline void group_sums(Scratch& s, Sums& sum, std::uint16_t k0, int lanes, const SegmentLanes& g) const;
   template <bool kDetail>
@@ -180,7 +168,6 @@ class RendezvousCost final : public CostFunction {
   template <bool kDetail>
   inline void obstacle_pass(Scratch& s, Sums& sum) const;
   inline CostBreakdown assemble(const Scratch& s, const Sums& sum) const;
-  static inline void pad_after_kinematics(Scratch& s);
   static inline void finish_history(const Scratch& s, TrajectoryHistory& history);
 
   const BSplineBasis* basis_ = nullptr;

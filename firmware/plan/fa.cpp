@@ -11,29 +11,6 @@
 namespace rdv::plan {
 
 void Optimizer::fa_member(std::uint16_t i) {
-  fa_move(i);
-  cost_[i] = evaluate(pos_[i], viol_[i]);
-}
-
-// The moves read only start-of-generation positions and costs (aux_, start_cost_) and draw in
-// member order, and an evaluation draws nothing: moving k members first and then evaluating
-// them as one batch gives the bits of k fa_member calls.
-void Optimizer::fa_batch(std::uint16_t k) {
-  const float* xs[kCostBatch] = {};
-  float c[kCostBatch] = {}, v[kCostBatch] = {};  // v = 0 before each call, as in evaluate()
-  for (std::uint16_t b = 0; b < k; ++b) {
-    fa_move(static_cast<std::uint16_t>(cursor_ + b));
-    xs[b] = pos_[cursor_ + b];
-  }
-  cost_fn_->evaluate_batch(xs, k, settings_.dims, c, v);
-  for (std::uint16_t b = 0; b < k; ++b) {
-    const auto i = static_cast<std::uint16_t>(cursor_ + b);
-    cost_[i] = accept(pos_[i], c[b], v[b]);
-    viol_[i] = v[b];
-  }
-}
-
-void Optimizer::fa_move(std::uint16_t i) {
   const FaParams& p = settings_.fa;
   const std::uint16_t n = settings_.population, d = settings_.dims;
   if (i == 0) {
@@ -64,6 +41,7 @@ void Optimizer::fa_move(std::uint16_t i) {
     if (x[q] < 0.0f) x[q] = 0.0f;
     if (x[q] > 1.0f) x[q] = 1.0f;
   }
+  cost_[i] = evaluate(x, viol_[i]);
 }
 
 }  // namespace rdv::plan

@@ -109,54 +109,10 @@ Status Optimizer::start(const OptimizerSettings& s, CostFunction& cost, const fl
 std::uint32_t Optimizer::step(std::uint32_t max_evaluations) {
   std::uint32_t ran = 0;
   while (ran < max_evaluations && !finished()) {
-    const std::uint32_t batch = advance_batch(max_evaluations - ran);
-    if (batch == 0) {
-      advance();
-      ++ran;
-    } else {
-      ran += batch;
-    }
+    advance();
+    ++ran;
   }
   return ran;
-}
-
-// A batch stays inside one generation and inside the slice's and the run's budget, so a slice
-// ends where it would without batches, and the records are taken at the same evaluations.
-std::uint32_t Optimizer::advance_batch(std::uint32_t room) {
-  const std::uint16_t size = generation_ == 0 ? settings_.population : generation_size();
-  std::uint32_t k = static_cast<std::uint32_t>(size - cursor_);
-  if (room < k) k = room;
-  if (budget_ - evaluations_ < k) k = budget_ - evaluations_;
-  if (k > static_cast<std::uint32_t>(kCostBatch)) k = kCostBatch;
-  if (k < 2 || !cost_fn_->wants_batches()) return 0;
-  const auto kb = static_cast<std::uint16_t>(k);
-  if (generation_ == 0) {
-    initial_batch(kb);
-  } else {
-    switch (settings_.algorithm) {
-      case Algorithm::Pso: pso_batch(kb); break;
-      case Algorithm::Bbo: bbo_batch(kb); break;
-      case Algorithm::De: de_batch(kb); break;
-      case Algorithm::Fa: fa_batch(kb); break;
-    }
-  }
-  cursor_ = static_cast<std::uint16_t>(cursor_ + kb);
-  if (cursor_ >= size || finished()) close_generation();
-  return k;
-}
-
-// The initial population: its members are independent (Eq. 25 drew them all at start).
-void Optimizer::initial_batch(std::uint16_t k) {
-  const float* xs[kCostBatch] = {};
-  float c[kCostBatch] = {}, v[kCostBatch] = {};  // v = 0 before each call, as in evaluate()
-  for (std::uint16_t b = 0; b < k; ++b) xs[b] = pos_[cursor_ + b];
-  cost_fn_->evaluate_batch(xs, k, settings_.dims, c, v);
-  for (std::uint16_t b = 0; b < k; ++b) {
-    const auto i = static_cast<std::uint16_t>(cursor_ + b);
-    cost_[i] = accept(pos_[i], c[b], v[b]);
-    viol_[i] = v[b];
-    if (settings_.algorithm == Algorithm::Pso) pso_initial(i);
-  }
 }
 
 std::uint16_t Optimizer::generation_size() const {
@@ -188,13 +144,7 @@ void Optimizer::advance() {
 
 float Optimizer::evaluate(const float* x, float& violation) {
   float v = 0.0f;
-  const float c = cost_fn_->evaluate(x, settings_.dims, v);
-  violation = v;
-  return accept(x, c, violation);
-}
-
-float Optimizer::accept(const float* x, float c, float& violation) {
-  float v = violation;
+  float c = cost_fn_->evaluate(x, settings_.dims, v);
   if (std::isnan(c) || std::isnan(v) || v < 0.0f) {  // a broken cost never wins a comparison
     ++rejected_;
     c = kInf;
@@ -206,7 +156,6 @@ float Optimizer::accept(const float* x, float c, float& violation) {
     copy(best_, x);
     best_cost_ = c;
     best_violation_ = v;
-    ++best_updates_;
   }
   violation = v;
   return c;

@@ -13,32 +13,11 @@
 namespace rdv::plan {
 
 // The cost the optimizers minimise, evaluated on the normalised vector x in [0,1]^dims.
-// Candidates the optimizers hand to CostFunction::evaluate_batch at once (members of one
-// generation; never more than the slice's budget has left).
-inline constexpr int kCostBatch = 4;
-
 class CostFunction {
  public:
   // Returns the cost J (penalties included); sets violation >= 0 (0 = feasible). A NaN cost or a
   // NaN / negative violation is rejected by the optimizer (counted, treated as +inf).
   virtual float evaluate(const float* x, std::uint16_t dims, float& violation) = 0;
-  // True if the optimizers should hand this cost batches: its evaluate_batch pays (runs the
-  // candidates side by side) and its evaluate depends on x alone, so that a speculative
-  // evaluation the optimizer throws away (DE, PSO) changes nothing but a count, which
-  // discard_evaluations corrects. False (the default): one evaluate() per step, in order.
-  virtual bool wants_batches() const { return false; }
-  // count <= kCostBatch candidates at once: cost[c] and violation[c] of x[c], each with the bits
-  // evaluate(x[c], ...) would give, as if called for c = 0, 1, ... in turn (a batch changes how
-  // the work is scheduled, never a result). The default makes those calls; a cost may run the
-  // candidates side by side (RendezvousCost, docs/performance-planner.md "Issue 12, third round").
-  virtual void evaluate_batch(const float* const* x, int count, std::uint16_t dims, float* cost, float* violation) {
-    for (int c = 0; c < count; ++c) cost[c] = evaluate(x[c], dims, violation[c]);
-  }
-  // The optimizer threw away n evaluations of a speculative batch and ran them again (DE, PSO:
-  // a candidate built before an earlier member of its batch changed its inputs). A cost that
-  // counts its evaluations takes them back, so that its count stays the number the optimizer
-  // used, as without batches.
-  virtual void discard_evaluations(std::uint32_t n) { (void)n; }
 
  protected:
   ~CostFunction() = default;
@@ -148,13 +127,7 @@ class Optimizer {
 
   Status check(const OptimizerSettings& s, const float* warm, std::uint16_t warm_count) const;
   void advance();  // exactly one cost evaluation, with the work that belongs before/after it
-  // Up to kCostBatch evaluations of the current generation (at most room), with the same bits,
-  // draws and records as that many advance() calls; returns how many (0: use advance()).
-  std::uint32_t advance_batch(std::uint32_t room);
   float evaluate(const float* x, float& violation);
-  // The bookkeeping of one evaluation whose cost c and violation v the cost function returned
-  // (rejection, counts, best): evaluate() and the batches share it, in evaluation order.
-  float accept(const float* x, float c, float& violation);
   void close_generation();
   std::uint16_t generation_size() const;
   void copy(float* dst, const float* src) const;
@@ -168,19 +141,6 @@ class Optimizer {
   void bbo_member(std::uint16_t i);
   void de_member(std::uint16_t i);
   void fa_member(std::uint16_t i);
-  // The batches (same files): members cursor_ .. cursor_ + k - 1 of the current generation.
-  void initial_batch(std::uint16_t k);
-  void bbo_batch(std::uint16_t k);
-  void fa_move(std::uint16_t i);  // fa_member before its evaluation
-  void fa_batch(std::uint16_t k);
-  struct DeDraw;  // one DE member's random draws (value-independent, de.cpp)
-  void de_draw(std::uint16_t i, DeDraw& dr);
-  void de_build(std::uint16_t i, const DeDraw& dr, float* trial) const;
-  void de_select(std::uint16_t i, const float* trial, float cost, float violation);
-  void de_batch(std::uint16_t k);
-  void pso_build(std::uint16_t i, const float* r);  // Eq. 26 with draws r (r1, r2 per dimension)
-  void pso_select(std::uint16_t i, float cost, float violation);
-  void pso_batch(std::uint16_t k);
 
   OptimizerSettings settings_{};
   CostFunction* cost_fn_ = nullptr;
@@ -201,10 +161,8 @@ class Optimizer {
   float aux_[kP][kD] = {};
   // PSO: personal best positions.
   float memory_[kP][kD] = {};
-  float start_cost_[kP] = {};         // FA: costs at generation start (the brightness of Eq. 31)
-  float trial_[kCostBatch][kD] = {};  // DE: the trial vectors of a batch
-  // Times best_ changed: a speculative PSO candidate built under another value is rebuilt.
-  std::uint32_t best_updates_ = 0;
+  float start_cost_[kP] = {};  // FA: costs at generation start (the brightness of Eq. 31)
+  float trial_[kD] = {};       // DE: the trial vector
 
   // Per-generation scalars.
   float pso_inertia_ = 0.0f;

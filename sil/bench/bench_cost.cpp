@@ -3,20 +3,17 @@
 // default map, on random x in [0,1]^15 and on near-feasible x (the final population of a
 // finished DE plan). Figures in docs/performance-planner.md.
 //   bench_cost [--instances 10] [--random 200] [--passes 15] [--samples 64|128] [--kind random|near]
-//              [--dump FILE] [--reference] [--no-reference] [--no-witness] [--mode single|batch|both]
+//              [--dump FILE] [--reference] [--no-reference] [--no-witness]
 // --dump writes every (total, violation, feasible, tf, min clearances) of the evaluated x at
 // both S to FILE, one line each; with --reference the dump comes from the frozen scalar
 // reference (sil/bench/cost_reference.hpp) instead, so `cmp` of the two dumps proves that the
 // fast cost gives the same bits. Every timing line also times the reference on the same x in the
 // same pass and prints the ratio fast / reference (median of the per-pass ratios);
-// --no-reference times the fast cost alone (for callgrind). The fast cost is timed one evaluate()
-// at a time and in batches of plan::kCostBatch (evaluate_batch, the optimizers' path), in the same
-// pass; --mode single or --mode batch times only one of them (for callgrind). The dump has both
-// (the reference's evaluate_batch is CostFunction's: one evaluate() after the other).
+// --no-reference times the fast cost alone (for callgrind).
 // Instruction count: run one configuration under callgrind with collection off at start; the
 // timed loops switch it on (CALLGRIND_TOGGLE_COLLECT, a no-op outside valgrind), so Ir / the
 // printed number of collected evaluations is the instruction count per evaluation:
-//   valgrind --tool=callgrind --collect-atstart=no build/host/sil/bench_cost --no-reference --instances 3 --passes 1 --samples 64 --kind near --mode batch
+//   valgrind --tool=callgrind --collect-atstart=no build/host/sil/bench_cost --no-reference --instances 3 --passes 1 --samples 64 --kind near
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -72,9 +69,8 @@ struct BenchOptions {
   int only_samples = 0, only_kind = -1;  // 0 / -1: every S, both kinds (0 random, 1 near-feasible)
   std::string dump_path;
   bool require_witness = true;
-  bool dump_reference = false;                 // --reference: dump the reference cost's evaluations
-  bool time_reference = true;                  // --no-reference: time the fast cost alone
-  bool time_single = true, time_batch = true;  // --mode
+  bool dump_reference = false;  // --reference: dump the reference cost's evaluations
+  bool time_reference = true;   // --no-reference: time the fast cost alone
 };
 
 BenchOptions parse_options(int argc, char** argv) {
@@ -92,11 +88,6 @@ BenchOptions parse_options(int argc, char** argv) {
       o.only_kind = std::strcmp(argv[++i], "random") ? 1 : 0;
     else if (!std::strcmp(argv[i], "--dump") && i + 1 < argc)
       o.dump_path = argv[++i];
-    else if (!std::strcmp(argv[i], "--mode") && i + 1 < argc) {
-      const char* m = argv[++i];
-      o.time_single = std::strcmp(m, "batch") != 0;
-      o.time_batch = std::strcmp(m, "single") != 0;
-    }
   }
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--no-witness")) o.require_witness = false;
@@ -143,22 +134,13 @@ int write_dump(const bench::InstanceSet& set, const Inputs& in, const BenchOptio
     for (int i = 0; i < o.n_inst; ++i) {
       if (!configure(set, in, i)) return 1;
       for (const XSet* xs : {&in.random_x[static_cast<std::size_t>(i)], &in.near_x[static_cast<std::size_t>(i)]}) {
-        for (std::size_t r0 = 0; r0 < xs->rows(); r0 += plan::kCostBatch) {
-          const int count = static_cast<int>(xs->rows() - r0 < plan::kCostBatch ? xs->rows() - r0 : plan::kCostBatch);
-          const float* batch_x[plan::kCostBatch];
-          float batch_total[plan::kCostBatch], batch_viol[plan::kCostBatch];
-          for (int c = 0; c < count; ++c) batch_x[c] = &xs->x[(r0 + static_cast<std::size_t>(c)) * 15];
-          cost.evaluate_batch(batch_x, count, 15, batch_total, batch_viol);
-          for (int c = 0; c < count; ++c) {
-            const std::size_t r = r0 + static_cast<std::size_t>(c);
-            float viol = 0.0f;
-            const float total = cost.evaluate(&xs->x[r * 15], 15, viol);
-            const plan::CostBreakdown b = cost.evaluate_detailed(&xs->x[r * 15]);
-            std::fprintf(f, "%u %d %zu %a %a %a %a | %a %a %d %a %a %a %a %a %a %a %a %u %a\n", samples, i, r, total,
-                         viol, batch_total[c], batch_viol[c], b.total, b.violation, b.feasible ? 1 : 0, b.tf_s,
-                         b.length_m, b.collision, b.surge, b.sway, b.pitch, b.yaw_rate, b.min_coast_clearance_m,
-                         b.unflyable_segments, b.min_obstacle_clearance_m);
-          }
+        for (std::size_t r = 0; r < xs->rows(); ++r) {
+          float viol = 0.0f;
+          const float total = cost.evaluate(&xs->x[r * 15], 15, viol);
+          const plan::CostBreakdown b = cost.evaluate_detailed(&xs->x[r * 15]);
+          std::fprintf(f, "%u %d %zu %a %a | %a %a %d %a %a %a %a %a %a %a %a %u %a\n", samples, i, r, total, viol,
+                       b.total, b.violation, b.feasible ? 1 : 0, b.tf_s, b.length_m, b.collision, b.surge, b.sway,
+                       b.pitch, b.yaw_rate, b.min_coast_clearance_m, b.unflyable_segments, b.min_obstacle_clearance_m);
         }
       }
     }
@@ -168,113 +150,66 @@ int write_dump(const bench::InstanceSet& set, const Inputs& in, const BenchOptio
   return 0;
 }
 
-// One instance's x through the fast cost, one evaluate() at a time or in batches (collected by
-// callgrind); returns the CPU and wall ns and adds the sum of the costs to acc.
-void time_fast(const XSet& x, bool batch, float& acc, long& feas, double& cpu, double& wall) {
-  const std::size_t rows = x.rows();
-  CALLGRIND_TOGGLE_COLLECT;
-  const bench::Stopwatch sw;
-  if (!batch) {
-    for (std::size_t r = 0; r < rows; ++r) {
-      float viol = 0.0f;
-      acc += g_cost.evaluate(&x.x[r * 15], 15, viol);
-      feas += viol == 0.0f;
-    }
-  } else {
-    for (std::size_t r0 = 0; r0 < rows; r0 += plan::kCostBatch) {
-      const int count = static_cast<int>(rows - r0 < plan::kCostBatch ? rows - r0 : plan::kCostBatch);
-      const float* xs[plan::kCostBatch];
-      float total[plan::kCostBatch], viol[plan::kCostBatch];
-      for (int c = 0; c < count; ++c) xs[c] = &x.x[(r0 + static_cast<std::size_t>(c)) * 15];
-      g_cost.evaluate_batch(xs, count, 15, total, viol);
-      for (int c = 0; c < count; ++c) {
-        acc += total[c];
-        feas += viol[c] == 0.0f;
-      }
-    }
-  }
-  wall = sw.wall_ns();
-  cpu = sw.cpu_ns();
-  CALLGRIND_TOGGLE_COLLECT;
-}
-
-// Per-pass figures of one way of evaluating (ns per evaluation over all instances).
-struct PassSeries {
-  std::vector<double> cpu, wall;
-};
-
-void print_series(const char* what, const PassSeries& p, long calls_per_pass, long feasible) {
-  const double med = bench::median(p.cpu);
-  std::printf(
-      "  %-7s CPU median %7.1f ns/eval (q25 %.1f, q75 %.1f, min %.1f) = %.0f evals/s; wall median %.1f "
-      "(min %.1f)  [%ld evals/pass, %.0f %% zero-violation]\n",
-      what, med, bench::quantile(p.cpu, 0.25), bench::quantile(p.cpu, 0.75), bench::quantile(p.cpu, 0.0), 1e9 / med,
-      bench::median(p.wall), bench::quantile(p.wall, 0.0), calls_per_pass,
-      100.0 * static_cast<double>(feasible) / static_cast<double>(calls_per_pass));
-}
-
-void print_ratio(const char* what, const std::vector<double>& r) {
-  std::printf("      same-run ratio %s: median %.3f (q25 %.3f, q75 %.3f) = %.2fx faster\n", what, bench::median(r),
-              bench::quantile(r, 0.25), bench::quantile(r, 0.75), 1.0 / bench::median(r));
-}
-
-// CPU and wall ns per evaluation at S = samples over every instance, per pass; prints the lines.
+// CPU and wall ns per evaluation at S = samples over every instance, per pass; prints the line.
 bool time_evaluations(const bench::InstanceSet& set, const Inputs& in, const BenchOptions& o, std::uint16_t samples,
                       int kind) {
   const std::vector<XSet>& xs = kind == 0 ? in.random_x : in.near_x;
-  PassSeries single, batch;
-  std::vector<double> ref, single_ref, batch_ref, batch_single;  // reference ns/eval, then ratios
+  std::vector<double> ns, cpu;     // per pass: ns per evaluation over all instances (wall, CPU)
+  std::vector<double> ref, ratio;  // per pass: the reference's CPU ns/eval, fast / reference
   long calls = 0, feasible = 0;
   for (int pass = 0; pass < o.passes; ++pass) {
-    double cpu[2] = {0.0, 0.0}, wall[2] = {0.0, 0.0}, pass_ref = 0.0;
+    double pass_ns = 0.0, pass_cpu = 0.0, pass_ref = 0.0;
     long pass_calls = 0;
     for (int i = 0; i < o.n_inst; ++i) {
       if (!configure(set, in, i)) return false;
       const XSet& x = xs[static_cast<std::size_t>(i)];
+      const std::size_t rows = x.rows();
       float acc = 0.0f;
       long feas = 0;
-      for (int m = 0; m < 2; ++m) {
-        if (!(m == 0 ? o.time_single : o.time_batch)) continue;
-        double c = 0.0, w = 0.0;
-        long f = 0;
-        time_fast(x, m == 1, acc, f, c, w);
-        cpu[m] += c;
-        wall[m] += w;
-        feas = f;
+      CALLGRIND_TOGGLE_COLLECT;
+      const bench::Stopwatch sw;
+      for (std::size_t r = 0; r < rows; ++r) {
+        float viol = 0.0f;
+        acc += g_cost.evaluate(&x.x[r * 15], 15, viol);
+        feas += viol == 0.0f;
       }
+      const double w = sw.wall_ns(), c = sw.cpu_ns();
+      CALLGRIND_TOGGLE_COLLECT;
       if (o.time_reference) {  // the same x through the reference, right after (same load)
         const bench::Stopwatch swr;
-        for (std::size_t r = 0; r < x.rows(); ++r) {
+        for (std::size_t r = 0; r < rows; ++r) {
           float viol = 0.0f;
           acc += g_ref.evaluate(&x.x[r * 15], 15, viol);
         }
         pass_ref += swr.cpu_ns();
       }
       g_sink = acc;
-      pass_calls += static_cast<long>(x.rows());
+      pass_ns += w;
+      pass_cpu += c;
+      pass_calls += static_cast<long>(rows);
       if (pass == 0) feasible += feas;
     }
-    const double n = static_cast<double>(pass_calls);
-    for (int m = 0; m < 2; ++m) {
-      if (!(m == 0 ? o.time_single : o.time_batch)) continue;
-      PassSeries& p = m == 0 ? single : batch;
-      p.cpu.push_back(cpu[m] / n);
-      p.wall.push_back(wall[m] / n);
-      if (o.time_reference) (m == 0 ? single_ref : batch_ref).push_back(cpu[m] / pass_ref);
+    ns.push_back(pass_ns / static_cast<double>(pass_calls));
+    cpu.push_back(pass_cpu / static_cast<double>(pass_calls));
+    if (o.time_reference) {
+      ref.push_back(pass_ref / static_cast<double>(pass_calls));
+      ratio.push_back(pass_cpu / pass_ref);
     }
-    if (o.time_single && o.time_batch) batch_single.push_back(cpu[1] / cpu[0]);
-    if (o.time_reference) ref.push_back(pass_ref / n);
     calls += pass_calls;
   }
-  std::printf("S=%3u %s:\n", samples, kind == 0 ? "random x" : "near-feasible");
-  if (o.time_single) print_series("single", single, calls / o.passes, feasible);
-  if (o.time_batch) print_series("batch", batch, calls / o.passes, feasible);
-  if (o.time_reference) {
-    std::printf("      reference (scalar, frozen): CPU median %7.1f ns/eval\n", bench::median(ref));
-    if (o.time_single) print_ratio("single / reference", single_ref);
-    if (o.time_batch) print_ratio("batch / reference", batch_ref);
-  }
-  if (o.time_single && o.time_batch) print_ratio("batch / single", batch_single);
+  const double med = bench::median(cpu);
+  std::printf(
+      "S=%3u %-13s: CPU median %7.1f ns/eval (q25 %.1f, q75 %.1f, min %.1f) = %.0f evals/s; wall median %.1f "
+      "(min %.1f)  [%ld evals/pass, %.0f %% zero-violation]\n",
+      samples, kind == 0 ? "random x" : "near-feasible", med, bench::quantile(cpu, 0.25), bench::quantile(cpu, 0.75),
+      bench::quantile(cpu, 0.0), 1e9 / med, bench::median(ns), bench::quantile(ns, 0.0), calls / o.passes,
+      100.0 * static_cast<double>(feasible) / static_cast<double>(calls / o.passes));
+  if (o.time_reference)
+    std::printf(
+        "      reference (scalar, frozen): CPU median %7.1f ns/eval; same-run ratio fast / reference: median %.3f "
+        "(q25 %.3f, q75 %.3f) = %.2fx faster\n",
+        bench::median(ref), bench::median(ratio), bench::quantile(ratio, 0.25), bench::quantile(ratio, 0.75),
+        1.0 / bench::median(ratio));
   return true;
 }
 

@@ -75,32 +75,6 @@ TEST(FmathAccuracy, FastFloatAtan2WithinTwoFloatUlpAtPi) {
   DOUBLES_EQUAL(1.5707963, fm::atan2_fast(5.0f, 0.0f), 1e-6);
 }
 
-// The four-lane atan2 (the cost's candidates in lanes) has the scalar's bits in every lane: random
-// pairs of mixed signs and scales, equal magnitudes (the swap boundary), signed zeros and both zero.
-TEST(FmathAccuracy, FourLaneAtan2HasTheScalarBits) {
-  rdv::Pcg32 r(12u, 3u);
-  const float special[] = {0.0f, -0.0f, 1.0f, -1.0f, 3.5f, -3.5f, 1e-30f, -2e30f};
-  for (int i = 0; i < 40000; ++i) {
-    rdv::simd::F4 y, x;
-    for (int l = 0; l < 4; ++l) {
-      y[l] = r.uniformf(-1e3f, 1e3f) * (i % 5 == 0 ? 1e-4f : 1.0f);
-      x[l] = i % 7 == 0 ? (l % 2 == 0 ? y[l] : -y[l]) : r.uniformf(-1e3f, 1e3f);
-      if (i < 64) {
-        y[l] = special[(i + l) % 8];
-        x[l] = special[(i / 8 + 3 * l) % 8];
-      }
-    }
-    const rdv::simd::F4 a = fm::atan2_fast4(y, x);
-    for (int l = 0; l < 4; ++l) {
-      const float s = fm::atan2_fast(y[l], x[l]), v = a[l];
-      std::uint32_t bs, bv;
-      std::memcpy(&bs, &s, sizeof bs);
-      std::memcpy(&bv, &v, sizeof bv);
-      UNSIGNED_LONGS_EQUAL(bs, bv);
-    }
-  }
-}
-
 TEST(FmathAccuracy, FastFloatExpWithinFourFloatUlp) {
   rdv::Pcg32 r(11u, 12u);
   double worst = 0.0;

@@ -3,7 +3,7 @@
 // bit, on seeded worlds with islands, a varying current (strong enough in places that segments
 // cannot be flown), 20 obstacles of every forecast kind, and x inside and outside [0,1]; at
 // S = 17, 64 and 128, with and without each part of the world, a check_from_s, a slow vehicle and
-// corridor bounds; the same x again in batches (evaluate_batch). The world lookups themselves (scalar and four-lane current samples, coast
+// corridor bounds. The world lookups themselves (scalar and four-lane current samples, coast
 // clearance inside and outside the raster) are compared the same way. The aarch64 preset runs
 // this suite under qemu, so it holds there too.
 #include <cmath>
@@ -158,39 +158,6 @@ void expect_same(const TrajectoryHistory& f, const TrajectoryHistory& r) {
   }
 }
 
-// The x of every kCostBatch evaluations again, as one evaluate_batch (the optimizers' path; its
-// candidates run side by side): each result has the reference's bits, and the cost counts one
-// evaluation per candidate. Every sixth batch has a NaN coordinate in one candidate, and every
-// sixth another candidate whose first segments are too short to fly.
-void check_batch(int r, const float* x, float jr, float vr, float (*batch_x)[15], float* batch_j, float* batch_v) {
-  const int b = r % kCostBatch;
-  std::memcpy(batch_x[b], x, sizeof batch_x[b]);
-  batch_j[b] = jr;
-  batch_v[b] = vr;
-  if (b != kCostBatch - 1) return;
-  if ((r / kCostBatch) % 6 == 5) {
-    batch_x[1][4] = std::nanf("");
-    batch_j[1] = g_ref.evaluate(batch_x[1], 15, batch_v[1]);
-  }
-  if ((r / kCostBatch) % 6 == 2) {  // control points 1 to 3 on X0: segments too short to fly
-    Vec3f ctrl[7];
-    g_fast.control_points(batch_x[2], ctrl);
-    ctrl[1] = ctrl[2] = ctrl[3] = ctrl[0];
-    g_fast.normalise(ctrl, batch_x[2]);
-    batch_j[2] = g_ref.evaluate(batch_x[2], 15, batch_v[2]);
-  }
-  const float* xs[kCostBatch];
-  for (int c = 0; c < kCostBatch; ++c) xs[c] = batch_x[c];
-  float j[kCostBatch], v[kCostBatch];
-  const std::uint64_t before = g_fast.evaluations();
-  g_fast.evaluate_batch(xs, kCostBatch, 15, j, v);
-  UNSIGNED_LONGS_EQUAL(before + kCostBatch, g_fast.evaluations());
-  for (int c = 0; c < kCostBatch; ++c) {
-    UNSIGNED_LONGS_EQUAL(bits(batch_j[c]), bits(j[c]));
-    UNSIGNED_LONGS_EQUAL(bits(batch_v[c]), bits(v[c]));
-  }
-}
-
 // One world variant: configure both costs the same way and compare n_x evaluations of each kind.
 // Returns how many of the x were feasible (so a caller can see the set is not all-infeasible).
 int compare_variant(Pcg32& rng, const PlanProblem& problem, const VehicleLimits& limits, const WorldView& world,
@@ -204,8 +171,6 @@ int compare_variant(Pcg32& rng, const PlanProblem& problem, const VehicleLimits&
   float x_line[15];
   g_fast.normalise(line, x_line);
   int feasible = 0;
-  float batch_x[kCostBatch][15];
-  float batch_j[kCostBatch], batch_v[kCostBatch];  // the reference's bits for each
   for (int r = 0; r < n_x; ++r) {
     float x[15];
     const int kind = r % 3;  // random in [0,1], near the line, partly outside [0,1]
@@ -217,7 +182,6 @@ int compare_variant(Pcg32& rng, const PlanProblem& problem, const VehicleLimits&
     const float jf = g_fast.evaluate(x, 15, vf), jr = g_ref.evaluate(x, 15, vr);
     UNSIGNED_LONGS_EQUAL(bits(jr), bits(jf));
     UNSIGNED_LONGS_EQUAL(bits(vr), bits(vf));
-    check_batch(r, x, jr, vr, batch_x, batch_j, batch_v);
     const CostBreakdown bf = g_fast.evaluate_detailed(x), br = g_ref.evaluate_detailed(x);
     expect_same(bf, br);
     feasible += br.feasible ? 1 : 0;

@@ -126,28 +126,6 @@ class SometimesBroken final : public rdv::plan::CostFunction {
   std::uint32_t calls = 0;
 };
 
-// Any cost whose value depends on x alone, offered batches (CostFunction::wants_batches): the
-// optimizers' batch paths, speculative for DE and PSO. Counts what the optimizer asked of it.
-class Batched final : public rdv::plan::CostFunction {
- public:
-  explicit Batched(rdv::plan::CostFunction& inner) : inner_(inner) {}
-  bool wants_batches() const override { return true; }
-  float evaluate(const float* x, std::uint16_t dims, float& violation) override {
-    ++calls;
-    return inner_.evaluate(x, dims, violation);
-  }
-  void evaluate_batch(const float* const* x, int count, std::uint16_t dims, float* cost, float* violation) override {
-    ++batches;
-    CHECK(count >= 2 && count <= rdv::plan::kCostBatch);
-    CostFunction::evaluate_batch(x, count, dims, cost, violation);
-  }
-  void discard_evaluations(std::uint32_t n) override { discarded += n; }
-  std::uint32_t calls = 0, batches = 0, discarded = 0;
-
- private:
-  rdv::plan::CostFunction& inner_;
-};
-
 std::uint64_t fnv1a(std::uint64_t h, std::uint32_t v) {
   for (int k = 0; k < 4; ++k) {
     h ^= (v >> (8 * k)) & 0xffu;
@@ -258,37 +236,6 @@ TEST(OptimizerSlicing, AnySliceSequenceGivesTheSameBits) {
     CHECK(g_b.start(s, c3) == Status::Ok);
     for (std::uint32_t n = 0; !g_b.finished(); n = (n + 1) % 5) g_b.step(n);  // includes step(0)
     check_same_bits(g_a, g_b);
-  }
-}
-
-// A cost that takes batches gets the bits of one evaluation at a time: the same members, bests,
-// records and first feasible evaluation, in one step(budget) and in slices that cut batches
-// short (0, 1, ..., 8), with and without constraints. DE and PSO re-run some speculative
-// candidates (and say so to the cost); BBO, FA and every initial population never need to.
-TEST(OptimizerSlicing, BatchesGiveTheBitsOfOneEvaluationAtATime) {
-  for (Algorithm a : kAll) {
-    for (int f = 0; f < 2; ++f) {
-      const OptimizerSettings s = f == 0 ? settings(a, 7, 42, 20, 15) : settings(a, 6, 11, 40, 40);
-      BenchmarkCost r1(Benchmark::Rastrigin), r2(Benchmark::Rastrigin), r3(Benchmark::Rastrigin);
-      ConstrainedSphere c1, c2, c3;
-      CHECK(g_a.start(s, f == 0 ? static_cast<rdv::plan::CostFunction&>(r1) : c1) == Status::Ok);
-      g_a.step(g_a.budget());
-      Batched whole(f == 0 ? static_cast<rdv::plan::CostFunction&>(r2) : c2);
-      CHECK(g_b.start(s, whole) == Status::Ok);
-      UNSIGNED_LONGS_EQUAL(g_a.budget(), g_b.step(g_b.budget()));
-      check_same_bits(g_a, g_b);
-      UNSIGNED_LONGS_EQUAL(g_a.budget(), whole.calls - whole.discarded);  // the budget stays exact
-      CHECK(whole.batches > 0);
-      if (a == Algorithm::De || a == Algorithm::Pso)
-        CHECK(whole.discarded > 0);  // the speculative path ran
-      else
-        UNSIGNED_LONGS_EQUAL(0u, whole.discarded);
-      Batched sliced(f == 0 ? static_cast<rdv::plan::CostFunction&>(r3) : c3);
-      CHECK(g_b.start(s, sliced) == Status::Ok);
-      for (std::uint32_t n = 0; !g_b.finished(); n = (n + 1) % 9) g_b.step(n);
-      check_same_bits(g_a, g_b);
-      UNSIGNED_LONGS_EQUAL(g_a.budget(), sliced.calls - sliced.discarded);
-    }
   }
 }
 
