@@ -136,7 +136,7 @@ Status Planner::begin(const PlanProblem& problem, const WorldView& world, bool w
   route_time_s_ = 0.0f;
   (void)restore_route_margin();  // an episode interrupted during its confirming search
   route_confirmed_ = route_confirming_ = false;
-  route_no_obstacles_ = false;
+  route_obstacle_pass_ = 0;
   route_seeds_ = 0;
   fit_ = Fit{};
   warm_started_ = false;
@@ -445,15 +445,17 @@ std::uint32_t Planner::route_slice() {
       if (start_optimizer(episode_warm_, false) != Status::Ok) end_impossible(PlanOutcome::NoFeasiblePath);
       return 1;
     }
-    if (config_.route_obstacles && !route_no_obstacles_ && world_.obstacle_count > 0) {
+    if (config_.route_obstacles && route_obstacle_pass_ < 2 && world_.obstacle_count > 0) {
       RouteObstacles ob;
       ob.forecasts = world_.obstacles;
       ob.count = static_cast<std::uint32_t>(world_.obstacle_count);
       ob.t0_s = problem_.t0_s;
       ob.t1_s = problem_.t0_s + problem_.time_to_go_s + problem_.eps_s;
-      ob.margin_m = config_.weights.obstacle_margin_m + config_.route_obstacle_extra_m;
+      ob.margin_m =
+          config_.weights.obstacle_margin_m + (route_obstacle_pass_ == 0 ? config_.route_obstacle_extra_m : 0.0f);
       ob.start_m = problem_.start_m;
-      (void)route_.avoid(ob);  // a refusal leaves the search coast-only
+      ob.latest_speed_mps = config_.limits.speed_mps;  // each boundary when the vehicle can last be there
+      (void)route_.avoid(ob);                          // a refusal leaves the search coast-only
     }
     phase_ = Phase::RouteStep;
     return 1;
@@ -475,11 +477,15 @@ std::uint32_t Planner::route_slice() {
 void Planner::route_verdict() {
   const bool ready = route_.outcome() == RouteOutcome::Ready;
   const RouteArrival a = ready ? route_.arrival(problem_.start_m) : RouteArrival{};
-  // Obstacles only shape the seeds: a search they leave without a timely route is redone
-  // without them (the grid is kept), and only a coast-only search gives a verdict.
+  // Obstacles only shape the seeds: a search they leave without a timely route is redone with
+  // the cost's obstacle margin alone (the extra margin closes passages the cost leaves open: in
+  // bench_plan --no-witness 12 of 30 first plans were "not connected" with it), then without
+  // them (the grid is kept: a re-search is the times only), and only a coast-only search gives a
+  // verdict.
   if (route_.obstacles_avoided() > 0 && (!ready || a.error != RouteError::None ||
                                          unreachable_in_time(a.time_s, problem_.time_to_go_s + problem_.eps_s))) {
-    route_no_obstacles_ = true;
+    const bool narrower = route_obstacle_pass_ == 0 && config_.route_obstacle_extra_m > 0.0f;
+    route_obstacle_pass_ = narrower ? 1 : 2;
     phase_ = Phase::RouteBegin;
     return;
   }

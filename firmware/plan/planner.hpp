@@ -195,8 +195,10 @@ class Planner {
   float route_time_s_ = 0.0f;
   bool route_confirmed_ = false;
   std::uint16_t route_seeds_ = 0;
-  bool route_confirming_ = false;    // the second search, at the end margin, is running
-  bool route_no_obstacles_ = false;  // the search is redone without the obstacles
+  bool route_confirming_ = false;  // the second search, at the end margin, is running
+  // The obstacles in this episode's search (route_slice): 0 with route_obstacle_extra_m, 1 with the
+  // cost's obstacle margin alone (the first left no timely route), 2 none (neither did the second).
+  std::uint8_t route_obstacle_pass_ = 0;
   Fit fit_{};
   bool episode_warm_ = false;  // this episode starts from the flown path
   Pcg32 rng_{};

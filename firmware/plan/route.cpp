@@ -499,7 +499,7 @@ Status RouteSearch::avoid(const RouteObstacles& ob) {
       outcome_ == RouteOutcome::Searching && ((phase_ == Phase::Represent && cursor_ == 0) || phase_ == Phase::Seed);
   if (!fresh || capsules_ != 0) return Status::NotReady;
   if (!finite(ob.t0_s) || !finite(ob.t1_s) || !finite(ob.margin_m) || !finite(ob.start_m.x()) ||
-      !finite(ob.start_m.y()))
+      !finite(ob.start_m.y()) || !finite(ob.latest_speed_mps))
     return Status::NotFinite;
   const float spacing = static_cast<float>(block_) * map_cell_m_;
   const float inflate = half_longest_edge_m(block_, map_cell_m_);
@@ -513,6 +513,10 @@ Status RouteSearch::avoid(const RouteObstacles& ob) {
     const float ds = fm::sqrtf(dist2_point_segment(ob.start_m.x(), ob.start_m.y(), a.x(), a.y(), b.x(), b.y()));
     const float dg = fm::sqrtf(dist2_point_segment(goal_.n, goal_.e, a.x(), a.y(), b.x(), b.y()));
     const float room_s = ds - inflate - spacing, room_g = dg - inflate - spacing;
+    if (ob.latest_speed_mps > 0.0f) {  // the boundary at the last time the vehicle can be near it
+      const float t_late = ob.t1_s - (dg > r ? dg - r : 0.0f) / ob.latest_speed_mps;
+      if (t_late < ob.t1_s) r = f.boundary_at(t_late > ob.t0_s ? t_late : ob.t0_s) + ob.margin_m;
+    }
     r = room_s < r ? room_s : r;
     r = room_g < r ? room_g : r;
     if (!(r > 0.0f)) continue;

@@ -87,6 +87,13 @@ struct RouteObstacles {
   float t1_s = 0.0f;              // latest arrival (t0 + Tr + eps)
   float margin_m = 0.0f;          // added to each boundary
   Vec3f start_m = Vec3f::Zero();  // a capsule is shrunk to leave the start and the goal outside it
+  // > 0: each capsule's boundary is taken at the latest time the vehicle can still be near it,
+  // t1 less the time from the capsule's edge to the goal at this speed, not at t1: the cost
+  // checks each segment against the boundary at its own time, and a quasi-static boundary grows
+  // by 2 sigma_v per second (0.04 m/s in bench_plan's instances), so at t1 it closes passages the
+  // vehicle passes long before. A following current can make the vehicle faster than this, so
+  // the capsule may then be a little small: it only shapes seeds. 0: the boundary at t1.
+  float latest_speed_mps = 0.0f;
 };
 
 // The earliest arrival at the rendezvous point from one position.

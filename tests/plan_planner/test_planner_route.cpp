@@ -8,6 +8,7 @@
 // tracked obstacles shape the route but never give a verdict; route = false is the paper's planner
 // alone; the seed fit keeps n = 7 where the 7-point seed is clear, raises n where the route winds
 // until the seed is, bends an early seed towards Tr, and counts its evaluations in the plan's.
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 
@@ -278,6 +279,41 @@ TEST(PlannerRoute, TheRouteGoesRoundATrackedObstacleAndObstaclesNeverGiveAVerdic
   LONGS_EQUAL(2, g_planner.route().count);
   CHECK(g_planner.route_seeds() > 0);
   LONGS_EQUAL(30 * 40, g_planner.optimizer().evaluations());
+}
+
+TEST(PlannerRoute, ObstaclesThatCloseTheOnlyPassageWithTheExtraMarginAreKeptWithTheCostsMarginAlone) {
+  // A wall across the map with one gap 400 m wide (east 1500-1900), and a static obstacle on each
+  // side of the gap (radius 180 m, 200 m from the gap's centre line): with the route's extra 30 m
+  // their capsules meet across the gap, with the cost's 5 m alone the straight line through it
+  // is clear.
+  water_everywhere();
+  land(170, 0, 180, 150);
+  land(170, 190, 180, 350);
+  init_map();
+  PlannerConfig c = config();
+  CHECK(g_planner.configure(c) == Status::Ok);
+  const Vec3f start(north_of_row(260), 1700.0f, 50.0f), goal(north_of_row(90), 1700.0f, 50.0f);
+  for (int i = 0; i < 2; ++i) {
+    g_obstacles[i] = world::ObstacleForecast{};
+    g_obstacles[i].position_m = Vec3f(north_of_row(175), i == 0 ? 1500.0f : 1900.0f, 50.0f);
+    g_obstacles[i].radius_m = 180.0f;
+  }
+  WorldView w = map_view();
+  w.obstacles = g_obstacles;
+  w.obstacle_count = 2;
+  CHECK(g_planner.begin(problem(start, goal, 1000.0f), w, false) == Status::Ok);
+  run_episode(g_planner, c);
+  LONGS_EQUAL(2, g_planner.route_search().obstacles_avoided());  // the search that was kept
+  const Route& r = g_planner.route();
+  CHECK(r.count >= 2);
+  for (std::uint16_t k = 0; k + 1 < r.count; ++k)
+    for (int q = 0; q <= 100; ++q) {
+      const Vec3f x = r.vertex_m[k] + (static_cast<float>(q) / 100.0f) * (r.vertex_m[k + 1] - r.vertex_m[k]);
+      for (int i = 0; i < 2; ++i) {
+        const float dn = x.x() - g_obstacles[i].position_m.x(), de = x.y() - g_obstacles[i].position_m.y();
+        CHECK(std::sqrt(dn * dn + de * de) >= 180.0f + c.weights.obstacle_margin_m - 1e-2f);
+      }
+    }
 }
 
 // A serpentine: two walls across the map, open at alternate ends, between the start (south)

@@ -624,6 +624,50 @@ TEST(RouteObstacles, AMovingTrackIsSweptOverItsForecastAndTheBoundaryGrows) {
   // pushes the route further.
 }
 
+TEST(RouteObstacles, WithALatestSpeedAGrowingBoundaryIsTakenWhenTheVehicleCanLastBeNearIt) {
+  water_everywhere(200, 200, 10.0f);
+  init_map();
+  configure(g_route);
+  const Vec3f goal(1000.0f, 1700.0f, 50.0f), start(1000.0f, 300.0f, 50.0f);
+  // Quasi-static, 300 m from the start and 1100 m from the goal, its sigma growing 0.05 m/s:
+  // 20 + 2 x 0.05 x 2000 = 220 m at t1 = 2000 s, but the vehicle must leave its capsule's edge by
+  // t1 - (1100 - 230) / 2.5 = 1652 s to reach the goal at 2.5 m/s: 20 + 2 x 0.05 x 1652 = 185 m.
+  g_obs[0] = disc(1010.0f, 600.0f, 20.0f);
+  g_obs[0].horizon_s = 1e9f;
+  g_obs[0].sigma_v_mps = 0.05f;
+  const float at_t1 = g_obs[0].boundary_at(2000.0f) + 10.0f;
+  const float late = g_obs[0].boundary_at(2000.0f - (1100.0f - at_t1) / 2.5f) + 10.0f;
+  CHECK(late < at_t1 - 30.0f);
+  CHECK(g_route.begin(goal, 50.0f, g_map, nullptr) == Status::Ok);
+  CHECK(g_route.avoid(obstacles(1, start)) == Status::Ok);
+  run_to_end(g_route);
+  const std::uint32_t blocked_at_t1 = g_route.blocked_nodes();
+  CHECK(g_route.trace(start, g_path) == Status::Ok);
+  check_clears_capsule(g_path, g_obs[0].position_m, g_obs[0].position_m, at_t1 - 1e-3f);
+
+  RouteObstacles o = obstacles(1, start);
+  o.latest_speed_mps = 2.5f;
+  CHECK(g_route.begin(goal, 50.0f, g_map, nullptr) == Status::Ok);
+  CHECK(g_route.avoid(o) == Status::Ok);
+  run_to_end(g_route);
+  CHECK(g_route.blocked_nodes() < blocked_at_t1);
+  CHECK(g_route.trace(start, g_path) == Status::Ok);
+  check_clears_capsule(g_path, g_obs[0].position_m, g_obs[0].position_m, late - 1e-3f);
+  // ... and no longer keeps the boundary at t1: the detour hugs the smaller capsule.
+  float nearest = 1e30f;
+  for (std::uint16_t i = 0; i + 1 < g_path.count; ++i)
+    for (int k = 0; k <= 200; ++k) {
+      const Vec3f x =
+          g_path.vertex_m[i] + (static_cast<float>(k) / 200.0f) * (g_path.vertex_m[i + 1] - g_path.vertex_m[i]);
+      nearest = std::fmin(nearest, dist2d(x, g_obs[0].position_m));
+    }
+  CHECK(nearest < at_t1 - 10.0f);
+  RouteObstacles nan = o;
+  nan.latest_speed_mps = std::numeric_limits<float>::quiet_NaN();
+  CHECK(g_route.begin(goal, 50.0f, g_map, nullptr) == Status::Ok);
+  CHECK(g_route.avoid(nan) == Status::NotFinite);
+}
+
 TEST(RouteObstacles, ACapsuleIsShrunkToLeaveTheStartAndTheGoalOutAndDroppedWhenTheyAreInside) {
   water_everywhere(200, 200, 10.0f);
   init_map();
