@@ -46,9 +46,10 @@ struct PlannerConfig {
   // the B-spline, which cuts the corners of the route it is seeded from (plan/route.hpp).
   float route_extra_margin_m = 30.0f;
   // The route keeps clear of the tracked obstacles (RouteSearch::avoid): each forecast's capsule
-  // over [t0, t0 + Tr + eps] with its 2-sigma boundary plus the cost's obstacle margin plus this.
-  // Obstacles only shape the seeds: a search they make fail or late is redone without them, and
-  // only that one can give a verdict.
+  // over [t0, t0 + Tr + eps] with its 2-sigma boundary (at the latest time the vehicle can be near
+  // it) plus the cost's obstacle margin plus this. Obstacles only shape the seeds: a search they
+  // make fail or late is redone with the cost's margin alone, then without them, and only that
+  // one can give a verdict.
   bool route_obstacles = true;
   float route_obstacle_extra_m = 30.0f;
   // Control points from the route: control_points plus one per turn of the traced route, at most
