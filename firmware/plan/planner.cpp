@@ -445,7 +445,7 @@ std::uint32_t Planner::route_slice() {
       if (start_optimizer(episode_warm_, false) != Status::Ok) end_impossible(PlanOutcome::NoFeasiblePath);
       return 1;
     }
-    if (config_.route_obstacles && route_obstacle_pass_ < 2 && world_.obstacle_count > 0) {
+    if (config_.route_obstacles && route_obstacle_pass_ < 3 && world_.obstacle_count > 0) {
       RouteObstacles ob;
       ob.forecasts = world_.obstacles;
       ob.count = static_cast<std::uint32_t>(world_.obstacle_count);
@@ -454,6 +454,7 @@ std::uint32_t Planner::route_slice() {
       ob.margin_m =
           config_.weights.obstacle_margin_m + (route_obstacle_pass_ == 0 ? config_.route_obstacle_extra_m : 0.0f);
       ob.start_m = problem_.start_m;
+      ob.inflate_nodes = route_obstacle_pass_ < 2;
       ob.latest_speed_mps = config_.limits.speed_mps;  // each boundary when the vehicle can last be there
       (void)route_.avoid(ob);                          // a refusal leaves the search coast-only
     }
@@ -479,13 +480,13 @@ void Planner::route_verdict() {
   const RouteArrival a = ready ? route_.arrival(problem_.start_m) : RouteArrival{};
   // Obstacles only shape the seeds: a search they leave without a timely route is redone with
   // the cost's obstacle margin alone (the extra margin closes passages the cost leaves open: in
-  // bench_plan --no-witness 12 of 30 first plans were "not connected" with it), then without
-  // them (the grid is kept: a re-search is the times only), and only a coast-only search gives a
-  // verdict.
+  // bench_plan --no-witness 12 of 30 first plans were "not connected" with it), then with the
+  // nodes closed within the capsules only (RouteObstacles::inflate_nodes), then without them (the
+  // grid is kept: a re-search is the times only), and only a coast-only search gives a verdict.
   if (route_.obstacles_avoided() > 0 && (!ready || a.error != RouteError::None ||
                                          unreachable_in_time(a.time_s, problem_.time_to_go_s + problem_.eps_s))) {
     const bool narrower = route_obstacle_pass_ == 0 && config_.route_obstacle_extra_m > 0.0f;
-    route_obstacle_pass_ = narrower ? 1 : 2;
+    route_obstacle_pass_ = static_cast<std::uint8_t>(narrower ? 1 : (route_obstacle_pass_ < 2 ? 2 : 3));
     phase_ = Phase::RouteBegin;
     return;
   }

@@ -48,8 +48,8 @@ struct PlannerConfig {
   // The route keeps clear of the tracked obstacles (RouteSearch::avoid): each forecast's capsule
   // over [t0, t0 + Tr + eps] with its 2-sigma boundary (at the latest time the vehicle can be near
   // it) plus the cost's obstacle margin plus this. Obstacles only shape the seeds: a search they
-  // make fail or late is redone with the cost's margin alone, then without them, and only that
-  // one can give a verdict.
+  // make fail or late is redone with the cost's margin alone, then with the nodes closed within
+  // the capsules only, then without them, and only that one can give a verdict.
   bool route_obstacles = true;
   float route_obstacle_extra_m = 30.0f;
   // Control points from the route: control_points plus one per turn of the traced route, at most
@@ -198,7 +198,8 @@ class Planner {
   std::uint16_t route_seeds_ = 0;
   bool route_confirming_ = false;  // the second search, at the end margin, is running
   // The obstacles in this episode's search (route_slice): 0 with route_obstacle_extra_m, 1 with the
-  // cost's obstacle margin alone (the first left no timely route), 2 none (neither did the second).
+  // cost's obstacle margin alone (the first left no timely route), 2 the same with the nodes closed
+  // within the capsules' radii only (nor did the second), 3 none (nor did the third).
   std::uint8_t route_obstacle_pass_ = 0;
   Fit fit_{};
   bool episode_warm_ = false;  // this episode starts from the flown path

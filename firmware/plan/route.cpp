@@ -522,6 +522,7 @@ Status RouteSearch::avoid(const RouteObstacles& ob) {
     if (!(r > 0.0f)) continue;
     capsule_[capsules_++] = Capsule{a.x(), a.y(), b.x(), b.y(), r};
   }
+  inflate_nodes_ = ob.inflate_nodes;
   if (capsules_ > 0) {
     block_capsule_ = 0;
     block_row_ = 0xffffffffu;  // the first block_row() finds the capsule's first row
@@ -535,7 +536,7 @@ Status RouteSearch::avoid(const RouteObstacles& ob) {
 // longest edge are closed (no edge into them is taken, no connector reaches them).
 void RouteSearch::block_row() {
   const Capsule& c = capsule_[block_capsule_];
-  const float reach = c.r + half_longest_edge_m(block_, map_cell_m_);
+  const float reach = c.r + (inflate_nodes_ ? half_longest_edge_m(block_, map_cell_m_) : 0.0f);
   const float bm = static_cast<float>(block_) * map_cell_m_;
   const float north = coast_->north_m(), west = coast_->west_m();
   const float n_hi = (c.an > c.bn ? c.an : c.bn) + reach, n_lo = (c.an < c.bn ? c.an : c.bn) - reach;

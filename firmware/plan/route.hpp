@@ -94,6 +94,12 @@ struct RouteObstacles {
   // vehicle passes long before. A following current can make the vehicle faster than this, so
   // the capsule may then be a little small: it only shapes seeds. 0: the boundary at t1.
   float latest_speed_mps = 0.0f;
+  // true: a node is closed within a capsule's radius plus half the longest grid edge, so that no
+  // grid edge crosses the capsule. false: within the radius only (a grid edge may then cut a
+  // capsule's rim by up to half its length, 29 m at b = 2 on 10 m cells; connectors and shortcuts
+  // are still tested exactly): the planner's last obstacle pass, where the inflation closed every
+  // passage and the alternative is a route through the obstacles.
+  bool inflate_nodes = true;
 };
 
 // The earliest arrival at the rendezvous point from one position.
@@ -263,6 +269,7 @@ class RouteSearch {
   };
   Capsule capsule_[cap::kMaxTracks] = {};
   std::uint32_t capsules_ = 0;
+  bool inflate_nodes_ = true;  // RouteObstacles::inflate_nodes of the last avoid()
   std::uint32_t blocked_ = 0;
   std::uint32_t block_capsule_ = 0;
   std::uint32_t block_row_ = 0;

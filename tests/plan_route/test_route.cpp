@@ -599,6 +599,19 @@ TEST(RouteObstacles, AStaticDiscOnTheStraightLineIsGoneAroundAndOnlyShapesTheRou
   check_clears_the_coast(g_path, 30.0f, 20.0f);
   // Not a wall: the detour costs little.
   CHECK(g_path.time_s() < straight * 1.1f);
+
+  // Nodes closed within the radius only (the planner's last obstacle pass): fewer, and the route's
+  // shortcuts still keep the radius.
+  const std::uint32_t inflated = g_route.blocked_nodes();
+  RouteObstacles o = obstacles(1, start);
+  o.inflate_nodes = false;
+  CHECK(g_route.begin(goal, 50.0f, g_map, nullptr) == Status::Ok);
+  CHECK(g_route.avoid(o) == Status::Ok);
+  run_to_end(g_route, 5);
+  CHECK(g_route.blocked_nodes() > 0);
+  CHECK(g_route.blocked_nodes() < inflated);
+  CHECK(g_route.trace(start, g_path) == Status::Ok);
+  check_clears_capsule(g_path, g_obs[0].position_m, g_obs[0].position_m, 80.0f + 10.0f - 1e-3f);
 }
 
 TEST(RouteObstacles, AMovingTrackIsSweptOverItsForecastAndTheBoundaryGrows) {
