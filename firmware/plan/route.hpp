@@ -87,6 +87,19 @@ struct RouteObstacles {
   float t1_s = 0.0f;              // latest arrival (t0 + Tr + eps)
   float margin_m = 0.0f;          // added to each boundary
   Vec3f start_m = Vec3f::Zero();  // a capsule is shrunk to leave the start and the goal outside it
+  // > 0: each capsule's boundary is taken at the latest time the vehicle can still be near it,
+  // t1 less the time from the capsule's edge to the goal at this speed, not at t1: the cost
+  // checks each segment against the boundary at its own time, and a quasi-static boundary grows
+  // by 2 sigma_v per second (0.04 m/s in bench_plan's instances), so at t1 it closes passages the
+  // vehicle passes long before. A following current can make the vehicle faster than this, so
+  // the capsule may then be a little small: it only shapes seeds. 0: the boundary at t1.
+  float latest_speed_mps = 0.0f;
+  // true: a node is closed within a capsule's radius plus half the longest grid edge, so that no
+  // grid edge crosses the capsule. false: within the radius only (a grid edge may then cut a
+  // capsule's rim by up to half its length, 29 m at b = 2 on 10 m cells; connectors and shortcuts
+  // are still tested exactly): the planner's last obstacle pass, where the inflation closed every
+  // passage and the alternative is a route through the obstacles.
+  bool inflate_nodes = true;
 };
 
 // The earliest arrival at the rendezvous point from one position.
@@ -256,6 +269,7 @@ class RouteSearch {
   };
   Capsule capsule_[cap::kMaxTracks] = {};
   std::uint32_t capsules_ = 0;
+  bool inflate_nodes_ = true;  // RouteObstacles::inflate_nodes of the last avoid()
   std::uint32_t blocked_ = 0;
   std::uint32_t block_capsule_ = 0;
   std::uint32_t block_row_ = 0;
