@@ -76,8 +76,6 @@ Status ObstacleTracker::init(const ObstacleTrackerConfig& c, const OperatingVolu
   if (!(c.forecast_horizon_s > 0.0f)) return Status::InvalidArgument;
   if (!finite(c.coast_echo_margin_m)) return Status::NotFinite;
   if (c.coast_echo_margin_m < 0.0f) return Status::InvalidArgument;
-  if (!finite(c.velocity_tau_s)) return Status::NotFinite;
-  if (c.velocity_tau_s < 0.0f) return Status::InvalidArgument;
   if (!finite(c.drift_sigma_per_m)) return Status::NotFinite;
   if (c.drift_sigma_per_m < 0.0f || c.drift_sigma_per_m > 1.0f) return Status::InvalidArgument;
   if (c.radius_smoothing > 1.0f || c.confirm_hits < 1) return Status::InvalidArgument;
@@ -140,7 +138,6 @@ void ObstacleTracker::predict(ObstacleTrack& t, float dt_s) const {
   t.P.topRightCorner<3, 3>() = Ppv + dt_s * Pvv + (a * dt_s * dt_s / 2.0f) * I;
   t.P.bottomLeftCorner<3, 3>() = Pvp + dt_s * Pvv + (a * dt_s * dt_s / 2.0f) * I;
   t.P.bottomRightCorner<3, 3>() = Pvv + (a * dt_s) * I;
-  if (config_.velocity_tau_s > 0.0f) relax_velocity(t, dt_s);
   t.P = 0.5f * (t.P + t.P.transpose());
 }
 
@@ -150,20 +147,6 @@ Vec3f ObstacleTracker::velocity_prior(const Vec3f& at) const {
   if (!config_.drift_with_current || current_ == nullptr || !current_->ready()) return Vec3f::Zero();
   const Vec3f c = current_->sample(at.x(), at.y(), at.z());
   return c.allFinite() ? c : Vec3f::Zero();
-}
-
-// Velocity memory, after the constant-velocity step: the velocity relaxes towards its prior mean
-// m (Ornstein-Uhlenbeck: v <- m + e (v - m), e = exp(-dt / tau)), its covariance towards the prior's
-// (Pvv <- e^2 Pvv + (1 - e^2) sv0^2 I, the position-velocity terms scaled by e). The position
-// step above used the undamped velocity: over one step that overstates the motion, never hides it.
-void ObstacleTracker::relax_velocity(ObstacleTrack& t, float dt_s) const {
-  const float e = fm::expf(-dt_s / config_.velocity_tau_s);
-  const Vec3f prior = velocity_prior(t.x.head<3>());
-  t.x.tail<3>() = prior + e * (t.x.tail<3>() - prior);
-  const float sv = config_.initial_velocity_sigma_mps;
-  t.P.bottomRightCorner<3, 3>() = (e * e) * t.P.bottomRightCorner<3, 3>() + ((1.0f - e * e) * sv * sv) * Mat3::Identity();
-  t.P.topRightCorner<3, 3>() *= e;
-  t.P.bottomLeftCorner<3, 3>() *= e;
 }
 
 ObstacleForecast ObstacleTracker::forecast_of(const ObstacleTrack& t) const {

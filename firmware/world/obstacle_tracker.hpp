@@ -42,18 +42,13 @@ struct ObstacleTrackerConfig {
   // acceleration (a self-propelled body whose drift current changes, Eq. 18) in m^2/s^3.
   float pos_random_walk_m2_per_s = 0.05f;
   float accel_psd_m2_per_s3 = 1.0e-4f;
-  // The velocity prior of a new track (docs/ocean-obstacles.md "Velocity prior and memory"): mean
+  // The velocity prior of a new track (docs/ocean-obstacles.md "Velocity prior"): mean
   // zero, or the believed current where obstacles drift with the water (drift_with_current), and
   // this 1-sigma per axis. A sonar that sizes a body from the beams it fills sees its centre move
   // as more of it comes into view; with a loose prior (1 m/s) the filter reads that as a speed and
   // carries a body that does not move 100-300 m while it is unseen.
   float initial_velocity_sigma_mps = 0.3f;
-  // Velocity memory: 0 = constant velocity for ever; > 0 = the velocity relaxes to its prior mean
-  // with this time constant and its variance back to initial_velocity_sigma_mps^2 (an
-  // Ornstein-Uhlenbeck velocity), so a speed read off a few views is not carried for the two
-  // minutes a track lives unseen.
-  float velocity_tau_s = 30.0f;
-  float radius_smoothing = 0.2f;            // EMA weight of a new radius once the mean has 5 hits
+  float radius_smoothing = 0.2f;  // EMA weight of a new radius once the mean has 5 hits
   // Track life. A new track is tentative until confirm_hits contacts (M-of-any within the
   // tentative window): one false echo never reaches the planner.
   std::uint8_t confirm_hits = 3;
@@ -175,7 +170,6 @@ class ObstacleTracker {
   ContactVerdict check_contact(const hal::SonarContact& c, const hal::NavEstimate& nav, Vec3f& ned) const;
   void predict_all(hal::TimeUs to_us);
   Vec3f velocity_prior(const Vec3f& at) const;
-  void relax_velocity(ObstacleTrack& t, float dt_s) const;
   void drop_stale(hal::TimeUs now_us);
   bool correct(ObstacleTrack& t, const Vec3f& z, const Matf<3, 3>& R, float radius_m);
   void start_track(const Vec3f& z, const Matf<3, 3>& R, float radius_m, hal::TimeUs t_us);

@@ -128,7 +128,12 @@ ObstacleTruthParams read_obstacle_group(Fields f, const Scenario& s, std::size_t
 void read_tracker(Fields f, Scenario& s) {
   bool drifting = false;
   for (const ObstacleTruthParams& g : s.obstacles) drifting = drifting || drifts_with_water(g);
-  s.firmware.tracker.drift_with_current = f.boolean("drift_with_current", drifting);
+  world::ObstacleTrackerConfig& t = s.firmware.tracker;
+  t.drift_with_current = f.boolean("drift_with_current", drifting);
+  // The velocity prior (docs/ocean-obstacles.md "Velocity prior"), for an ablation: 1 m/s is the
+  // tracker before it.
+  t.initial_velocity_sigma_mps =
+      static_cast<float>(f.number("initial_velocity_sigma_mps", t.initial_velocity_sigma_mps, 0.01, 10.0));
   f.finish();
 }
 

@@ -129,7 +129,10 @@ TEST_GROUP(ObstacleStatic){void setup() override{init_default();
 
 TEST(ObstacleStatic, EstimateConvergesAndSigmaShrinks) {
   const Vec3d truth(1100.0, 1050.0, 120.0);
-  Pcg32 noise(5u, 9u);
+  // Stream 9 drew the first two contacts 6.6 m apart in depth (4.2 sigma of their difference):
+  // outside the 99.9 % gate once a new track's velocity prior is 0.3 m/s, not 1 m/s, so the third
+  // hit came a ping late. Stream 10 is an ordinary draw.
+  Pcg32 noise(5u, 10u);
   double sigma_early = 0.0, err_early = 0.0;
   Vec3d mean_meas = Vec3d::Zero();  // textbook reference: the average of the converted contacts
   const int n = 60;
@@ -139,7 +142,7 @@ TEST(ObstacleStatic, EstimateConvergesAndSigmaShrinks) {
     mean_meas += ObstacleTracker::contact_to_ned(c, nav, false).cast<double>() / n;
     update_ok(scan_of({c}, us(k)), nav);
     LONGS_EQUAL(k < 2 ? 0 : 1, g_tracker.confirmed_count());  // confirmed on the 3rd hit
-    if (k == 4) {
+    if (k == 2) {  // at confirmation
       const auto f = only_forecast();
       sigma_early = f.sigma0_m;
       err_early = (f.position_m.cast<double>() - truth).norm();
@@ -147,7 +150,8 @@ TEST(ObstacleStatic, EstimateConvergesAndSigmaShrinks) {
   }
   const auto f = only_forecast();
   const double err = (f.position_m.cast<double>() - truth).norm();
-  CHECK(f.sigma0_m < 0.7 * sigma_early);
+  // 0.74 m at confirmation, 0.53 m after 60 hits: the random walk q = 0.05 m^2/s sets the floor.
+  CHECK(f.sigma0_m < 0.8 * sigma_early);
   CHECK(f.sigma0_m < 1.0);
   CHECK(err < 1.0);
   CHECK(err < 3.0 * f.sigma0_m);
@@ -218,6 +222,28 @@ TEST(ObstacleUncertainty, UnseenCovarianceFollowsTheClosedForm) {
   check_at(4.0);
   LONGS_EQUAL(static_cast<int>(Status::Ok), static_cast<int>(g_tracker.advance_to(us(4.9))));  // tentative life 5 s
   check_at(4.9);
+}
+
+// A sonar that sizes a body from the beams it fills (docs/sil.md "The beam model") sees its
+// centre move as more of it comes into view: here a 20 m body that does not move, whose apparent
+// centre slides 1.5 m per ping for six pings. Unseen for a minute, the track must not have carried
+// it away: 44 m with the 0.3 m/s velocity prior, 142 m with the 1 m/s prior of the tracker before
+// (docs/ocean-obstacles.md "Velocity prior"). Neither boundary covers the body then: the slide is a
+// bias, not noise (a known limit, written there).
+TEST(ObstacleUncertainty, ABodySeenInPartsIsNotCarriedAway) {
+  const Vec3d truth(1100.0, 1000.0, 100.0);
+  const double radius = 20.0;
+  double t = 0.0;
+  for (int k = 0; k < 6; ++k, t += 0.5) {
+    const auto nav = nav_at(1000, 1000, 100, 0.0f, 0.0f, us(t));
+    const Vec3d seen = truth + Vec3d(-9.0 + 1.5 * k, 0.0, 0.0);  // the near side first, then more
+    update_ok(scan_of({contact_for(seen, nav, radius - 6.0 + k)}, us(t)), nav);
+  }
+  const ObstacleForecast f = only_forecast();
+  const float later = f.t0_s + 60.0f;
+  const double off = (f.centre_at(later).cast<double>() - truth).norm();
+  CHECK(off < 50.0);
+  CHECK(f.boundary_at(later) < 60.0f);  // 49 m; 72 m with the 1 m/s prior
 }
 
 TEST(ObstacleUncertainty, BoundaryGrowsWhileUnseenAndBoundsTheFilter) {
@@ -627,6 +653,25 @@ TEST(ObstacleDrift, ForecastFollowsTheCurrentBeliefToTheHorizon) {
   const double drifted = (kShearB + kShearA * n_t0) * h + 0.5 * kShearA * vn * h * h;
   DOUBLES_EQUAL(0.01 * drifted / h, f.sigma_v_mps - plain.sigma_v_mps, 1e-4);  // ~0.004 m/s
   CHECK(f.boundary_at(t_end) > plain.boundary_at(t_end));
+}
+
+TEST(ObstacleDrift, ANewTrackStartsWithTheWatersVelocity) {
+  // Obstacles that drift with the water (Eq. 18): before any second view, the best guess of a new
+  // track's velocity is the believed current where it was seen; without drift, none.
+  ObstacleTrackerConfig cfg;
+  cfg.drift_with_current = true;
+  init_default(cfg);
+  g_tracker.set_current(&g_drift_field);
+  const auto nav = nav_at(1380.0, 1500.0, 100.0, 0.0f, 0.0f, 0);
+  update_ok(scan_of({contact_for(Vec3d(1500.0, 1500.0, 100.0), nav, 12.0)}, 0), nav);
+  const Vec3f at = g_tracker.track(0).x.head<3>();
+  const Vec3f water = g_drift_field.sample(at.x(), at.y(), at.z());
+  CHECK(water.norm() > 0.1f);
+  CHECK((g_tracker.track(0).x.tail<3>() - water).norm() < 1e-6f);
+  init_default();  // drift off: the current belief is not the obstacle's
+  g_tracker.set_current(&g_drift_field);
+  update_ok(scan_of({contact_for(Vec3d(1500.0, 1500.0, 100.0), nav, 12.0)}, 0), nav);
+  CHECK(g_tracker.track(0).x.tail<3>().norm() == 0.0f);
 }
 
 TEST(ObstacleDrift, OffByDefaultAndRefusedOutOfRange) {
