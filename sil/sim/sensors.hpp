@@ -42,23 +42,30 @@ struct SonarParams {
   // the near surface (true, set ObstacleTrackerConfig::range_to_surface to match).
   bool range_to_surface = false;
   // --- A real sensor (issue 14, docs/sil.md "The beam model"). Each effect is switched on by the
-  // scenario (`sonar` fields); with all four off (the default for now: docs/sil.md says why) the
-  // sonar is the idealised one above, draw for draw.
+  // scenario (`sonar` fields) and on by default (a real sensor); with all four off
+  // (`idealised()`, for an ablation) the sonar is the idealised one above, draw for draw.
   // The beam model: the sector is cut into beams of beam_width_deg; each beam reports only its
   // first return, from the coast (the truth coast, sphere-traced) or the nearest obstacle.
-  bool occlusion = false;           // the coast and nearer obstacles hide what lies behind them (off: docs/sil.md)
-  bool coast_returns = false;       // land inside the beam echoes: clutter the tracker rejects by its chart
-  bool radius_from_extent = false;  // radius (and bearing) estimated from the beams an obstacle fills (off: docs)
+  bool occlusion = true;           // the coast and nearer obstacles hide what lies behind them
+  bool coast_returns = true;       // land inside the beam echoes: clutter the tracker rejects by its chart
+  bool radius_from_extent = true;  // radius (and bearing) estimated from the beams an obstacle fills
   // Detection probability falls with range: p = p_detect / (1 + exp((r - r50) / detect_width_m)),
   // r the near-surface range, r50 = r50_m * sqrt(radius / r50_radius_m) (the sonar equation: a
   // sphere's target strength grows as 20 log a, the two-way spreading loss as 40 log R).
-  bool range_size_detection = false;
+  bool range_size_detection = true;
   double beam_width_deg = 1.5;
   double r50_m = 110.0;
   double r50_radius_m = 5.0;
   double detect_width_m = 8.0;
   double coast_p_detect = 0.8;  // per group of beams that see land
   int coast_group_beams = 4;    // adjacent land beams merged into one echo (a blob of the image)
+  // The idealised sonar of issue 5 (all four effects off): ranges to the centre, the true radius
+  // plus noise, sees through everything. For ablations and for the tests of that model.
+  static SonarParams idealised() {
+    SonarParams p;
+    p.occlusion = p.coast_returns = p.radius_from_extent = p.range_size_detection = false;
+    return p;
+  }
 };
 
 struct SonarStats {
@@ -152,9 +159,9 @@ struct HadcpParams {
   double bad_cell_probability = 0.0;
   double bad_cell_speed_mps = 2.0;
   // Compass error on the reported beam heading; the profile is rotated into NED with it, so the
-  // velocities turn by it too. A vehicle AHRS's class is ~1 deg (scenario `hadcp.heading_sigma_deg`);
-  // 0 by default for now (docs/sil.md).
-  double heading_sigma_deg = 0.0;
+  // velocities turn by it too. A vehicle AHRS's class is ~1 deg (scenario `hadcp.heading_sigma_deg`;
+  // 0 for an ablation).
+  double heading_sigma_deg = 1.0;
 };
 
 struct HadcpStats {

@@ -610,13 +610,11 @@ struct Fnv {
 };
 }  // namespace
 
-TEST(Determinism, GoldenHashOfSensorOutputs) {
-  // The same seed gives bit-identical outputs on every target (rdv::fm math, no FMA contraction,
-  // Eigen unvectorised): this hash is the same on x86-64 and on aarch64 under qemu.
-  SonarParams sp;
+namespace {
+// FNV-1a of 200 pings of sonar, HADCP and navigation from seed 42.
+std::uint64_t sensor_hash(SonarParams sp, HadcpParams hp) {
   sp.false_contacts_per_ping = 1.0;
   SonarSim s(sp, 42);
-  HadcpParams hp;
   hp.bad_cell_probability = 0.05;
   HadcpSim h(hp, 42);
   NavigationSim n(NavigationParams{}, 42);
@@ -651,6 +649,26 @@ TEST(Determinism, GoldenHashOfSensorOutputs) {
     f.add(e.heading_rad);
     f.add(e.vel_north_mps);
   }
-  std::printf("sensor golden hash %016llx\n", static_cast<unsigned long long>(f.h));
-  UNSIGNED_LONGS_EQUAL(0x1d4a7bdc59fb4b83ull, f.h);
+  return f.h;
+}
+}  // namespace
+
+// The same seed gives bit-identical outputs on every target (rdv::fm math, no FMA contraction,
+// Eigen unvectorised): these hashes are the same on x86-64 and on aarch64 under qemu.
+TEST(Determinism, GoldenHashOfSensorOutputs) {
+  // The idealised sonar and a compass-true HADCP: the hash of issue 5, unchanged by the beam model.
+  HadcpParams hp;
+  hp.heading_sigma_deg = 0.0;
+  const std::uint64_t ideal = sensor_hash(SonarParams::idealised(), hp);
+  std::printf("sensor golden hash (idealised) %016llx\n", static_cast<unsigned long long>(ideal));
+  UNSIGNED_LONGS_EQUAL(0x1d4a7bdc59fb4b83ull, ideal);
+}
+
+TEST(Determinism, GoldenHashOfTheRealSensors) {
+  // The defaults: the beam model (occlusion, coast echoes, the radius from the returns, detection by
+  // range and size) and a 1-degree compass error on the HADCP. Recorded on x86-64 (the sil tests
+  // are not in the aarch64 preset).
+  const std::uint64_t real = sensor_hash(SonarParams{}, HadcpParams{});
+  std::printf("sensor golden hash (defaults) %016llx\n", static_cast<unsigned long long>(real));
+  UNSIGNED_LONGS_EQUAL(0xcf16ffb18f96c3cdull, real);
 }

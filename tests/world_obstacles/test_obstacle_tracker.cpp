@@ -142,7 +142,7 @@ TEST(ObstacleStatic, EstimateConvergesAndSigmaShrinks) {
     mean_meas += ObstacleTracker::contact_to_ned(c, nav, false).cast<double>() / n;
     update_ok(scan_of({c}, us(k)), nav);
     LONGS_EQUAL(k < 2 ? 0 : 1, g_tracker.confirmed_count());  // confirmed on the 3rd hit
-    if (k == 2) {  // at confirmation
+    if (k == 2) {                                             // at confirmation
       const auto f = only_forecast();
       sigma_early = f.sigma0_m;
       err_early = (f.position_m.cast<double>() - truth).norm();
