@@ -206,6 +206,12 @@ TEST(MissionEvadeHold, RefusedReplansNearAnObstacleHoldClearInsteadOfColliding) 
   // The situation was found with the truth as the forecast (before issue 14's forecast error):
   // with the default 0.15 m/s error this instance plans other paths and never reaches the hold.
   s.forecast_error_rms_mps = 0.0;
+  // And with the idealised sonar, a compass-true HADCP and the tracker's old 1 m/s velocity prior
+  // (before issue 14's real sensors, docs/sil.md "The beam model"): with the defaults this
+  // instance plans other paths too.
+  s.sonar = rdv::sil::sim::SonarParams::idealised();
+  s.hadcp.heading_sigma_deg = 0.0;
+  s.firmware.tracker.initial_velocity_sigma_mps = 1.0f;  // MUTCHECK
   const RunSummary on = run_sil(s, tmp("evade_on"), "fa");
   const std::string events = slurp(tmp("evade_on") + "/events.jsonl");
   CHECK_TEXT(events.find("\"type\":\"evade_hold\"") != std::string::npos,
