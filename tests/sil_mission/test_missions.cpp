@@ -211,7 +211,7 @@ TEST(MissionEvadeHold, RefusedReplansNearAnObstacleHoldClearInsteadOfColliding) 
   // instance plans other paths too.
   s.sonar = rdv::sil::sim::SonarParams::idealised();
   s.hadcp.heading_sigma_deg = 0.0;
-  s.firmware.tracker.initial_velocity_sigma_mps = 1.0f;  // MUTCHECK
+  s.firmware.tracker.initial_velocity_sigma_mps = 1.0f;
   const RunSummary on = run_sil(s, tmp("evade_on"), "fa");
   const std::string events = slurp(tmp("evade_on") + "/events.jsonl");
   CHECK_TEXT(events.find("\"type\":\"evade_hold\"") != std::string::npos,
