@@ -141,6 +141,14 @@ void ObstacleTracker::predict(ObstacleTrack& t, float dt_s) const {
   t.P = 0.5f * (t.P + t.P.transpose());
 }
 
+// The velocity a track is believed to have when nothing is known of it: the water's, for
+// obstacles that drift with it (Eq. 18), else none.
+Vec3f ObstacleTracker::velocity_prior(const Vec3f& at) const {
+  if (!config_.drift_with_current || current_ == nullptr || !current_->ready()) return Vec3f::Zero();
+  const Vec3f c = current_->sample(at.x(), at.y(), at.z());
+  return c.allFinite() ? c : Vec3f::Zero();
+}
+
 ObstacleForecast ObstacleTracker::forecast_of(const ObstacleTrack& t) const {
   ObstacleForecast f;
   f.track_id = t.id;
@@ -261,6 +269,7 @@ void ObstacleTracker::start_track(const Vec3f& z, const Mat3& R, float radius_m,
   ObstacleTrack& t = tracks_[count_++];
   t = ObstacleTrack{};
   t.x.head<3>() = z;
+  t.x.tail<3>() = velocity_prior(z);
   t.P.topLeftCorner<3, 3>() = R;
   const float sv = config_.initial_velocity_sigma_mps;
   t.P.bottomRightCorner<3, 3>() = (sv * sv) * Mat3::Identity();
