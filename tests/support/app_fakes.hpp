@@ -10,6 +10,7 @@
 #include <cstring>
 
 #include "hal/interfaces.hpp"
+#include "tests/support/current_grids.hpp"
 
 namespace rdv::test {
 
@@ -101,16 +102,7 @@ struct GridMissionData : hal::MissionData {
     return m;
   }
   hal::CurrentForecastView current_forecast() const override {
-    hal::CurrentForecastView f;
-    f.u_mps = u;
-    f.v_mps = v;
-    f.w_mps = w;
-    f.nx = Nodes;
-    f.ny = Nodes;
-    f.nz = Layers;
-    f.spacing_xy_m = spacing_xy_m;
-    f.spacing_z_m = spacing_z_m;
-    return f;
+    return grid_view(u, v, w, Nodes, Nodes, Layers, spacing_xy_m, spacing_z_m);
   }
   std::size_t load(std::uint16_t, std::uint8_t* out, std::size_t cap) override {
     if (!have_record) return 0;
