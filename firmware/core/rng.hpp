@@ -68,7 +68,9 @@ class Pcg32 {
     return u * f;
   }
   double normal(double mean, double sigma) { return mean + sigma * normal(); }
-  float normalf(float mean, float sigma) { return static_cast<float>(normal(mean, sigma)); }
+  float normalf(float mean, float sigma) {
+    return static_cast<float>(normal(static_cast<double>(mean), static_cast<double>(sigma)));  // exact promotion
+  }
 
   std::uint64_t state() const { return state_; }
 

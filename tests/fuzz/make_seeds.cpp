@@ -23,6 +23,7 @@
 #include "hal/interfaces.hpp"
 #include "sil/maps/map_loader.hpp"
 #include "tests/fuzz/fuzz_support.hpp"
+#include "tests/support/current_grids.hpp"
 
 using namespace rdv;
 using namespace rdv::comms;
@@ -459,15 +460,7 @@ void wire_vehicle_seeds(std::uint8_t* buf) {
   map.utm_zone = 33;
   map.water = water;
   const float u[4] = {0.1f, 0.1f, 0.1f, 0.1f}, zero[4] = {};
-  hal::CurrentForecastView grid{};
-  grid.nx = 2;
-  grid.ny = 2;
-  grid.nz = 1;
-  grid.spacing_xy_m = 1000.0f;
-  grid.spacing_z_m = 1.0f;
-  grid.u_mps = u;
-  grid.v_mps = zero;
-  grid.w_mps = zero;
+  const hal::CurrentForecastView grid = test::grid_view(u, zero, zero, 2, 2, 1, 1000.0f, 1.0f);
   static const app::AppConfig config{};
   const char* key = "7f3a9c21e4b05d6890a1b2c3d4e5f607";
   wire_seed(t, "mission_start_small", 1, buf,
