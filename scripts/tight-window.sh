@@ -13,6 +13,10 @@
 # The pairs were picked as the most winding of random far-apart pairs (route time x V over the
 # straight distance); the 35 km chart's are 4.3-4.6 km apart, within the modem's 6 km reach of the
 # leader, who waits at the point (their routes are 7.4 and 9.0 km: missions of 50-60 min).
+# Graded apart, not counted: a run cancelled after the modem delivered the request so late that
+# the route's own time from the start, less the loiter circle's radius at V, no longer fits before
+# Tr + eps (summary.json firmware.request_received_s): no path was left to fly, and the honest
+# cancel is the right answer. Each such run is listed with its times.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
@@ -28,7 +32,7 @@ while [[ $# -gt 0 ]]; do
     --build) build=$2; shift 2 ;;
     --currents) currents=1; shift ;;
     --obstacles) obstacles=1; shift ;;
-    *) sed -n '2,14p' "$0" >&2; exit 2 ;;
+    *) sed -n '2,19p' "$0" >&2; exit 2 ;;
   esac
 done
 extra=()
@@ -56,15 +60,24 @@ for p in "${pairs[@]}"; do
   echo "== $name ($map)"
   "$maptool" scenario --map "sil/data/maps/$map.pgm" --start "$start" --point "$point" \
     --tr-route-factor "$factor" --eps-s "$eps" "${extra[@]}" \
-    --link-key 7f3a9c21e4b05d6890a1b2c3d4e5f607 --out "$out/$name.json" | sed 's/^/   /'
+    --link-key 7f3a9c21e4b05d6890a1b2c3d4e5f607 --out "$out/$name.json" | tee "$out/$name.maptool.txt" | sed 's/^/   /'
   list+="${list:+,}$out/$name.json"
 done
 "$sim" campaign --scenarios "$list" --algos pso,bbo,de,fa --runs "$runs" --jobs "$jobs" --no-progress \
   --out "$out/campaign" >"$out/campaign.log" 2>&1 || { cat "$out/campaign.log" >&2; exit 3; }
-python3 - "$out/campaign" <<'EOF'
-import json, os, sys
+python3 - "$out/campaign" "$out" <<'EOF'
+import json, os, re, sys
 root = os.path.join(sys.argv[1], "runs")
-met, total, why = {}, {}, {}
+# The route's earliest arrival from the start (rdv-maptool's line), to grade a request the modem
+# delivered too late: heard + route time - loiter radius / V (the follower circles the start
+# while it waits) after Tr + eps leaves no path in time, and an honest cancel is the right answer.
+route_s, loiter_s = {}, 120.0 / 2.5
+for f in os.listdir(sys.argv[2]):
+    if f.endswith(".maptool.txt"):
+        m = re.search(r"earliest arrival ([0-9.]+) s", open(os.path.join(sys.argv[2], f)).read())
+        if m:
+            route_s[f[: -len(".maptool.txt")]] = float(m.group(1))
+met, total, why, late_heard = {}, {}, {}, {}
 for scen in sorted(os.listdir(root)):
     for algo in sorted(os.listdir(os.path.join(root, scen))):
         for run in sorted(os.listdir(os.path.join(root, scen, algo))):
@@ -72,6 +85,13 @@ for scen in sorted(os.listdir(root)):
             if not os.path.exists(p):
                 continue
             s = json.load(open(p))
+            heard = s.get("firmware", {}).get("request_received_s", -1.0)
+            if (s["outcome"] == "cancelled" and scen in route_s and heard >= 0.0 and
+                    heard + route_s[scen] - loiter_s > s["tr_abs_s"] + s["eps_s"]):
+                late_heard.setdefault(algo, []).append(
+                    f"{scen}/{run}: heard at {heard:.0f} s, route {route_s[scen]:.0f} s, Tr + eps at "
+                    f"{s['tr_abs_s'] + s['eps_s']:.0f} s: cancelled {s.get('cancel_reason', '')}")
+                continue
             for key in (algo, (scen, algo)):
                 total[key] = total.get(key, 0) + 1
                 met[key] = met.get(key, 0) + (s["outcome"] == "met")
@@ -87,4 +107,7 @@ print("| **met %** | " + " | ".join(f"{100.0 * met.get(a, 0) / max(total.get(a, 
 for a in algos:
     for w in why.get(a, []):
         print(f"  not met, {a}: {w}")
+for a in algos:
+    for w in late_heard.get(a, []):
+        print(f"  not counted (request heard too late to meet), {a}: {w}")
 EOF

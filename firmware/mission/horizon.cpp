@@ -15,9 +15,9 @@ float horizontal(const Vec3f& a, const Vec3f& b) {
 Status Horizon::configure(const HorizonConfig& c) {
   configured_ = false;
   engaged_ = has_leg_ = false;
-  const float all[] = {c.engage_length_m, c.leg_length_m,      c.advance_remaining_m, c.final_extra_m,
-                       c.box_pad_m,       c.time_allowance,    c.eps_fraction,        c.eps_min_s,
-                       c.margin_s,        c.current_sigma_mps, c.margin_gain,         c.speed_mps};
+  const float all[] = {c.engage_length_m, c.leg_length_m, c.advance_remaining_m, c.final_extra_m, c.box_pad_m,
+                       c.time_allowance,  c.eps_fraction, c.eps_min_s,           c.margin_s,      c.current_sigma_mps,
+                       c.margin_gain,     c.speed_mps,    c.keep_schedule_s};
   for (const float v : all)
     if (!finite(v)) return Status::NotFinite;
   if (!(c.leg_length_m > 0.0f) || !(c.advance_remaining_m > 0.0f) || c.advance_remaining_m >= c.leg_length_m ||
@@ -80,7 +80,11 @@ float Horizon::margin_for(float time_left_s) const {
 // time_allowance)): a path at the route's pace, not stretched to fill the slack (the slack is
 // absorbed at the point). Its eps is eps_fraction of that time, cut so the window's late end
 // stays within latest_s, but never below eps_min_s (behind: the route's pace is the best there is).
-Result<Leg> Horizon::leg_from(const Vec3f& pos, float now_s, bool advance) const {
+// Keeping the schedule (a non-urgent re-plan of the flown leg): the late end is cut to
+// keep_schedule_s after the later of the flown plan's arrival and the route's pace, and the
+// window re-centred between its early end and that (Eq. 12 stays symmetric about the problem's
+// Tr).
+Result<Leg> Horizon::leg_from(const Vec3f& pos, float now_s, bool advance, bool keep_schedule) const {
   if (!engaged_) return Status::NotReady;
   if (!finite(pos.x()) || !finite(pos.y()) || !finite(pos.z()) || !finite(now_s)) return Status::NotFinite;
   Leg leg;
@@ -114,6 +118,18 @@ Result<Leg> Horizon::leg_from(const Vec3f& pos, float now_s, bool advance) const
   leg.behind = eps < config_.eps_min_s;
   if (leg.behind) eps = config_.eps_min_s;
   leg.eps_s = eps;
+  if (keep && keep_schedule && config_.keep_schedule_s >= 0.0f && leg_.committed_end_s >= 0.0f) {
+    leg.committed_end_s = leg_.committed_end_s;
+    const float planned = leg_.committed_end_s - now_s;
+    const float pace = planned > leg.time_to_go_s ? planned : leg.time_to_go_s;
+    const float late = pace + config_.keep_schedule_s;
+    const float early = leg.time_to_go_s - leg.eps_s;
+    if (leg.time_to_go_s + leg.eps_s > late) {  // late > early: eps > 0, keep_schedule_s >= 0
+      leg.time_to_go_s = 0.5f * (early + late);
+      leg.eps_s = 0.5f * (late - early);
+      leg.kept_schedule = true;
+    }
+  }
   return leg;
 }
 

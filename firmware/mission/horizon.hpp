@@ -10,6 +10,7 @@
 // the leg arithmetic. Never: allocates, plans (the Planner does), reads the clock (time is an
 // argument) or the world.
 #pragma once
+#include <cmath>
 #include <cstdint>
 
 #include "firmware/core/math.hpp"
@@ -44,21 +45,33 @@ struct HorizonConfig {
   float current_sigma_mps = 0.1f;
   float margin_gain = 2.0f;
   float speed_mps = 2.5f;  // V (the planner's limits.speed_mps)
+  // Keeping the schedule: a re-plan of the flown leg that asks for it (leg_from's keep_schedule:
+  // the mission's non-urgent triggers, a current update, a cross-track deviation, an obstacle
+  // change that leaves the path clear) may reach the leg's end at most this much later than the
+  // flown plan does, or than the route's pace from where the vehicle is when that is later.
+  // Without it the window is re-centred on the route's time from the vehicle at every re-plan
+  // and any feasible re-plan is accepted (Fig. 3), so re-plan after re-plan can give away up to
+  // eps of the schedule each: on the tight-window set (Tr 5 % above the route) the arrival
+  // estimates of three horizon missions drifted 150-270 s late over 50 re-plans (docs/planner.md
+  // "Keeping time over hours"). Negative: off.
+  float keep_schedule_s = 10.0f;
 };
 
 // One leg: what the planner is asked for, and the bookkeeping behind it.
 struct Leg {
-  Vec3f goal_m = Vec3f::Zero();  // the leg's end: a point of the route, or the rendezvous point
-  float start_along_m = 0.0f;    // route distance where the leg starts (the vehicle's projection)
-  float end_along_m = 0.0f;      // route distance of its end
-  float route_time_s = 0.0f;     // the route's time from the vehicle to the leg's end
-  float after_s = 0.0f;          // the route's time from the leg's end to the rendezvous point
-  float margin_s = 0.0f;         // the margin kept before Tr + eps
-  float latest_s = 0.0f;         // the latest leg time (from now) that keeps the margin
-  float time_to_go_s = 0.0f;     // the leg problem's Tr
-  float eps_s = 0.0f;            // and its eps
-  bool final = false;            // ends at the rendezvous point
-  bool behind = false;           // even the route's pace does not keep the margin
+  Vec3f goal_m = Vec3f::Zero();   // the leg's end: a point of the route, or the rendezvous point
+  float start_along_m = 0.0f;     // route distance where the leg starts (the vehicle's projection)
+  float end_along_m = 0.0f;       // route distance of its end
+  float route_time_s = 0.0f;      // the route's time from the vehicle to the leg's end
+  float after_s = 0.0f;           // the route's time from the leg's end to the rendezvous point
+  float margin_s = 0.0f;          // the margin kept before Tr + eps
+  float latest_s = 0.0f;          // the latest leg time (from now) that keeps the margin
+  float time_to_go_s = 0.0f;      // the leg problem's Tr
+  float eps_s = 0.0f;             // and its eps
+  float committed_end_s = -1.0f;  // mission time the accepted plan reaches the leg's end (< 0: none)
+  bool final = false;             // ends at the rendezvous point
+  bool behind = false;            // even the route's pace does not keep the margin
+  bool kept_schedule = false;     // the window's late end was cut to the flown plan's (keep_schedule_s)
 };
 
 class Horizon {
@@ -86,12 +99,17 @@ class Horizon {
   // leg_length_m further along the route (the rendezvous point when little is left); otherwise
   // the leg being flown keeps its end (a re-plan of the same leg warm-starts from its path).
   // The problem's search volume is the leg's stretch of route, padded, inside [vol_min, vol_max].
-  Result<Leg> leg_from(const Vec3f& pos, float now_s, bool advance) const;
+  // `keep_schedule` (a re-plan of the flown leg that is not urgent): the window's late end is at
+  // most keep_schedule_s after the later of the flown plan's arrival at the leg's end and the
+  // route's pace from `pos` (HorizonConfig::keep_schedule_s).
+  Result<Leg> leg_from(const Vec3f& pos, float now_s, bool advance, bool keep_schedule = false) const;
   plan::PlanProblem problem(const Leg& leg, const Vec3f& pos, float now_s, const Vec3f& vol_min,
                             const Vec3f& vol_max) const;
-  // The leg whose plan was accepted: the one flown from now on.
-  void commit(const Leg& leg) {
+  // The leg whose plan was accepted: the one flown from now on, reaching the leg's end at
+  // mission time `arrival_s` (the plan's t0 + tf; < 0: not known).
+  void commit(const Leg& leg, float arrival_s = -1.0f) {
     leg_ = leg;
+    leg_.committed_end_s = std::isfinite(arrival_s) ? arrival_s : -1.0f;
     has_leg_ = true;
   }
   bool has_leg() const { return has_leg_; }

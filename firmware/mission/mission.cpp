@@ -90,9 +90,9 @@ void Mission::send_cancel(comms::CancelReason reason, const Vec3f& pos, float no
   comms::Cancel c;
   c.request_id = request_.request_id;
   c.reason = reason;
-  c.follower_north_m = pos.x();
-  c.follower_east_m = pos.y();
-  c.follower_depth_m = pos.z();
+  c.follower_north_m = static_cast<double>(pos.x());
+  c.follower_east_m = static_cast<double>(pos.y());
+  c.follower_depth_m = static_cast<double>(pos.z());
   outbox_.push_overwrite(comms::Message::of(c));
   emit<MissionEventType::CancelSent>(now_s, {reason});
 }
@@ -103,11 +103,11 @@ void Mission::send_proceed(const Vec3f& pos, float now_s) {
   m.request_id = request_.request_id;
   // On a leg of the horizon, the arrival is the leg's end plus the route's time after it.
   const float after_s = horizon_.engaged() && horizon_.has_leg() ? horizon_.leg().after_s : 0.0f;
-  m.planned_tf_s = p.breakdown.tf_s + after_s;
-  m.eta_s = static_cast<double>(p.t0_s) + static_cast<double>(m.planned_tf_s);
-  m.follower_north_m = pos.x();
-  m.follower_east_m = pos.y();
-  m.follower_depth_m = pos.z();
+  m.planned_tf_s = static_cast<double>(p.breakdown.tf_s + after_s);  // the sum in float, as before
+  m.eta_s = static_cast<double>(p.t0_s) + m.planned_tf_s;
+  m.follower_north_m = static_cast<double>(pos.x());
+  m.follower_east_m = static_cast<double>(pos.y());
+  m.follower_depth_m = static_cast<double>(pos.z());
   outbox_.push_overwrite(comms::Message::of(m));
   emit<MissionEventType::ProceedSent>(now_s, {static_cast<float>(m.eta_s)});
 }
@@ -178,12 +178,13 @@ plan::ReplanInputs Mission::inputs(float cross_track_m, bool feasible) const {
 
 // With the horizon engaged the episode plans a leg (mission/horizon.hpp): a new one when
 // `advance` (or none is flown yet), else the flown leg from where the vehicle is now.
-void Mission::start_plan(const Vec3f& pos, float now_s, bool warm, std::uint16_t iterations, bool advance) {
+void Mission::start_plan(const Vec3f& pos, float now_s, bool warm, std::uint16_t iterations, bool advance,
+                         bool keep_schedule) {
   const plan::WorldView w = world_view();  // the obstacle snapshot stays fixed for the episode
   pending_is_leg_ = false;
   plan::PlanProblem problem = problem_from(pos, now_s);
   if (horizon_.engaged()) {
-    const Result<Leg> leg = horizon_.leg_from(pos, now_s, advance);
+    const Result<Leg> leg = horizon_.leg_from(pos, now_s, advance, keep_schedule);
     if (leg.ok()) {
       pending_leg_ = leg.value();
       pending_is_leg_ = true;
@@ -223,7 +224,7 @@ void Mission::fly_accepted_path(float now_s) {
   const plan::Plan& p = planner_.current();
   const plan::ReplanReason reason = K == MissionEventType::PlanAccepted ? plan::ReplanReason::None : last_reason_;
   emit<K>(now_s, {p.breakdown.tf_s, p.breakdown.total, p.first_feasible_evaluation, reason});
-  if (pending_is_leg_) horizon_.commit(pending_leg_);
+  if (pending_is_leg_) horizon_.commit(pending_leg_, p.t0_s + p.breakdown.tf_s);
   follow_current_path();
   path_feasible_ = true;
   path_bound_ = plan::PathAhead{};
@@ -582,7 +583,12 @@ void Mission::replan_on_trigger(const Vec3f& pos, float now_s) {
   emit<MissionEventType::ReplanStarted>(
       now_s, {reason, last_check_collision_, last_check_obstacle_m_, path_bound_.bound, path_bound_.arrival_s});
   const bool cold = advance || transit_ == TransitMode::Retry || transit_ == TransitMode::Evade;
-  start_plan(pos, now_s, !cold, cold ? config_.plan_iterations : config_.replan_iterations, advance);
+  // On a horizon leg the triggers that leave the path safe to fly keep its schedule (the
+  // re-plan may not give the arrival away: HorizonConfig::keep_schedule_s); a predicted
+  // collision or a broken bound may need a slower path.
+  const bool keep = reason == plan::ReplanReason::CurrentUpdate || reason == plan::ReplanReason::CrossTrack ||
+                    reason == plan::ReplanReason::ObstacleChange;
+  start_plan(pos, now_s, !cold, cold ? config_.plan_iterations : config_.replan_iterations, advance, keep);
   transit_ = transit_ == TransitMode::Evade ? TransitMode::EvadeReplan : TransitMode::Replan;
 }
 

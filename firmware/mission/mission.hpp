@@ -105,7 +105,8 @@ class Mission {
   bool validate(const comms::RendezvousRequest& r, float now_s, comms::CancelReason& why) const;
   plan::PlanProblem problem_from(const Vec3f& pos, float now_s) const;
   plan::WorldView world_view();
-  void start_plan(const Vec3f& pos, float now_s, bool warm, std::uint16_t iterations, bool advance = false);
+  void start_plan(const Vec3f& pos, float now_s, bool warm, std::uint16_t iterations, bool advance = false,
+                  bool keep_schedule = false);
   bool engage_horizon(const Vec3f& pos, float now_s);
   void follow_current_path();
   template <MissionEventType K>

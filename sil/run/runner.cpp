@@ -56,8 +56,10 @@ std::string summary_json(const RunSummary& s) {
                 {"leader_distance_m", s.truth.leader_distance_m},
                 {"min_distance_in_window_m", s.truth.min_distance_in_window_m},
                 {"contacts", contacts}};
-  j["firmware"] = {
-      {"outcome", s.firmware.outcome}, {"met_time_s", s.firmware.met_time_s}, {"final_state", s.firmware.final_state}};
+  j["firmware"] = {{"outcome", s.firmware.outcome},
+                   {"met_time_s", s.firmware.met_time_s},
+                   {"final_state", s.firmware.final_state},
+                   {"request_received_s", s.firmware.request_received_s}};
   j["verdict_disagrees"] = s.verdict_disagrees;
   j["min_coast_clearance_m"] = s.min_coast_clearance_m;
   j["min_obstacle_clearance_m"] = s.min_obstacle_clearance_m;

@@ -77,6 +77,10 @@ struct RunSummary {
     std::string outcome;       // met | met_late | failsafe | cancelled | timeout: the state machine's
     double met_time_s = -1.0;  // when it declared met (its navigation estimate within the radius)
     std::string final_state;
+    // When it first heard the leader's request (-1: never): a request the modem delivers late
+    // can leave less time than the route needs, and then an honest cancel is the right answer
+    // (scripts/tight-window.sh grades such runs apart).
+    double request_received_s = -1.0;
   } firmware;
   bool verdict_disagrees = false;  // truth's met and the firmware's met differ
   double min_coast_clearance_m = 1e9;

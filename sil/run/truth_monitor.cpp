@@ -111,10 +111,14 @@ void TruthMonitor::verdict(RunSummary& sum, mission::MissionState final_state) c
   sum.water_distance_m = water_m_;
   sum.ground_distance_m = ground_m_;
   if (transit_s_ > 0.0) sum.along_track_current_mps = along_integral_m_ / transit_s_;
+  double heard_s = -1.0;
   for (const auto& e : log_.events()) {
-    if (e.value("source", "") == "follower" &&
-        e.value("type", "") == mission::to_string(mission::MissionEventType::CancelSent) && sum.cancel_reason.empty())
+    if (e.value("source", "") != "follower") continue;
+    const std::string type = e.value("type", "");
+    if (type == mission::to_string(mission::MissionEventType::CancelSent) && sum.cancel_reason.empty())
       sum.cancel_reason = e.value(mission::CancelCauseKeys::kReason.name, "");
+    if (type == mission::to_string(mission::MissionEventType::RequestReceived) && heard_s < 0.0)
+      heard_s = e.value("time_s", -1.0);
   }
   sum.tr_abs_s = rv_.tr_abs_s;
   sum.eps_s = eps_s_;
@@ -127,7 +131,7 @@ void TruthMonitor::verdict(RunSummary& sum, mission::MissionState final_state) c
   }
   const bool cancelled = !sum.cancel_reason.empty();
   sum.firmware = {firmware_claim(final_state, firmware_met_s_, rv_.tr_abs_s, eps_s_, cancelled), firmware_met_s_,
-                  mission::to_string(final_state)};
+                  mission::to_string(final_state), heard_s};
   // The verdict is truth's; the firmware's state only names how a run that did not meet ended.
   if (sum.collisions > 0)
     sum.outcome = "collision";

@@ -154,6 +154,44 @@ TEST(Horizon, AReplanKeepsTheFlownLegsEndAndAdvancesNearIt) {
   CHECK_FALSE(h.should_advance(Vec3f(19900.0f, 0.0f, 30.0f)));  // the last leg never advances
 }
 
+// A non-urgent re-plan of the flown leg may not give its schedule away (keep_schedule_s): its
+// window's late end is the flown plan's arrival at the leg's end plus 10 s, or the route's pace
+// from the vehicle plus 10 s when the vehicle has fallen behind its plan; without keep_schedule
+// (a predicted collision, a broken bound) the window is the route's time +- eps as before.
+TEST(Horizon, AReplanThatKeepsTheScheduleMayNotArriveLaterThanTheFlownPlan) {
+  Horizon h;
+  CHECK(h.configure(config()) == Status::Ok);
+  CHECK(h.start(straight(20000.0f), Vec3f(20000.0f, 0.0f, 30.0f), 10400.0f, 300.0f) == Status::Ok);
+  const Leg first = h.leg_from(Vec3f(0.0f, 0.0f, 30.0f), 0.0f, true).value();
+  h.commit(first, 1630.0f);  // the accepted plan reaches the leg's end (4 km) at t = 1630 s
+  DOUBLES_EQUAL(1630.0, h.leg().committed_end_s, 1e-3);
+  // 900 s later, 2100 m along: the route's pace is 1900 / 2.5 = 760 s, the plan's 730 s.
+  const Vec3f pos(2100.0f, 0.0f, 30.0f);
+  const Leg free = h.leg_from(pos, 900.0f, false, false).value();
+  DOUBLES_EQUAL(760.0, free.time_to_go_s, 1e-2);
+  DOUBLES_EQUAL(60.0, free.eps_s, 1e-2);  // 6 % of 760 s is below eps_min_s
+  CHECK_FALSE(free.kept_schedule);
+  const Leg kept = h.leg_from(pos, 900.0f, false, true).value();
+  CHECK_TRUE(kept.kept_schedule);
+  // Late end: max(730, 760) + 10 = 770 s; early end 760 - 60 = 700 s.
+  DOUBLES_EQUAL(770.0, kept.time_to_go_s + kept.eps_s, 1e-2);
+  DOUBLES_EQUAL(700.0, kept.time_to_go_s - kept.eps_s, 1e-2);
+  // On schedule (the plan's arrival later than the route's pace): the plan's arrival + 10 s.
+  h.commit(first, 1700.0f);
+  const Leg on = h.leg_from(pos, 900.0f, false, true).value();
+  DOUBLES_EQUAL(810.0, on.time_to_go_s + on.eps_s, 1e-2);  // 800 + 10, below 760 + 60
+  // A new leg (advance) has no flown plan to keep: the route's window.
+  const Leg next = h.leg_from(pos, 900.0f, true, true).value();
+  CHECK_FALSE(next.kept_schedule);
+  // Off (keep_schedule_s < 0): as without keep_schedule.
+  HorizonConfig off = config();
+  off.keep_schedule_s = -1.0f;
+  CHECK(h.configure(off) == Status::Ok);
+  CHECK(h.start(straight(20000.0f), Vec3f(20000.0f, 0.0f, 30.0f), 10400.0f, 300.0f) == Status::Ok);
+  h.commit(h.leg_from(Vec3f(0.0f, 0.0f, 30.0f), 0.0f, true).value(), 1630.0f);
+  CHECK_FALSE(h.leg_from(pos, 900.0f, false, true).value().kept_schedule);
+}
+
 TEST(Horizon, ProjectionDoesNotJumpBackOnARouteThatPassesNearItself) {
   // A hairpin: north 0 -> 4000 at east 0, then east 200, then back south to 0 at east 200.
   plan::Route r;
