@@ -5,6 +5,11 @@
 #include "firmware/core/fmath.hpp"
 
 namespace rdv::plan {
+namespace {
+// route_obstacle_pass_ values past the three hard passes (0, 1, 2).
+constexpr std::uint8_t kSoftPass = 3;
+constexpr std::uint8_t kCoastOnlyPass = 4;
+}  // namespace
 
 const char* to_string(PlanOutcome o) {
   switch (o) {
@@ -38,7 +43,8 @@ Status Planner::configure(const PlannerConfig& config) {
     return Status::InvalidArgument;
   if (config.route_work_per_slice == 0 || !(config.route_fraction >= 0.0f && config.route_fraction <= 1.0f) ||
       !(config.route_sigma >= 0.0f) || !(config.route_extra_margin_m >= 0.0f) ||
-      !(config.route_obstacle_extra_m >= 0.0f))
+      !(config.route_obstacle_extra_m >= 0.0f) || !(config.route_crossing_weight >= 0.0f) ||
+      !(config.route_crossing_weight < 1e6f))
     return Status::InvalidArgument;
   const Status s = basis_.init(config.control_points, config.degree, config.samples);
   if (s != Status::Ok) return s;
@@ -445,7 +451,7 @@ std::uint32_t Planner::route_slice() {
       if (start_optimizer(episode_warm_, false) != Status::Ok) end_impossible(PlanOutcome::NoFeasiblePath);
       return 1;
     }
-    if (config_.route_obstacles && route_obstacle_pass_ < 3 && world_.obstacle_count > 0) {
+    if (config_.route_obstacles && route_obstacle_pass_ < kCoastOnlyPass && world_.obstacle_count > 0) {
       RouteObstacles ob;
       ob.forecasts = world_.obstacles;
       ob.count = static_cast<std::uint32_t>(world_.obstacle_count);
@@ -455,6 +461,7 @@ std::uint32_t Planner::route_slice() {
           config_.weights.obstacle_margin_m + (route_obstacle_pass_ == 0 ? config_.route_obstacle_extra_m : 0.0f);
       ob.start_m = problem_.start_m;
       ob.inflate_nodes = route_obstacle_pass_ < 2;
+      ob.crossing_weight = route_obstacle_pass_ == kSoftPass ? config_.route_crossing_weight : 0.0f;
       ob.latest_speed_mps = config_.limits.speed_mps;  // each boundary when the vehicle can last be there
       (void)route_.avoid(ob);                          // a refusal leaves the search coast-only
     }
@@ -478,21 +485,24 @@ std::uint32_t Planner::route_slice() {
 void Planner::route_verdict() {
   const bool ready = route_.outcome() == RouteOutcome::Ready;
   const RouteArrival a = ready ? route_.arrival(problem_.start_m) : RouteArrival{};
-  // Obstacles only shape the seeds: a search they leave without a timely route is redone with
-  // the cost's obstacle margin alone (the extra margin closes passages the cost leaves open: in
-  // bench_plan --no-witness 12 of 30 first plans were "not connected" with it), then with the
-  // nodes closed within the capsules only (RouteObstacles::inflate_nodes), then without them (the
-  // grid is kept: a re-search is the times only), and only a coast-only search gives a verdict.
-  if (route_.obstacles_avoided() > 0 && (!ready || a.error != RouteError::None ||
-                                         unreachable_in_time(a.time_s, problem_.time_to_go_s + problem_.eps_s))) {
-    const bool narrower = route_obstacle_pass_ == 0 && config_.route_obstacle_extra_m > 0.0f;
-    route_obstacle_pass_ = static_cast<std::uint8_t>(narrower ? 1 : (route_obstacle_pass_ < 2 ? 2 : 3));
-    phase_ = Phase::RouteBegin;
+  const float latest_s = problem_.time_to_go_s + problem_.eps_s;
+  // The soft search's times to go include the crossing weight: its traced route's time is judged.
+  bool traced = false;
+  float arrival_s = a.time_s;
+  if (ready && a.error == RouteError::None && route_.soft_obstacles()) {
+    traced = route_.trace(problem_.start_m, route_path_) == Status::Ok;
+    if (traced) arrival_s = route_path_.time_s();
+  }
+  // Obstacles only shape the seeds: a search they leave without a timely route is redone
+  // (next_obstacle_pass()), and only a coast-only search gives a verdict.
+  if (route_.obstacles_avoided() > 0 &&
+      (!ready || a.error != RouteError::None || (route_.soft_obstacles() && !traced) ||
+       unreachable_in_time(arrival_s, latest_s))) {
+    next_obstacle_pass();
     return;
   }
   const bool not_connected = ready && a.error == RouteError::NotConnected;
-  const bool late =
-      ready && a.error == RouteError::None && unreachable_in_time(a.time_s, problem_.time_to_go_s + problem_.eps_s);
+  const bool late = ready && a.error == RouteError::None && unreachable_in_time(arrival_s, latest_s);
   if (not_connected || late) {
     const RouteConfig rc = route_.config();
     if (!route_confirming_ && rc.margin_m > rc.end_margin_m) {
@@ -511,8 +521,8 @@ void Planner::route_verdict() {
     return;
   }
   bool seeded = false;
-  if (ready && a.error == RouteError::None) route_time_s_ = a.time_s;
-  if (ready && a.error == RouteError::None && route_.trace(problem_.start_m, route_path_) == Status::Ok) {
+  if (ready && a.error == RouteError::None) route_time_s_ = arrival_s;
+  if (ready && a.error == RouteError::None && (traced || route_.trace(problem_.start_m, route_path_) == Status::Ok)) {
     if (!episode_warm_) {
       // One more control point per turn of the route, up to max_control_points.
       const std::uint32_t turns = route_path_.count > 2 ? route_path_.count - 2u : 0u;
@@ -533,6 +543,26 @@ void Planner::route_verdict() {
   }
   (void)restore_route_margin();
   if (start_optimizer(episode_warm_, seeded) != Status::Ok) end_impossible(PlanOutcome::NoFeasiblePath);
+}
+
+// The obstacle passes (issue 15; docs/planner.md "Obstacles in the route"): the cost's obstacle
+// margin alone (the extra margin closes passages the cost leaves open: in bench_plan --no-witness
+// 12 of 30 first plans were "not connected" with it), then the nodes closed within the capsules
+// only (RouteObstacles::inflate_nodes), then those capsules soft (RouteObstacles::crossing_weight:
+// the route keeps the obstacles it can), then none (the grid is kept: a re-search is the times
+// only).
+void Planner::next_obstacle_pass() {
+  std::uint8_t p = route_obstacle_pass_;
+  if (p == 0 && config_.route_obstacle_extra_m > 0.0f)
+    p = 1;
+  else if (p < 2)
+    p = 2;
+  else if (p == 2 && config_.route_crossing_weight > 0.0f)
+    p = kSoftPass;
+  else
+    p = kCoastOnlyPass;
+  route_obstacle_pass_ = p;
+  phase_ = Phase::RouteBegin;
 }
 
 // After a confirming search the route goes back to its own margin (the grid is rebuilt by the

@@ -49,9 +49,12 @@ struct PlannerConfig {
   // over [t0, t0 + Tr + eps] with its 2-sigma boundary (at the latest time the vehicle can be near
   // it) plus the cost's obstacle margin plus this. Obstacles only shape the seeds: a search they
   // make fail or late is redone with the cost's margin alone, then with the nodes closed within
-  // the capsules only, then without them, and only that one can give a verdict.
+  // the capsules only, then with those capsules soft (crossing a closed node costs
+  // route_crossing_weight times its time more: the route keeps every obstacle it can and crosses
+  // as little as it must), then without them, and only that one can give a verdict.
   bool route_obstacles = true;
   float route_obstacle_extra_m = 30.0f;
+  float route_crossing_weight = 10.0f;  // RouteObstacles::crossing_weight of the soft pass; 0: no soft pass
   // Control points from the route: control_points plus one per turn of the traced route, at most
   // this (<= cap::kMaxControlPoints). At or below control_points (the default, 7: measured, more
   // points help DE and BBO and hurt FA; docs/planner.md "Using the route") the number stays fixed.
@@ -175,6 +178,7 @@ class Planner {
   std::uint16_t seed_from_route(std::uint16_t population);
   std::uint32_t route_slice();
   void route_verdict();
+  void next_obstacle_pass();
   bool restore_route_margin();
   void end_impossible(PlanOutcome why);
   Status start_optimizer(bool warm, bool seed_route);
@@ -199,7 +203,8 @@ class Planner {
   bool route_confirming_ = false;  // the second search, at the end margin, is running
   // The obstacles in this episode's search (route_slice): 0 with route_obstacle_extra_m, 1 with the
   // cost's obstacle margin alone (the first left no timely route), 2 the same with the nodes closed
-  // within the capsules' radii only (nor did the second), 3 none (nor did the third).
+  // within the capsules' radii only (nor did the second), 3 the same capsules soft (nor did the
+  // third), 4 none (nor did the soft one).
   std::uint8_t route_obstacle_pass_ = 0;
   Fit fit_{};
   bool episode_warm_ = false;  // this episode starts from the flown path

@@ -248,6 +248,7 @@ Status RouteSearch::begin(const Vec3f& goal_m, float depth_m, const world::Coast
                           const world::CurrentField* current) {
   capsules_ = 0;
   blocked_ = 0;
+  crossing_weight_ = 0.0f;
   after_grid_ = Phase::Seed;
   heap_size_ = 0;
   labelled_ = 0;
@@ -462,18 +463,27 @@ void RouteSearch::expand() {
   const Point2 pv = rep_point(v);
   const float tv = time_[v];
   const std::uint16_t m = mask_[v];
+  // Soft obstacles: an edge's time counts (1 + w x (closed ends) / 2) times; hard: closed nodes
+  // are never entered (only the soft search settles one).
+  const bool soft = crossing_weight_ > 0.0f;
+  const std::uint8_t skip = soft ? kClosed : static_cast<std::uint8_t>(kClosed | kBlocked);
+  const float half_w = 0.5f * crossing_weight_;
+  const int v_ends = (parent_[v] & kBlocked) != 0 ? 1 : 0;
   for (int k = 0; k < 16; ++k) {
     if ((m & (1u << k)) == 0) continue;
     const std::int32_t off = static_cast<std::int32_t>(kDir[k].dr) * grid_cols_ + kDir[k].dc;
     const std::uint32_t u = static_cast<std::uint32_t>(static_cast<std::int32_t>(v) + off);
-    if ((parent_[u] & (kClosed | kBlocked)) != 0) continue;
-    const float t = leg_time_s(rep_point(u), pv);
+    if ((parent_[u] & skip) != 0) continue;
+    float t = leg_time_s(rep_point(u), pv);
     if (!(t < kInf)) continue;
+    const int ends = v_ends + ((parent_[u] & kBlocked) != 0 ? 1 : 0);
+    if (soft && ends > 0) t += t * (half_w * static_cast<float>(ends));
     const float cand = tv + t;
     if (!(cand < time_[u])) continue;
     if (!(time_[u] < kInf)) ++labelled_;
     time_[u] = cand;
-    parent_[u] = static_cast<std::uint8_t>(k ^ 8);  // from u, direction k ^ 8 leads to v
+    // From u, direction k ^ 8 leads to v; the closed-by-an-obstacle flag stays (soft search).
+    parent_[u] = static_cast<std::uint8_t>((k ^ 8) | (parent_[u] & kBlocked));
     heap_push_or_decrease(static_cast<std::uint16_t>(u));
   }
   if (heap_size_ == 0) {
@@ -499,8 +509,9 @@ Status RouteSearch::avoid(const RouteObstacles& ob) {
       outcome_ == RouteOutcome::Searching && ((phase_ == Phase::Represent && cursor_ == 0) || phase_ == Phase::Seed);
   if (!fresh || capsules_ != 0) return Status::NotReady;
   if (!finite(ob.t0_s) || !finite(ob.t1_s) || !finite(ob.margin_m) || !finite(ob.start_m.x()) ||
-      !finite(ob.start_m.y()) || !finite(ob.latest_speed_mps))
+      !finite(ob.start_m.y()) || !finite(ob.latest_speed_mps) || !finite(ob.crossing_weight))
     return Status::NotFinite;
+  if (ob.crossing_weight < 0.0f) return Status::InvalidArgument;
   const float spacing = static_cast<float>(block_) * map_cell_m_;
   const float inflate = half_longest_edge_m(block_, map_cell_m_);
   const std::uint32_t n = ob.count < cap::kMaxTracks ? ob.count : static_cast<std::uint32_t>(cap::kMaxTracks);
@@ -523,6 +534,7 @@ Status RouteSearch::avoid(const RouteObstacles& ob) {
     capsule_[capsules_++] = Capsule{a.x(), a.y(), b.x(), b.y(), r};
   }
   inflate_nodes_ = ob.inflate_nodes;
+  crossing_weight_ = capsules_ > 0 ? ob.crossing_weight : 0.0f;
   if (capsules_ > 0) {
     block_capsule_ = 0;
     block_row_ = 0xffffffffu;  // the first block_row() finds the capsule's first row

@@ -100,6 +100,13 @@ struct RouteObstacles {
   // are still tested exactly): the planner's last obstacle pass, where the inflation closed every
   // passage and the alternative is a route through the obstacles.
   bool inflate_nodes = true;
+  // 0: the closed nodes are hard (no edge into them is taken). > 0: soft, the planner's last
+  // obstacle pass, where the hard capsules left the start without a route: an edge into or out of
+  // a closed node is taken, its time counted (1 + crossing_weight x (closed ends) / 2) times, so the
+  // search connects wherever the coast does and crosses as few closed nodes as it can (at most a
+  // detour of crossing_weight times the crossing's own time is preferred to it). The traced route's
+  // times are the real ones; the search's times to go (and arrival()'s) include the weight.
+  float crossing_weight = 0.0f;
 };
 
 // The earliest arrival at the rendezvous point from one position.
@@ -157,6 +164,7 @@ class RouteSearch {
   // search was just begun; a non-finite forecast is skipped.
   Status avoid(const RouteObstacles& obstacles);
   std::uint32_t obstacles_avoided() const { return capsules_; }
+  bool soft_obstacles() const { return capsules_ > 0 && crossing_weight_ > 0.0f; }
   std::uint32_t blocked_nodes() const { return blocked_; }
   // At most max_work node operations: one grid node prepared (representative, then edge mask) or
   // one node expanded (Dijkstra), plus one for connecting the goal. Returns how many it did
@@ -269,7 +277,8 @@ class RouteSearch {
   };
   Capsule capsule_[cap::kMaxTracks] = {};
   std::uint32_t capsules_ = 0;
-  bool inflate_nodes_ = true;  // RouteObstacles::inflate_nodes of the last avoid()
+  bool inflate_nodes_ = true;     // RouteObstacles::inflate_nodes of the last avoid()
+  float crossing_weight_ = 0.0f;  // RouteObstacles::crossing_weight of the last avoid()
   std::uint32_t blocked_ = 0;
   std::uint32_t block_capsule_ = 0;
   std::uint32_t block_row_ = 0;

@@ -5,9 +5,11 @@
 // by the same time (Eq. 22) and re-sampled. Figures in docs/performance-planner.md.
 //   bench_plan [--instances 30] [--repeats 3] [--flight-s 200] [--current-dt-s 200] [--algo de]
 //              [--max-points 9] [--route-fraction 0.5] [--route-sigma 0.02] [--route-margin 30]
+//              [--crossing-weight 10]
 //              [--verbose] [--no-witness] [--no-fit] [--no-route | --ablation]   (options with a value first)
 //   --no-witness: keep every connected start/goal pair; --no-route: the paper's planner alone
 //   (PlannerConfig::route = false); --no-fit: the route's seed without the fit (route_fit = false);
+//   --crossing-weight: PlannerConfig::route_crossing_weight (0: no soft obstacle pass);
 //   --ablation: each algorithm without, then with, the route
 //   front-end in the same run, and a table of both (docs/planner.md "Using the route").
 #include <cmath>
@@ -63,7 +65,7 @@ struct Options {
   bool fit = true;  // PlannerConfig::route_fit
   // The route front-end's settings (PlannerConfig; negative / 0: the firmware default).
   int max_points = 0;
-  double route_fraction = -1.0, route_sigma = -1.0, route_margin_m = -1.0;
+  double route_fraction = -1.0, route_sigma = -1.0, route_margin_m = -1.0, crossing_weight = -1.0;
 };
 
 // One algorithm with the route front-end on or off: every instance's full plan (timed), then
@@ -85,6 +87,7 @@ Stats run_algorithm(const bench::InstanceSet& set, const Options& o, plan::Algor
     if (o.route_sigma >= 0.0) cfg.route_sigma = static_cast<float>(o.route_sigma);
     if (o.route_margin_m >= 0.0) cfg.route_extra_margin_m = static_cast<float>(o.route_margin_m);
     if (o.route_fraction >= 0.0) cfg.route_fraction = static_cast<float>(o.route_fraction);
+    if (o.crossing_weight >= 0.0) cfg.route_crossing_weight = static_cast<float>(o.crossing_weight);
     std::vector<double> ms, cpu;
     for (int r = 0; r < o.repeats; ++r) {
       bench::require_ok(g_planner.configure(cfg), "Planner::configure");
@@ -208,6 +211,8 @@ int main(int argc, char** argv) {
       o.route_sigma = std::atof(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--route-margin"))
       o.route_margin_m = std::atof(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--crossing-weight"))
+      o.crossing_weight = std::atof(argv[i + 1]);
   }
   bench::InstanceSpec spec;
   spec.count = o.n_inst;

@@ -5,7 +5,8 @@
 // single cost evaluation; an earliest arrival within the 3 % tolerance of Tr + eps is not
 // cancelled; a passage open only at the cost's margin is not called closed; a reachable point
 // gets a route, one control point more per turn, and seeded members in the initial population;
-// tracked obstacles shape the route but never give a verdict; route = false is the paper's planner
+// tracked obstacles shape the route but never give a verdict, and where no hard obstacle search
+// connects the start the soft one keeps every obstacle it can; route = false is the paper's planner
 // alone; the seed fit keeps n = 7 where the 7-point seed is clear, raises n where the route winds
 // until the seed is, bends an early seed towards Tr, and counts its evaluations in the plan's.
 #include <cmath>
@@ -263,22 +264,46 @@ TEST(PlannerRoute, TheRouteGoesRoundATrackedObstacleAndObstaclesNeverGiveAVerdic
   LONGS_EQUAL(0, g_planner.route_search().obstacles_avoided());
   LONGS_EQUAL(2, g_planner.route().count);
 
-  // A moving track that sweeps across the whole map: the obstacle-aware search does not connect
-  // the start, so it is redone without obstacles and the episode is seeded, not cancelled.
+  // A moving track that sweeps across the whole map (east 1750 m), and the static obstacle moved
+  // to a quarter of the way: no hard obstacle search connects the start, so the soft one keeps
+  // the static obstacle (the route goes round it) and crosses the sweep; the episode is seeded,
+  // not cancelled.
   c.route_obstacles = true;
   CHECK(g_planner.configure(c) == Status::Ok);
+  g_obstacles[0].position_m.y() = 0.75f * start.y() + 0.25f * goal.y();
   g_obstacles[1].position_m = Vec3f(-200.0f, 0.5f * (start.y() + goal.y()), 50.0f);
   g_obstacles[1].velocity_mps = Vec3f(40.0f, 0.0f, 0.0f);
   g_obstacles[1].radius_m = 40.0f;
   g_obstacles[1].horizon_s = 120.0f;
-  w.obstacles = &g_obstacles[1];
+  w.obstacle_count = 2;
   CHECK(g_planner.begin(problem(start, goal, 1200.0f), w, false) == Status::Ok);
   run_episode(g_planner, c);
   CHECK(g_planner.outcome() != PlanOutcome::PointUnreachable);
-  LONGS_EQUAL(0, g_planner.route_search().obstacles_avoided());  // the search that was kept
-  LONGS_EQUAL(2, g_planner.route().count);
+  LONGS_EQUAL(2, g_planner.route_search().obstacles_avoided());  // the search that was kept
+  CHECK_TRUE(g_planner.route_search().soft_obstacles());
+  const Route& r = g_planner.route();
+  CHECK(r.count >= 3);
+  for (std::uint16_t k = 0; k + 1 < r.count; ++k)
+    for (int q = 0; q <= 100; ++q) {
+      const Vec3f x = r.vertex_m[k] + (static_cast<float>(q) / 100.0f) * (r.vertex_m[k + 1] - r.vertex_m[k]);
+      const float dn = x.x() - g_obstacles[0].position_m.x(), de = x.y() - g_obstacles[0].position_m.y();
+      CHECK(std::sqrt(dn * dn + de * de) >= 60.0f + c.weights.obstacle_margin_m - 1e-2f);
+    }
+  // Its time is the traced route's (the search's times to go carry the crossing's weight).
+  DOUBLES_EQUAL(r.time_s(), g_planner.route_time_s(), 1e-3);
   CHECK(g_planner.route_seeds() > 0);
   LONGS_EQUAL(30 * 40, g_planner.optimizer().evaluations());
+  // Without the soft pass (route_crossing_weight 0) the route drops every obstacle: the straight
+  // line, through both.
+  c.route_crossing_weight = 0.0f;
+  CHECK(g_planner.configure(c) == Status::Ok);
+  CHECK(g_planner.begin(problem(start, goal, 1200.0f), w, false) == Status::Ok);
+  run_episode(g_planner, c);
+  LONGS_EQUAL(0, g_planner.route_search().obstacles_avoided());
+  LONGS_EQUAL(2, g_planner.route().count);
+  CHECK(g_planner.route_seeds() > 0);
+  c.route_crossing_weight = -1.0f;
+  CHECK(g_planner.configure(c) == Status::InvalidArgument);
 }
 
 TEST(PlannerRoute, ObstaclesThatCloseTheOnlyPassageWithTheExtraMarginAreKeptWithTheCostsMarginAlone) {

@@ -526,7 +526,7 @@ TEST(RouteSlicing, ACurrentUpdateRedoesOnlyTheTimes) {
 // --- obstacles: static discs and swept capsules ---------------------------------------------
 
 namespace {
-world::ObstacleForecast g_obs[3];
+world::ObstacleForecast g_obs[4];
 
 world::ObstacleForecast disc(float n, float e, float radius_m, float vn = 0.0f, float ve = 0.0f) {
   world::ObstacleForecast f;
@@ -724,6 +724,112 @@ TEST(RouteObstacles, AWallOfObstaclesDisconnectsAndTheSlicingDoesNotMatter) {
   LONGS_EQUAL(g_route.blocked_nodes(), g_route2.blocked_nodes());
 }
 
+namespace {
+// The length of the route within `radius_m` of the point c (sampled every 0.5 m).
+float length_inside(const Route& r, const Vec3f& c, float radius_m) {
+  float inside = 0.0f;
+  for (std::uint16_t i = 0; i + 1 < r.count; ++i) {
+    const Vec3f& p = r.vertex_m[i];
+    const Vec3f& q = r.vertex_m[i + 1];
+    const int n = static_cast<int>(dist2d(p, q) / 0.5f) + 1;
+    for (int k = 0; k < n; ++k) {
+      const Vec3f x = p + ((static_cast<float>(k) + 0.5f) / static_cast<float>(n)) * (q - p);
+      if (dist2d(x, c) < radius_m) inside += dist2d(p, q) / static_cast<float>(n);
+    }
+  }
+  return inside;
+}
+// North where the route crosses the meridian east_m (the first time), or NaN.
+float crossing_north(const Route& r, float east_m) {
+  for (std::uint16_t i = 0; i + 1 < r.count; ++i) {
+    const Vec3f& a = r.vertex_m[i];
+    const Vec3f& b = r.vertex_m[i + 1];
+    if (!(a.y() < east_m && b.y() >= east_m)) continue;
+    return a.x() + (east_m - a.y()) / (b.y() - a.y()) * (b.x() - a.x());
+  }
+  return std::numeric_limits<float>::quiet_NaN();
+}
+// A wall (east 740-770) with one gap (north 400-500: nodes 30 m from the coast at 430-470), an
+// obstacle in the gap that closes it (r 40 + 10 m, centre north 470: every node of the gap is
+// within 50 m of it), and one on the way there that can be gone round.
+void plugged_gap(RouteObstacles& o) {
+  water_everywhere(150, 150, 10.0f);
+  land(0, 74, 150, 77);
+  water(100, 74, 110, 77);
+  init_map();
+  g_obs[0] = disc(470.0f, 755.0f, 40.0f);
+  g_obs[1] = disc(822.0f, 522.0f, 40.0f);
+  o = obstacles(2, cell(30, 30));
+}
+}  // namespace
+
+TEST(RouteObstacles, SoftCapsulesConnectCrossingAsLittleAsTheyMustAndKeepTheOthers) {
+  RouteObstacles o;
+  plugged_gap(o);
+  const Vec3f start = cell(30, 30), goal = cell(30, 120);
+  configure(g_route);
+  // Hard: the plug disconnects the start.
+  CHECK(g_route.begin(goal, 50.0f, g_map, nullptr) == Status::Ok);
+  CHECK(g_route.avoid(o) == Status::Ok);
+  run_to_end(g_route);
+  CHECK_FALSE(g_route.soft_obstacles());
+  CHECK(g_route.arrival(start).error == RouteError::NotConnected);
+  // Soft: connected, through the plug where it is thinnest (the gap's southern side: a chord of
+  // 2 sqrt(50^2 - 35^2) = 71 m at the southern nodes, 99 m at the northern ones), and round the
+  // other obstacle, which it did not need to cross.
+  o.crossing_weight = 10.0f;
+  CHECK(g_route.begin(goal, 50.0f, g_map, nullptr) == Status::Ok);
+  CHECK(g_route.avoid(o) == Status::Ok);
+  run_to_end(g_route);
+  CHECK_TRUE(g_route.soft_obstacles());
+  const RouteArrival a = g_route.arrival(start);
+  CHECK(a.error == RouteError::None);
+  CHECK(g_route.trace(start, g_path) == Status::Ok);
+  check_clears_the_coast(g_path, 30.0f, 20.0f);
+  check_clears_capsule(g_path, g_obs[1].position_m, g_obs[1].position_m, 50.0f - 1e-3f);
+  const float inside = length_inside(g_path, g_obs[0].position_m, 50.0f);
+  CHECK(inside > 0.0f);
+  CHECK(inside < 80.0f);
+  CHECK(crossing_north(g_path, 755.0f) < 445.0f);
+  // The traced route's times are the real ones (still water: length / V); the search's times to
+  // go carry the weight of the crossing.
+  DOUBLES_EQUAL(g_path.length_m() / kV, g_path.time_s(), 1e-3 * g_path.time_s());
+  CHECK(a.time_s > g_path.time_s() + 10.0f * inside / kV * 0.5f);
+  // A crossing costs weight x its time: a tiny weight crosses the other obstacle too (straighter).
+  o.crossing_weight = 1e-3f;
+  CHECK(g_route.begin(goal, 50.0f, g_map, nullptr) == Status::Ok);
+  CHECK(g_route.avoid(o) == Status::Ok);
+  run_to_end(g_route);
+  CHECK(g_route.trace(start, g_path2) == Status::Ok);
+  CHECK(length_inside(g_path2, g_obs[1].position_m, 50.0f) > 0.0f);
+  CHECK(g_path2.time_s() < g_path.time_s());
+}
+
+TEST(RouteSlicing, ASoftSearchGivesTheSameBitsInAnySlices) {
+  RouteObstacles o;
+  plugged_gap(o);
+  const Vec3f start = cell(30, 30), goal = cell(30, 120);
+  o.crossing_weight = 10.0f;
+  configure(g_route);
+  g_route.invalidate_grid();
+  CHECK(g_route.begin(goal, 50.0f, g_map, nullptr) == Status::Ok);
+  CHECK(g_route.avoid(o) == Status::Ok);
+  run_to_end(g_route, 0xffffffffu);
+  CHECK(g_route.trace(start, g_path) == Status::Ok);
+  const std::uint32_t fixed[] = {1, 7, 64};
+  for (std::uint32_t s : fixed) {
+    configure(g_route2);
+    g_route2.invalidate_grid();
+    CHECK(g_route2.begin(goal, 50.0f, g_map, nullptr) == Status::Ok);
+    CHECK(g_route2.avoid(o) == Status::Ok);
+    run_to_end(g_route2, s);
+    CHECK_TRUE(same_bits(g_route, g_route2));
+    LONGS_EQUAL(g_route.blocked_nodes(), g_route2.blocked_nodes());
+    CHECK(g_route2.trace(start, g_path2) == Status::Ok);
+    CHECK_TRUE(same_route(g_path, g_path2));
+  }
+}
+
 TEST(RouteObstacles, AvoidIsRefusedOutsideAFreshSearchAndForBadInput) {
   water_everywhere(100, 100, 10.0f);
   init_map();
@@ -737,6 +843,11 @@ TEST(RouteObstacles, AvoidIsRefusedOutsideAFreshSearchAndForBadInput) {
   RouteObstacles nan = obstacles(1, start);
   nan.t1_s = std::numeric_limits<float>::quiet_NaN();
   CHECK(g_route.avoid(nan) == Status::NotFinite);
+  RouteObstacles weight = obstacles(1, start);
+  weight.crossing_weight = std::numeric_limits<float>::quiet_NaN();
+  CHECK(g_route.avoid(weight) == Status::NotFinite);
+  weight.crossing_weight = -1.0f;
+  CHECK(g_route.avoid(weight) == Status::InvalidArgument);
   g_route.step(1);
   CHECK(g_route.avoid(obstacles(1, start)) == Status::NotReady);  // the search has started
   run_to_end(g_route);
