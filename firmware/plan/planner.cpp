@@ -473,31 +473,49 @@ std::uint32_t Planner::route_slice() {
     if (route_.finished()) phase_ = Phase::RouteVerdict;
     return done;
   }
-  route_verdict();
+  if (phase_ == Phase::RouteTrace) return route_trace_slice(config_.route_work_per_slice);
+  return route_verdict();
+}
+
+// The verdict slice: the start's earliest arrival and, where the decision needs the route (a
+// soft search, judged by its traced time) or will seed from it (a timely one), the trace's first
+// route_work_per_slice - 1 operations (RouteTracer; the rest in RouteTrace slices: on the shipped
+// maps it ends in this slice). Then route_decide().
+std::uint32_t Planner::route_verdict() {
+  const bool ready = route_.outcome() == RouteOutcome::Ready;
+  route_arrival_ = ready ? route_.arrival(problem_.start_m) : RouteArrival{};
+  const bool timely = !unreachable_in_time(route_arrival_.time_s, problem_.time_to_go_s + problem_.eps_s);
+  if (ready && route_arrival_.error == RouteError::None && (route_.soft_obstacles() || timely)) {
+    (void)tracer_.begin(route_, problem_.start_m, route_path_);  // a failure ends it at once
+    phase_ = Phase::RouteTrace;
+    return 1 + route_trace_slice(config_.route_work_per_slice - 1);
+  }
+  route_decide(false);
   return 1;
 }
 
-// What the finished search says of the start. Not connected, or too late beyond the tolerance:
-// confirmed by a second search at the cost's own margin (a passage between 2 and 3 route margins
-// wide is closed to the first search and open to the optimizers) before the episode ends with
-// the verdict. Otherwise the route is traced, sets the number of control points and seeds a cold
-// population.
-void Planner::route_verdict() {
+std::uint32_t Planner::route_trace_slice(std::uint32_t max_ops) {
+  const std::uint32_t done = tracer_.step(max_ops);
+  if (tracer_.finished()) route_decide(tracer_.status() == Status::Ok);
+  return done;
+}
+
+// What the finished search (and its traced route, if `traced`) says of the start. Not connected,
+// or too late beyond the tolerance: confirmed by a second search at the cost's own margin (a
+// passage between 2 and 3 route margins wide is closed to the first search and open to the
+// optimizers) before the episode ends with the verdict. Otherwise the traced route sets the
+// number of control points and seeds a cold population.
+void Planner::route_decide(bool traced) {
   const bool ready = route_.outcome() == RouteOutcome::Ready;
-  const RouteArrival a = ready ? route_.arrival(problem_.start_m) : RouteArrival{};
+  const RouteArrival& a = route_arrival_;
   const float latest_s = problem_.time_to_go_s + problem_.eps_s;
   // The soft search's times to go include the crossing weight: its traced route's time is judged.
-  bool traced = false;
-  float arrival_s = a.time_s;
-  if (ready && a.error == RouteError::None && route_.soft_obstacles()) {
-    traced = route_.trace(problem_.start_m, route_path_) == Status::Ok;
-    if (traced) arrival_s = route_path_.time_s();
-  }
+  const bool soft = route_.soft_obstacles();
+  const float arrival_s = soft && traced ? route_path_.time_s() : a.time_s;
   // Obstacles only shape the seeds: a search they leave without a timely route is redone
   // (next_obstacle_pass()), and only a coast-only search gives a verdict.
   if (route_.obstacles_avoided() > 0 &&
-      (!ready || a.error != RouteError::None || (route_.soft_obstacles() && !traced) ||
-       unreachable_in_time(arrival_s, latest_s))) {
+      (!ready || a.error != RouteError::None || (soft && !traced) || unreachable_in_time(arrival_s, latest_s))) {
     next_obstacle_pass();
     return;
   }
@@ -522,7 +540,7 @@ void Planner::route_verdict() {
   }
   bool seeded = false;
   if (ready && a.error == RouteError::None) route_time_s_ = arrival_s;
-  if (ready && a.error == RouteError::None && (traced || route_.trace(problem_.start_m, route_path_) == Status::Ok)) {
+  if (ready && a.error == RouteError::None && traced) {
     if (!episode_warm_) {
       // One more control point per turn of the route, up to max_control_points.
       const std::uint32_t turns = route_path_.count > 2 ? route_path_.count - 2u : 0u;

@@ -106,8 +106,9 @@ class Planner {
   // `world`'s objects must outlive the episode (the route phase reads them in later slices).
   // `iterations` (0 = the configured number) sets this episode's budget: population x iterations.
   Status begin(const PlanProblem& problem, const WorldView& world, bool warm, std::uint16_t iterations = 0);
-  // One scheduler slice: in the route phase at most route_work_per_slice node operations (the
-  // route search's begin() and trace() run in their own slices), then at most
+  // One scheduler slice: in the route phase at most route_work_per_slice node or trace
+  // operations (the route search's begin() runs in its own slice; the verdict's slice starts the
+  // trace, RouteTracer, with the rest of its budget, and later slices go on with it), then at most
   // evaluations_per_slice cost evaluations. At the end of the budget the best solution is
   // accepted if feasible; outcome() then says which. Returns the evaluations (or route
   // operations) done.
@@ -149,7 +150,16 @@ class Planner {
   void clear_current() { current_.valid = false; }
 
  private:
-  enum class Phase : std::uint8_t { Idle, RouteBegin, RouteStep, RouteVerdict, RouteFit, RouteStretch, Optimize };
+  enum class Phase : std::uint8_t {
+    Idle,
+    RouteBegin,
+    RouteStep,
+    RouteVerdict,
+    RouteTrace,
+    RouteFit,
+    RouteStretch,
+    Optimize
+  };
   // The seed fit's running state (one episode).
   struct Fit {
     std::uint8_t n = 0;       // the candidate n being evaluated
@@ -177,7 +187,9 @@ class Planner {
   void shift_current_to(const Vec3f& start, Vec3f* control_out) const;
   std::uint16_t seed_from_route(std::uint16_t population);
   std::uint32_t route_slice();
-  void route_verdict();
+  std::uint32_t route_verdict();
+  std::uint32_t route_trace_slice(std::uint32_t max_ops);
+  void route_decide(bool traced);
   void next_obstacle_pass();
   bool restore_route_margin();
   void end_impossible(PlanOutcome why);
@@ -197,6 +209,8 @@ class Planner {
   Phase phase_ = Phase::Idle;
   RouteSearch route_{};
   Route route_path_{};
+  RouteTracer tracer_{};          // the trace of route_path_ (RouteTrace phase)
+  RouteArrival route_arrival_{};  // the start's arrival in the search being decided
   float route_time_s_ = 0.0f;
   bool route_confirmed_ = false;
   std::uint16_t route_seeds_ = 0;

@@ -693,57 +693,61 @@ std::uint16_t RouteSearch::heap_pop() {
 
 // --- queries ----------------------------------------------------------------------------------
 
-struct RouteSearch::Best {
-  RouteError error = RouteError::None;
-  float time_s = kInf;
-  float grid_time_s = kInf;
-  std::uint16_t node = kNoNode;
-  bool direct = false;
-};
-
 // The best way from a position to the goal: a connector to a labelled node within reach plus its
 // time to go (ties: the lower node index), or the straight line when it is clear and not slower.
-RouteSearch::Best RouteSearch::connect(const Vec3f& from_m) const {
-  Best best;
+// In steps (RouteTracer): scan_begin(), scan_block() for each of the kScanBlocks blocks within
+// reach in row-major order, scan_end().
+RouteError RouteSearch::scan_begin(const Vec3f& from_m, Scan& s) const {
+  s = Scan{};
   if (!configured_ || outcome_ != RouteOutcome::Ready) {
-    best.error = !configured_ ? RouteError::NotConfigured
-                              : (outcome_ == RouteOutcome::Failed ? error_ : RouteError::NotSearched);
-    return best;
+    s.best.error = !configured_ ? RouteError::NotConfigured
+                                : (outcome_ == RouteOutcome::Failed ? error_ : RouteError::NotSearched);
+    return s.best.error;
   }
-  std::uint32_t br = 0, bc = 0;
-  best.error = locate(from_m, br, bc);
-  if (best.error != RouteError::None) return best;
-  const Point2 p{from_m.x(), from_m.y()};
-  bool node_seen = false, labelled_seen = false;
-  for (std::int32_t dr = -kRouteReachBlocks; dr <= kRouteReachBlocks; ++dr) {
-    for (std::int32_t dc = -kRouteReachBlocks; dc <= kRouteReachBlocks; ++dc) {
-      const std::int32_t rr = static_cast<std::int32_t>(br) + dr, cc = static_cast<std::int32_t>(bc) + dc;
-      if (rr < 0 || cc < 0 || rr >= grid_rows_ || cc >= grid_cols_) continue;
-      const std::uint32_t j = static_cast<std::uint32_t>(rr) * grid_cols_ + static_cast<std::uint32_t>(cc);
-      if (rep_[j] == kNoRep || (parent_[j] & kBlocked) != 0) continue;
-      const Point2 q = rep_point(j);
-      if (!clear(p, q, end_margin_m_) || hits_obstacle(p, q)) continue;
-      node_seen = true;
-      if (!(time_[j] < kInf)) continue;
-      labelled_seen = true;
-      const float total = leg_time_s(p, q) + time_[j];
-      if (total < best.grid_time_s) {  // j runs in increasing order: a tie keeps the lower index
-        best.grid_time_s = total;
-        best.node = static_cast<std::uint16_t>(j);
-      }
-    }
+  s.best.error = locate(from_m, s.br, s.bc);
+  s.p = Point2{from_m.x(), from_m.y()};
+  return s.best.error;
+}
+
+void RouteSearch::scan_block(int k, Scan& s) const {
+  const std::int32_t dr = k / (2 * kRouteReachBlocks + 1) - kRouteReachBlocks;
+  const std::int32_t dc = k % (2 * kRouteReachBlocks + 1) - kRouteReachBlocks;
+  const std::int32_t rr = static_cast<std::int32_t>(s.br) + dr, cc = static_cast<std::int32_t>(s.bc) + dc;
+  if (rr < 0 || cc < 0 || rr >= grid_rows_ || cc >= grid_cols_) return;
+  const std::uint32_t j = static_cast<std::uint32_t>(rr) * grid_cols_ + static_cast<std::uint32_t>(cc);
+  if (rep_[j] == kNoRep || (parent_[j] & kBlocked) != 0) return;
+  const Point2 q = rep_point(j);
+  if (!clear(s.p, q, end_margin_m_) || hits_obstacle(s.p, q)) return;
+  s.node_seen = true;
+  if (!(time_[j] < kInf)) return;
+  s.labelled_seen = true;
+  const float total = leg_time_s(s.p, q) + time_[j];
+  if (total < s.best.grid_time_s) {  // j runs in increasing order: a tie keeps the lower index
+    s.best.grid_time_s = total;
+    s.best.node = static_cast<std::uint16_t>(j);
   }
-  const bool line_clear = clear(p, goal_, end_margin_m_) && !hits_obstacle(p, goal_);
-  const float line_s = line_clear ? leg_time_s(p, goal_) : kInf;
+}
+
+void RouteSearch::scan_end(Scan& s) const {
+  Best& best = s.best;
+  const bool line_clear = clear(s.p, goal_, end_margin_m_) && !hits_obstacle(s.p, goal_);
+  const float line_s = line_clear ? leg_time_s(s.p, goal_) : kInf;
   best.direct = line_s <= best.grid_time_s && line_s < kInf;
   best.time_s = best.direct ? line_s : best.grid_time_s;
   if (!(best.time_s < kInf)) {
-    if (line_clear || labelled_seen)
+    if (line_clear || s.labelled_seen)
       best.error = RouteError::Unflyable;
     else
-      best.error = node_seen ? RouteError::NotConnected : RouteError::NoNodeInReach;
+      best.error = s.node_seen ? RouteError::NotConnected : RouteError::NoNodeInReach;
   }
-  return best;
+}
+
+RouteSearch::Best RouteSearch::connect(const Vec3f& from_m) const {
+  Scan s;
+  if (scan_begin(from_m, s) != RouteError::None) return s.best;
+  for (int k = 0; k < kScanBlocks; ++k) scan_block(k, s);
+  scan_end(s);
+  return s.best;
 }
 
 RouteArrival RouteSearch::arrival(const Vec3f& from_m) const {
@@ -783,72 +787,137 @@ bool append(Route& out, float n, float e, float leg_s) {
 }
 }  // namespace
 
-// Line-of-sight shortcutting of the grid route start -> nodes -> goal (string pulling): from each
-// anchor, the route goes straight to the farthest of the next grid points (at most
-// kShortcutWindow edges on) that it sees by a clear segment without losing time against the grid
-// route between them; the first point that fails becomes the next anchor's successor. Each grid
-// point is tested at most twice. Shortcuts that touch the start or the goal need end_margin_m,
-// the others margin_m.
-RouteError RouteSearch::shortcut(const Vec3f& from_m, const Best& best, Route& out) const {
-  Point2 anchor{from_m.x(), from_m.y()};
-  float anchor_togo = best.grid_time_s;
-  bool anchor_is_start = true;
-  if (!append(out, anchor.n, anchor.e, 0.0f)) return RouteError::TooManyVertices;
-  std::uint32_t prev = best.node;  // kNoNode stands for the goal
-  std::uint32_t steps = 1;
-  std::uint32_t guard = nodes() + 1;  // a parent chain never revisits a node
-  while (prev != kNoNode && guard-- > 0) {
-    const std::uint8_t code = parent_[prev] & kParentMask;
-    const std::uint32_t cand =
-        code == kParentGoal
-            ? kNoNode
-            : static_cast<std::uint32_t>(static_cast<std::int32_t>(prev) +
-                                         static_cast<std::int32_t>(kDir[code].dr) * grid_cols_ + kDir[code].dc);
-    const Point2 q = cand == kNoNode ? goal_ : rep_point(cand);
-    const float q_togo = cand == kNoNode ? 0.0f : time_[cand];
-    const float m = (anchor_is_start || cand == kNoNode) ? end_margin_m_ : margin_m_;
-    if (steps < kShortcutWindow && clear(anchor, q, m) && !hits_obstacle(anchor, q) &&
-        leg_time_s(anchor, q) <= anchor_togo - q_togo + kShortcutSlack * anchor_togo) {
-      prev = cand;
-      ++steps;
-      continue;
-    }
-    const Point2 pp = rep_point(prev);
-    if (!append(out, pp.n, pp.e, leg_time_s(anchor, pp))) return RouteError::TooManyVertices;
-    anchor = pp;
-    anchor_togo = time_[prev];
-    anchor_is_start = false;
-    prev = cand;
-    steps = 1;
-  }
-  if (!append(out, goal_.n, goal_.e, leg_time_s(anchor, goal_))) return RouteError::TooManyVertices;
-  return RouteError::None;
+Status RouteSearch::trace(const Vec3f& from_m, Route& out) const {
+  RouteTracer t;
+  if (t.begin(*this, from_m, out) != Status::Ok) return t.status();
+  while (!t.finished()) (void)t.step(0xffffffffu);
+  return t.status();
 }
 
-Status RouteSearch::trace(const Vec3f& from_m, Route& out) const {
+// --- the trace in steps ----------------------------------------------------------------------
+
+Status RouteTracer::begin(const RouteSearch& search, const Vec3f& from_m, Route& out) {
+  search_ = &search;
+  out_ = &out;
   out.count = 0;
   out.grid_time_s = 0.0f;
-  const Best best = connect(from_m);
-  out.error = best.error;
-  if (best.error != RouteError::None) return to_status(best.error);
-  out.grid_time_s = best.grid_time_s;
-  if (best.direct) {
-    (void)append(out, from_m.x(), from_m.y(), 0.0f);
-    (void)append(out, goal_.n, goal_.e, best.time_s);
-  } else {
-    out.error = shortcut(from_m, best, out);
-    if (out.error != RouteError::None) {
-      out.count = 0;
-      return to_status(out.error);
+  from_n_ = from_m.x();
+  from_e_ = from_m.y();
+  from_z_ = from_m.z();
+  block_k_ = 0;
+  ops_ = 0;
+  phase_ = Phase::Connect;
+  const RouteError e = search.scan_begin(from_m, scan_);
+  out.error = e;
+  if (e != RouteError::None) done(e);
+  return finished() ? status_ : Status::Ok;
+}
+
+void RouteTracer::done(RouteError e) {
+  out_->error = e;
+  if (e != RouteError::None) out_->count = 0;
+  status_ = to_status(e);
+  phase_ = Phase::Done;
+}
+
+std::uint32_t RouteTracer::step(std::uint32_t max_ops) {
+  std::uint32_t n = 0;
+  while (n < max_ops && active()) {
+    switch (phase_) {
+      case Phase::Connect: connect_op(); break;
+      case Phase::Shortcut: shortcut_op(); break;
+      case Phase::Finish: finish_op(); break;
+      case Phase::Idle:
+      case Phase::Done: break;  // not reached: active()
     }
+    ++n;
   }
-  // Depth: linear in distance from the start's to the rendezvous point's.
+  ops_ += n;
+  return n;
+}
+
+// One block of the connector scan, or (after the last) the straight line and the start of the
+// route: the start's vertex, and the first grid node the shortcuts look along from.
+void RouteTracer::connect_op() {
+  const RouteSearch& rs = *search_;
+  if (block_k_ < RouteSearch::kScanBlocks) {
+    rs.scan_block(block_k_++, scan_);
+    return;
+  }
+  rs.scan_end(scan_);
+  const RouteSearch::Best& best = scan_.best;
+  if (best.error != RouteError::None) {
+    done(best.error);
+    return;
+  }
+  out_->grid_time_s = best.grid_time_s;
+  (void)append(*out_, from_n_, from_e_, 0.0f);
+  if (best.direct) {
+    phase_ = Phase::Finish;
+    return;
+  }
+  anchor_ = RouteSearch::Point2{from_n_, from_e_};
+  anchor_togo_ = best.grid_time_s;
+  anchor_is_start_ = true;
+  prev_ = best.node;  // kNoNode stands for the goal
+  steps_ = 1;
+  guard_ = rs.nodes() + 1;  // a parent chain never revisits a node
+  phase_ = prev_ != RouteSearch::kNoNode ? Phase::Shortcut : Phase::Finish;
+}
+
+// Line-of-sight shortcutting of the grid route start -> nodes -> goal (string pulling), one grid
+// point per operation: from each anchor, the route goes straight to the farthest of the next grid
+// points (at most kShortcutWindow edges on) that it sees by a clear segment without losing time
+// against the grid route between them; the first point that fails becomes the next anchor's
+// successor. Each grid point is tested at most twice. Shortcuts that touch the start or the goal
+// need end_margin_m, the others margin_m.
+void RouteTracer::shortcut_op() {
+  const RouteSearch& rs = *search_;
+  --guard_;
+  const std::uint8_t code = rs.parent_[prev_] & kParentMask;
+  const std::uint32_t cand =
+      code == kParentGoal
+          ? RouteSearch::kNoNode
+          : static_cast<std::uint32_t>(static_cast<std::int32_t>(prev_) +
+                                       static_cast<std::int32_t>(kDir[code].dr) * rs.grid_cols_ + kDir[code].dc);
+  const RouteSearch::Point2 q = cand == RouteSearch::kNoNode ? rs.goal_ : rs.rep_point(cand);
+  const float q_togo = cand == RouteSearch::kNoNode ? 0.0f : rs.time_[cand];
+  const float m = (anchor_is_start_ || cand == RouteSearch::kNoNode) ? rs.end_margin_m_ : rs.margin_m_;
+  if (steps_ < kShortcutWindow && rs.clear(anchor_, q, m) && !rs.hits_obstacle(anchor_, q) &&
+      rs.leg_time_s(anchor_, q) <= anchor_togo_ - q_togo + kShortcutSlack * anchor_togo_) {
+    prev_ = cand;
+    ++steps_;
+  } else {
+    const RouteSearch::Point2 pp = rs.rep_point(prev_);
+    if (!append(*out_, pp.n, pp.e, rs.leg_time_s(anchor_, pp))) {
+      done(RouteError::TooManyVertices);
+      return;
+    }
+    anchor_ = pp;
+    anchor_togo_ = rs.time_[prev_];
+    anchor_is_start_ = false;
+    prev_ = cand;
+    steps_ = 1;
+  }
+  if (prev_ == RouteSearch::kNoNode || guard_ == 0) phase_ = Phase::Finish;
+}
+
+// The goal's vertex, then the depths: linear in distance from the start's to the rendezvous
+// point's.
+void RouteTracer::finish_op() {
+  const RouteSearch& rs = *search_;
+  Route& out = *out_;
+  const float leg_s = scan_.best.direct ? scan_.best.time_s : rs.leg_time_s(anchor_, rs.goal_);
+  if (!append(out, rs.goal_.n, rs.goal_.e, leg_s)) {
+    done(RouteError::TooManyVertices);
+    return;
+  }
   const float total = out.s_m[out.count - 1];
   for (std::uint16_t i = 0; i < out.count; ++i) {
     const float f = total > 0.0f ? out.s_m[i] / total : 1.0f;
-    out.vertex_m[i].z() = from_m.z() + f * (goal_depth_m_ - from_m.z());
+    out.vertex_m[i].z() = from_z_ + f * (rs.goal_depth_m_ - from_z_);
   }
-  return Status::Ok;
+  done(RouteError::None);
 }
 
 float RouteSearch::node_time_s(std::uint32_t i) const {

@@ -13,7 +13,7 @@
 // Use: configure() once; begin(goal, ...) per rendezvous point or current update; optionally
 // avoid(obstacles, ...) right after begin(); step() in scheduler slices until finished(); then
 // arrival() and trace() from any position, as often as wanted (they read the finished search and
-// do not change it).
+// do not change it); RouteTracer is trace() in scheduler slices.
 #pragma once
 #include <cstdint>
 
@@ -139,6 +139,11 @@ struct Route {
   Result<float> time_at_distance(float s_m) const;
 };
 
+class RouteTracer;
+
+// Connectors reach the nodes of the blocks within this many blocks of a point's own block.
+inline constexpr int kRouteReachBlocks = 2;
+
 class RouteSearch {
  public:
   static constexpr std::uint16_t kNoNode = 0xffffu;
@@ -180,7 +185,8 @@ class RouteSearch {
   // clear and faster.
   RouteArrival arrival(const Vec3f& from_m) const;
   // The route from `from_m` into `out` (out.error says why there is none; the Status is
-  // to_status(out.error)). Work: O(grid route length) segment tests.
+  // to_status(out.error)). Work: O(grid route length) segment tests, in one call: RouteTracer
+  // does the same in bounded slices (the same bits).
   Status trace(const Vec3f& from_m, Route& out) const;
 
   // The segment test of the route (and of the cost): a-b clears the coast by margin_m when
@@ -206,11 +212,27 @@ class RouteSearch {
   Result<Vec3f> node_point(std::uint32_t i) const;
 
  private:
+  friend class RouteTracer;
   enum class Phase : std::uint8_t { Idle, Represent, Link, Block, Seed, Expand, Done };
   struct Point2 {
     float n, e;
   };
-  struct Best;  // a connection from a position to the goal (route.cpp)
+  // A connection from a position to the goal: a labelled node within reach, or the line.
+  struct Best {
+    RouteError error = RouteError::None;
+    float time_s = __builtin_huge_valf();
+    float grid_time_s = __builtin_huge_valf();
+    std::uint16_t node = kNoNode;
+    bool direct = false;
+  };
+  // connect() in steps (RouteTracer): the blocks within reach one by one, then the line.
+  struct Scan {
+    Best best;
+    Point2 p{0.0f, 0.0f};
+    std::uint32_t br = 0, bc = 0;
+    bool node_seen = false, labelled_seen = false;
+  };
+  static constexpr int kScanBlocks = (2 * kRouteReachBlocks + 1) * (2 * kRouteReachBlocks + 1);
 
   static constexpr std::size_t kN = cap::kRouteMaxNodes;
 
@@ -226,7 +248,9 @@ class RouteSearch {
   bool clear(Point2 a, Point2 b, float margin_m) const;
   RouteError locate(const Vec3f& p, std::uint32_t& block_row, std::uint32_t& block_col) const;
   Best connect(const Vec3f& from_m) const;
-  RouteError shortcut(const Vec3f& from_m, const Best& best, Route& out) const;
+  RouteError scan_begin(const Vec3f& from_m, Scan& s) const;
+  void scan_block(int k, Scan& s) const;
+  void scan_end(Scan& s) const;
   bool less(std::uint16_t a, std::uint16_t b) const;
   void heap_push_or_decrease(std::uint16_t id);
   std::uint16_t heap_pop();
@@ -296,7 +320,49 @@ class RouteSearch {
   std::uint16_t heap_pos_[kN] = {};
 };
 
-// Connectors reach the nodes of the blocks within this many blocks of a point's own block.
-inline constexpr int kRouteReachBlocks = 2;
+// RouteSearch::trace() as a resumable operation (issue 15 item 1: the front-end sliced like the
+// optimizers; docs/planner.md "Search, slices, determinism"): begin(), then step(max_ops) in
+// scheduler slices until finished(). One operation is one connector tested (25, the blocks within
+// reach), the straight line (1), one shortcut candidate (at most one segment test of up to
+// kShortcutWindow grid edges, the capsule tests and a leg time; the grid route's length of them)
+// or the end (the goal's vertex and the depths, 1). Any sequence of slice sizes gives the bits
+// of trace(), which is this in one call.
+// Owns: the trace's cursor (104 bytes on the host). Never: allocates, changes the search, or does more
+// than max_ops operations per step. The search and `out` must outlive the trace and the search
+// must not be begun again during it.
+class RouteTracer {
+ public:
+  // Starts tracing the route from from_m into out (cleared). Not Ok: finished at once with that
+  // status (out.error says why; a search not finished is NotReady).
+  Status begin(const RouteSearch& search, const Vec3f& from_m, Route& out);
+  // At most max_ops operations; returns how many it did (0 when finished or never begun).
+  std::uint32_t step(std::uint32_t max_ops);
+  bool finished() const { return phase_ == Phase::Done; }
+  bool active() const { return phase_ != Phase::Idle && phase_ != Phase::Done; }
+  // Ok when the route is in `out`; to_status(out.error) otherwise; NotReady before finished().
+  Status status() const { return finished() ? status_ : Status::NotReady; }
+  std::uint32_t ops() const { return ops_; }  // operations since begin()
+
+ private:
+  enum class Phase : std::uint8_t { Idle, Connect, Shortcut, Finish, Done };
+  void connect_op();
+  void shortcut_op();
+  void finish_op();
+  void done(RouteError e);
+
+  const RouteSearch* search_ = nullptr;
+  Route* out_ = nullptr;
+  float from_n_ = 0.0f, from_e_ = 0.0f, from_z_ = 0.0f;
+  RouteSearch::Scan scan_{};
+  int block_k_ = 0;  // next block of the connector scan
+  // The shortcut's state: the anchor and its time to go, the grid point last seen from it.
+  RouteSearch::Point2 anchor_{0.0f, 0.0f};
+  float anchor_togo_ = 0.0f;
+  bool anchor_is_start_ = false;
+  std::uint32_t prev_ = 0, steps_ = 0, guard_ = 0;
+  Phase phase_ = Phase::Idle;
+  Status status_ = Status::NotReady;
+  std::uint32_t ops_ = 0;
+};
 
 }  // namespace rdv::plan

@@ -146,6 +146,22 @@ void bench_map(const std::string& name, int runs) {
     const double arrival_ns = median_cpu_ns(runs, [&] { arr = g_route.arrival(start); });
     Status st = Status::Ok;
     const double trace_ns = median_cpu_ns(runs, [&] { st = g_route.trace(start, g_path); });
+    // The same trace one operation per step (RouteTracer): its operations and the longest one.
+    std::uint32_t trace_ops = 0;
+    std::vector<double> longest_ns;
+    for (int r = 0; r < runs; ++r) {
+      plan::RouteTracer t;
+      double longest = 0.0;
+      if (t.begin(g_route, start, g_path) == Status::Ok)
+        while (!t.finished()) {
+          const bench::Stopwatch sw;
+          (void)t.step(1);
+          longest = std::max(longest, sw.cpu_ns());
+        }
+      trace_ops = t.ops();
+      longest_ns.push_back(longest);
+    }
+    const double longest_op_ns = bench::median(longest_ns);
     if (arr.error != plan::RouteError::None || st != Status::Ok) {
       std::printf("  %s: no route: %s\n", current ? "vortices" : "still", plan::to_string(arr.error));
       continue;
@@ -158,6 +174,8 @@ void bench_map(const std::string& name, int runs) {
         "           cold search %.1f ms, re-search %.1f ms (%.2f M expansions/s), arrival %.1f us, trace %.1f us\n",
         cold_ns * 1e-6, warm_ns * 1e-6, g_route.expansions() / (warm_ns * 1e-9) * 1e-6, arrival_ns * 1e-3,
         trace_ns * 1e-3);
+    std::printf("           trace in steps of one operation: %u operations, the longest %.1f us\n", trace_ops,
+                longest_op_ns * 1e-3);
     std::printf(
         "           route %.0f m, %u vertices; earliest arrival %.0f s (grid %.0f s, traced %.0f s, %+.2f %%)\n",
         g_path.length_m(), g_path.count, arr.time_s, arr.grid_time_s, g_path.time_s(),

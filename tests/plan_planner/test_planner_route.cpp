@@ -389,6 +389,39 @@ TEST(PlannerRoute, AWindingRouteRaisesThePointsUntilTheSeedIsClearAndTheSeedIsFe
   CHECK(g_planner.last_candidate().first_feasible_evaluation != 1);
 }
 
+namespace {
+Route g_route_ref;  // 5 KB: static
+}  // namespace
+
+TEST(PlannerRoute, TheTraceRunsInSlicesOfTheRouteBudgetAndGivesTheSameRouteAndPlan) {
+  serpentine();
+  PlannerConfig c = config();
+  CHECK(g_planner.configure(c) == Status::Ok);
+  const Vec3f start(north_of_row(320), east_of_col(30), 50.0f), goal(north_of_row(30), east_of_col(30), 50.0f);
+  CHECK(g_planner.begin(problem(start, goal, 2800.0f, 300.0f), map_view(), false) == Status::Ok);
+  run_episode(g_planner, c);
+  g_route_ref = g_planner.route();
+  const Plan ref = g_planner.last_candidate();
+  CHECK(g_route_ref.count >= 5);
+  // Three route operations (and evaluations) per slice: the trace (27 operations and more) spans
+  // slices of its own, each within the budget (run_episode checks every slice).
+  c.route_work_per_slice = 3;
+  c.evaluations_per_slice = 3;
+  CHECK(g_planner.configure(c) == Status::Ok);
+  CHECK(g_planner.begin(problem(start, goal, 2800.0f, 300.0f), map_view(), false) == Status::Ok);
+  run_episode(g_planner, c);
+  const Route& r = g_planner.route();
+  LONGS_EQUAL(g_route_ref.count, r.count);
+  CHECK(std::memcmp(g_route_ref.vertex_m, r.vertex_m, sizeof(Vec3f) * r.count) == 0);
+  CHECK(std::memcmp(g_route_ref.t_s, r.t_s, sizeof(float) * r.count) == 0);
+  const Plan& p = g_planner.last_candidate();
+  CHECK(g_planner.outcome() == PlanOutcome::Feasible);
+  CHECK(p.breakdown.feasible == ref.breakdown.feasible);
+  CHECK(std::memcmp(&p.breakdown.total, &ref.breakdown.total, sizeof(float)) == 0);
+  LONGS_EQUAL(ref.control_count, p.control_count);
+  CHECK(std::memcmp(p.control_m, ref.control_m, sizeof(Vec3f) * p.control_count) == 0);
+}
+
 TEST(PlannerRoute, AnEarlySeedIsBentTowardsTrInBoundedSlices) {
   water_everywhere();
   init_map();

@@ -472,6 +472,7 @@ TEST(RouteSlicing, AnySequenceOfSliceSizesGivesTheSameBits) {
   islands_and_eddies();
   const Vec3f goal = cell(108, 108);
   configure(g_route);
+  g_route.invalidate_grid();  // another test may have left this map's grid prepared
   CHECK(g_route.begin(goal, 50.0f, g_map, &g_current) == Status::Ok);
   const std::uint64_t work = run_to_end(g_route, 0xffffffffu);
   CHECK(g_route.outcome() == RouteOutcome::Ready);
@@ -504,6 +505,99 @@ TEST(RouteSlicing, AnySequenceOfSliceSizesGivesTheSameBits) {
   CHECK_TRUE(same_bits(g_route, g_route2));
   CHECK(g_route2.trace(cell(8, 8), g_path2) == Status::Ok);
   CHECK_TRUE(same_route(g_path, g_path2));
+}
+
+namespace {
+void plugged_gap(RouteObstacles& o);  // below, with the obstacle tests
+// Traces from `from` with a RouteTracer in steps of at most `budget` operations, each step within
+// it; returns the operations.
+std::uint32_t trace_in_steps(const RouteSearch& rs, const Vec3f& from, Route& out, std::uint32_t budget) {
+  RouteTracer t;
+  CHECK_FALSE(t.finished());
+  LONGS_EQUAL(0, t.step(budget));  // never begun: nothing to do
+  if (t.begin(rs, from, out) != Status::Ok) {
+    CHECK_TRUE(t.finished());
+    return t.ops();
+  }
+  std::uint32_t ops = 0, steps = 0;
+  while (!t.finished()) {
+    const std::uint32_t done = t.step(budget);
+    CHECK(done <= budget);
+    CHECK(done > 0);
+    ops += done;
+    ++steps;
+  }
+  LONGS_EQUAL(ops, t.ops());
+  if (budget == 1) LONGS_EQUAL(ops, steps);
+  LONGS_EQUAL(0, t.step(budget));  // finished: nothing more
+  return ops;
+}
+bool same_trace(const Route& a, const Route& b) {
+  if (!same_route(a, b) || a.error != b.error) return false;
+  if (std::memcmp(&a.grid_time_s, &b.grid_time_s, sizeof(float)) != 0) return false;
+  for (std::uint16_t i = 0; i < a.count; ++i)
+    if (std::memcmp(&a.s_m[i], &b.s_m[i], sizeof(float)) != 0) return false;
+  return true;
+}
+}  // namespace
+
+TEST(RouteSlicing, TheTraceInAnySlicesGivesTheBitsOfOneCallAndNoStepExceedsItsBudget) {
+  islands_and_eddies();
+  const Vec3f goal = cell(108, 108);
+  configure(g_route);
+  search(g_route, goal, &g_current);
+  // Several starts: far (winding routes) and on land or outside (errors).
+  const Vec3f starts[] = {cell(8, 8), cell(8, 100), cell(60, 20), cell(104, 104), Vec3f(-1.0f, 5.0f, 0.0f)};
+  const std::uint32_t budgets[] = {1, 2, 7, 26, 27, 64, 0xffffffffu};
+  int winding = 0;
+  for (const Vec3f& from : starts) {
+    const Status whole = g_route.trace(from, g_path);
+    std::uint32_t ops_first = 0;
+    for (std::uint32_t b : budgets) {
+      g_path2.count = 7;  // stale content must not matter
+      const std::uint32_t ops = trace_in_steps(g_route, from, g_path2, b);
+      CHECK_TRUE(same_trace(g_path, g_path2));
+      if (b == budgets[0]) ops_first = ops;
+      LONGS_EQUAL(ops_first, ops);
+    }
+    if (whole != Status::Ok) continue;
+    // Operations: the 25 connectors, the line, one per shortcut candidate (at least one per
+    // interior vertex), the end.
+    CHECK(g_path.count > 2);
+    ++winding;
+    CHECK(ops_first >= 27u + g_path.count - 2u);
+  }
+  CHECK(winding >= 2);
+  // With obstacles (the capsule tests of the shortcuts) and soft capsules; and a straight line.
+  RouteObstacles o;
+  plugged_gap(o);
+  o.crossing_weight = 10.0f;
+  const Vec3f start = cell(30, 30);
+  CHECK(g_route.begin(cell(30, 120), 50.0f, g_map, nullptr) == Status::Ok);
+  CHECK(g_route.avoid(o) == Status::Ok);
+  run_to_end(g_route);
+  CHECK(g_route.trace(start, g_path) == Status::Ok);
+  CHECK(g_path.count > 3);
+  for (std::uint32_t b : budgets) {
+    trace_in_steps(g_route, start, g_path2, b);
+    CHECK_TRUE(same_trace(g_path, g_path2));
+  }
+  CHECK(g_route.begin(cell(30, 60), 50.0f, g_map, nullptr) == Status::Ok);
+  run_to_end(g_route);
+  CHECK(g_route.trace(start, g_path) == Status::Ok);
+  LONGS_EQUAL(2, g_path.count);
+  for (std::uint32_t b : budgets) {
+    LONGS_EQUAL(27, trace_in_steps(g_route, start, g_path2, b));
+    CHECK_TRUE(same_trace(g_path, g_path2));
+  }
+  // Before the search has finished: NotReady at once, as trace().
+  CHECK(g_route.begin(cell(30, 120), 50.0f, g_map, nullptr) == Status::Ok);
+  RouteTracer t;
+  CHECK(t.begin(g_route, start, g_path2) == Status::NotReady);
+  CHECK_TRUE(t.finished());
+  CHECK(t.status() == Status::NotReady);
+  CHECK(g_path2.error == RouteError::NotSearched);
+  LONGS_EQUAL(0, g_path2.count);
 }
 
 TEST(RouteSlicing, ACurrentUpdateRedoesOnlyTheTimes) {
