@@ -3,7 +3,8 @@
 // Lamb-vortex current (50 vortices, peak 1 m/s, radii scaled with the cell size) sampled on the
 // default forecast grid: block factor, nodes, CPU times (median of --runs, CLOCK_THREAD_CPUTIME_ID)
 // of the cold search (grid preparation included), of the re-search on the prepared grid, of one
-// arrival query and one trace, expansions per second, route length and vertices, earliest
+// arrival query and one trace, the trace in steps of one operation (RouteTracer: its operations and
+// the longest one), expansions per second, route length and vertices, earliest
 // arrival, memory. Then the grid bias: open water (straight and every angle) and a round island
 // whose any-angle shortest path is known in closed form. Figures in docs/planner.md.
 //   bench_route [--runs 15] [--map NAME]... [--bias-only]
