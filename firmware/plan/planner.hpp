@@ -49,9 +49,12 @@ struct PlannerConfig {
   // over [t0, t0 + Tr + eps] with its 2-sigma boundary (at the latest time the vehicle can be near
   // it) plus the cost's obstacle margin plus this. Obstacles only shape the seeds: a search they
   // make fail or late is redone with the cost's margin alone, then with the nodes closed within
-  // the capsules only, then without them, and only that one can give a verdict.
+  // the capsules only, then with those capsules soft (crossing a closed node costs
+  // route_crossing_weight times its time more: the route keeps every obstacle it can and crosses
+  // as little as it must), then without them, and only that one can give a verdict.
   bool route_obstacles = true;
   float route_obstacle_extra_m = 30.0f;
+  float route_crossing_weight = 10.0f;  // RouteObstacles::crossing_weight of the soft pass; 0: no soft pass
   // Control points from the route: control_points plus one per turn of the traced route, at most
   // this (<= cap::kMaxControlPoints). At or below control_points (the default, 7: measured, more
   // points help DE and BBO and hurt FA; docs/planner.md "Using the route") the number stays fixed.
@@ -103,8 +106,9 @@ class Planner {
   // `world`'s objects must outlive the episode (the route phase reads them in later slices).
   // `iterations` (0 = the configured number) sets this episode's budget: population x iterations.
   Status begin(const PlanProblem& problem, const WorldView& world, bool warm, std::uint16_t iterations = 0);
-  // One scheduler slice: in the route phase at most route_work_per_slice node operations (the
-  // route search's begin() and trace() run in their own slices), then at most
+  // One scheduler slice: in the route phase at most route_work_per_slice node or trace
+  // operations (the route search's begin() runs in its own slice; the verdict's slice starts the
+  // trace, RouteTracer, with the rest of its budget, and later slices go on with it), then at most
   // evaluations_per_slice cost evaluations. At the end of the budget the best solution is
   // accepted if feasible; outcome() then says which. Returns the evaluations (or route
   // operations) done.
@@ -146,7 +150,16 @@ class Planner {
   void clear_current() { current_.valid = false; }
 
  private:
-  enum class Phase : std::uint8_t { Idle, RouteBegin, RouteStep, RouteVerdict, RouteFit, RouteStretch, Optimize };
+  enum class Phase : std::uint8_t {
+    Idle,
+    RouteBegin,
+    RouteStep,
+    RouteVerdict,
+    RouteTrace,
+    RouteFit,
+    RouteStretch,
+    Optimize
+  };
   // The seed fit's running state (one episode).
   struct Fit {
     std::uint8_t n = 0;       // the candidate n being evaluated
@@ -174,7 +187,10 @@ class Planner {
   void shift_current_to(const Vec3f& start, Vec3f* control_out) const;
   std::uint16_t seed_from_route(std::uint16_t population);
   std::uint32_t route_slice();
-  void route_verdict();
+  std::uint32_t route_verdict();
+  std::uint32_t route_trace_slice(std::uint32_t max_ops);
+  void route_decide(bool traced);
+  void next_obstacle_pass();
   bool restore_route_margin();
   void end_impossible(PlanOutcome why);
   Status start_optimizer(bool warm, bool seed_route);
@@ -193,13 +209,16 @@ class Planner {
   Phase phase_ = Phase::Idle;
   RouteSearch route_{};
   Route route_path_{};
+  RouteTracer tracer_{};          // the trace of route_path_ (RouteTrace phase)
+  RouteArrival route_arrival_{};  // the start's arrival in the search being decided
   float route_time_s_ = 0.0f;
   bool route_confirmed_ = false;
   std::uint16_t route_seeds_ = 0;
   bool route_confirming_ = false;  // the second search, at the end margin, is running
   // The obstacles in this episode's search (route_slice): 0 with route_obstacle_extra_m, 1 with the
   // cost's obstacle margin alone (the first left no timely route), 2 the same with the nodes closed
-  // within the capsules' radii only (nor did the second), 3 none (nor did the third).
+  // within the capsules' radii only (nor did the second), 3 the same capsules soft (nor did the
+  // third), 4 none (nor did the soft one).
   std::uint8_t route_obstacle_pass_ = 0;
   Fit fit_{};
   bool episode_warm_ = false;  // this episode starts from the flown path

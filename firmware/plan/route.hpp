@@ -13,7 +13,7 @@
 // Use: configure() once; begin(goal, ...) per rendezvous point or current update; optionally
 // avoid(obstacles, ...) right after begin(); step() in scheduler slices until finished(); then
 // arrival() and trace() from any position, as often as wanted (they read the finished search and
-// do not change it).
+// do not change it); RouteTracer is trace() in scheduler slices.
 #pragma once
 #include <cstdint>
 
@@ -100,6 +100,13 @@ struct RouteObstacles {
   // are still tested exactly): the planner's last obstacle pass, where the inflation closed every
   // passage and the alternative is a route through the obstacles.
   bool inflate_nodes = true;
+  // 0: the closed nodes are hard (no edge into them is taken). > 0: soft, the planner's last
+  // obstacle pass, where the hard capsules left the start without a route: an edge into or out of
+  // a closed node is taken, its time counted (1 + crossing_weight x (closed ends) / 2) times, so the
+  // search connects wherever the coast does and crosses as few closed nodes as it can (at most a
+  // detour of crossing_weight times the crossing's own time is preferred to it). The traced route's
+  // times are the real ones; the search's times to go (and arrival()'s) include the weight.
+  float crossing_weight = 0.0f;
 };
 
 // The earliest arrival at the rendezvous point from one position.
@@ -132,6 +139,11 @@ struct Route {
   Result<float> time_at_distance(float s_m) const;
 };
 
+class RouteTracer;
+
+// Connectors reach the nodes of the blocks within this many blocks of a point's own block.
+inline constexpr int kRouteReachBlocks = 2;
+
 class RouteSearch {
  public:
   static constexpr std::uint16_t kNoNode = 0xffffu;
@@ -157,6 +169,7 @@ class RouteSearch {
   // search was just begun; a non-finite forecast is skipped.
   Status avoid(const RouteObstacles& obstacles);
   std::uint32_t obstacles_avoided() const { return capsules_; }
+  bool soft_obstacles() const { return capsules_ > 0 && crossing_weight_ > 0.0f; }
   std::uint32_t blocked_nodes() const { return blocked_; }
   // At most max_work node operations: one grid node prepared (representative, then edge mask) or
   // one node expanded (Dijkstra), plus one for connecting the goal. Returns how many it did
@@ -172,7 +185,8 @@ class RouteSearch {
   // clear and faster.
   RouteArrival arrival(const Vec3f& from_m) const;
   // The route from `from_m` into `out` (out.error says why there is none; the Status is
-  // to_status(out.error)). Work: O(grid route length) segment tests.
+  // to_status(out.error)). Work: O(grid route length) segment tests, in one call: RouteTracer
+  // does the same in bounded slices (the same bits).
   Status trace(const Vec3f& from_m, Route& out) const;
 
   // The segment test of the route (and of the cost): a-b clears the coast by margin_m when
@@ -198,11 +212,27 @@ class RouteSearch {
   Result<Vec3f> node_point(std::uint32_t i) const;
 
  private:
+  friend class RouteTracer;
   enum class Phase : std::uint8_t { Idle, Represent, Link, Block, Seed, Expand, Done };
   struct Point2 {
     float n, e;
   };
-  struct Best;  // a connection from a position to the goal (route.cpp)
+  // A connection from a position to the goal: a labelled node within reach, or the line.
+  struct Best {
+    RouteError error = RouteError::None;
+    float time_s = __builtin_huge_valf();
+    float grid_time_s = __builtin_huge_valf();
+    std::uint16_t node = kNoNode;
+    bool direct = false;
+  };
+  // connect() in steps (RouteTracer): the blocks within reach one by one, then the line.
+  struct Scan {
+    Best best;
+    Point2 p{0.0f, 0.0f};
+    std::uint32_t br = 0, bc = 0;
+    bool node_seen = false, labelled_seen = false;
+  };
+  static constexpr int kScanBlocks = (2 * kRouteReachBlocks + 1) * (2 * kRouteReachBlocks + 1);
 
   static constexpr std::size_t kN = cap::kRouteMaxNodes;
 
@@ -218,7 +248,9 @@ class RouteSearch {
   bool clear(Point2 a, Point2 b, float margin_m) const;
   RouteError locate(const Vec3f& p, std::uint32_t& block_row, std::uint32_t& block_col) const;
   Best connect(const Vec3f& from_m) const;
-  RouteError shortcut(const Vec3f& from_m, const Best& best, Route& out) const;
+  RouteError scan_begin(const Vec3f& from_m, Scan& s) const;
+  void scan_block(int k, Scan& s) const;
+  void scan_end(Scan& s) const;
   bool less(std::uint16_t a, std::uint16_t b) const;
   void heap_push_or_decrease(std::uint16_t id);
   std::uint16_t heap_pop();
@@ -269,7 +301,8 @@ class RouteSearch {
   };
   Capsule capsule_[cap::kMaxTracks] = {};
   std::uint32_t capsules_ = 0;
-  bool inflate_nodes_ = true;  // RouteObstacles::inflate_nodes of the last avoid()
+  bool inflate_nodes_ = true;     // RouteObstacles::inflate_nodes of the last avoid()
+  float crossing_weight_ = 0.0f;  // RouteObstacles::crossing_weight of the last avoid()
   std::uint32_t blocked_ = 0;
   std::uint32_t block_capsule_ = 0;
   std::uint32_t block_row_ = 0;
@@ -287,7 +320,49 @@ class RouteSearch {
   std::uint16_t heap_pos_[kN] = {};
 };
 
-// Connectors reach the nodes of the blocks within this many blocks of a point's own block.
-inline constexpr int kRouteReachBlocks = 2;
+// RouteSearch::trace() as a resumable operation (issue 15 item 1: the front-end sliced like the
+// optimizers; docs/planner.md "Search, slices, determinism"): begin(), then step(max_ops) in
+// scheduler slices until finished(). One operation is one connector tested (25, the blocks within
+// reach), the straight line (1), one shortcut candidate (at most one segment test of up to
+// kShortcutWindow grid edges, the capsule tests and a leg time; the grid route's length of them)
+// or the end (the goal's vertex and the depths, 1). Any sequence of slice sizes gives the bits
+// of trace(), which is this in one call.
+// Owns: the trace's cursor (104 bytes on the host). Never: allocates, changes the search, or does more
+// than max_ops operations per step. The search and `out` must outlive the trace and the search
+// must not be begun again during it.
+class RouteTracer {
+ public:
+  // Starts tracing the route from from_m into out (cleared). Not Ok: finished at once with that
+  // status (out.error says why; a search not finished is NotReady).
+  Status begin(const RouteSearch& search, const Vec3f& from_m, Route& out);
+  // At most max_ops operations; returns how many it did (0 when finished or never begun).
+  std::uint32_t step(std::uint32_t max_ops);
+  bool finished() const { return phase_ == Phase::Done; }
+  bool active() const { return phase_ != Phase::Idle && phase_ != Phase::Done; }
+  // Ok when the route is in `out`; to_status(out.error) otherwise; NotReady before finished().
+  Status status() const { return finished() ? status_ : Status::NotReady; }
+  std::uint32_t ops() const { return ops_; }  // operations since begin()
+
+ private:
+  enum class Phase : std::uint8_t { Idle, Connect, Shortcut, Finish, Done };
+  void connect_op();
+  void shortcut_op();
+  void finish_op();
+  void done(RouteError e);
+
+  const RouteSearch* search_ = nullptr;
+  Route* out_ = nullptr;
+  float from_n_ = 0.0f, from_e_ = 0.0f, from_z_ = 0.0f;
+  RouteSearch::Scan scan_{};
+  int block_k_ = 0;  // next block of the connector scan
+  // The shortcut's state: the anchor and its time to go, the grid point last seen from it.
+  RouteSearch::Point2 anchor_{0.0f, 0.0f};
+  float anchor_togo_ = 0.0f;
+  bool anchor_is_start_ = false;
+  std::uint32_t prev_ = 0, steps_ = 0, guard_ = 0;
+  Phase phase_ = Phase::Idle;
+  Status status_ = Status::NotReady;
+  std::uint32_t ops_ = 0;
+};
 
 }  // namespace rdv::plan

@@ -472,6 +472,7 @@ TEST(RouteSlicing, AnySequenceOfSliceSizesGivesTheSameBits) {
   islands_and_eddies();
   const Vec3f goal = cell(108, 108);
   configure(g_route);
+  g_route.invalidate_grid();  // another test may have left this map's grid prepared
   CHECK(g_route.begin(goal, 50.0f, g_map, &g_current) == Status::Ok);
   const std::uint64_t work = run_to_end(g_route, 0xffffffffu);
   CHECK(g_route.outcome() == RouteOutcome::Ready);
@@ -506,6 +507,99 @@ TEST(RouteSlicing, AnySequenceOfSliceSizesGivesTheSameBits) {
   CHECK_TRUE(same_route(g_path, g_path2));
 }
 
+namespace {
+void plugged_gap(RouteObstacles& o);  // below, with the obstacle tests
+// Traces from `from` with a RouteTracer in steps of at most `budget` operations, each step within
+// it; returns the operations.
+std::uint32_t trace_in_steps(const RouteSearch& rs, const Vec3f& from, Route& out, std::uint32_t budget) {
+  RouteTracer t;
+  CHECK_FALSE(t.finished());
+  LONGS_EQUAL(0, t.step(budget));  // never begun: nothing to do
+  if (t.begin(rs, from, out) != Status::Ok) {
+    CHECK_TRUE(t.finished());
+    return t.ops();
+  }
+  std::uint32_t ops = 0, steps = 0;
+  while (!t.finished()) {
+    const std::uint32_t done = t.step(budget);
+    CHECK(done <= budget);
+    CHECK(done > 0);
+    ops += done;
+    ++steps;
+  }
+  LONGS_EQUAL(ops, t.ops());
+  if (budget == 1) LONGS_EQUAL(ops, steps);
+  LONGS_EQUAL(0, t.step(budget));  // finished: nothing more
+  return ops;
+}
+bool same_trace(const Route& a, const Route& b) {
+  if (!same_route(a, b) || a.error != b.error) return false;
+  if (std::memcmp(&a.grid_time_s, &b.grid_time_s, sizeof(float)) != 0) return false;
+  for (std::uint16_t i = 0; i < a.count; ++i)
+    if (std::memcmp(&a.s_m[i], &b.s_m[i], sizeof(float)) != 0) return false;
+  return true;
+}
+}  // namespace
+
+TEST(RouteSlicing, TheTraceInAnySlicesGivesTheBitsOfOneCallAndNoStepExceedsItsBudget) {
+  islands_and_eddies();
+  const Vec3f goal = cell(108, 108);
+  configure(g_route);
+  search(g_route, goal, &g_current);
+  // Several starts: far (winding routes) and on land or outside (errors).
+  const Vec3f starts[] = {cell(8, 8), cell(8, 100), cell(60, 20), cell(104, 104), Vec3f(-1.0f, 5.0f, 0.0f)};
+  const std::uint32_t budgets[] = {1, 2, 7, 26, 27, 64, 0xffffffffu};
+  int winding = 0;
+  for (const Vec3f& from : starts) {
+    const Status whole = g_route.trace(from, g_path);
+    std::uint32_t ops_first = 0;
+    for (std::uint32_t b : budgets) {
+      g_path2.count = 7;  // stale content must not matter
+      const std::uint32_t ops = trace_in_steps(g_route, from, g_path2, b);
+      CHECK_TRUE(same_trace(g_path, g_path2));
+      if (b == budgets[0]) ops_first = ops;
+      LONGS_EQUAL(ops_first, ops);
+    }
+    if (whole != Status::Ok) continue;
+    // Operations: the 25 connectors, the line, one per shortcut candidate (at least one per
+    // interior vertex), the end.
+    CHECK(g_path.count > 2);
+    ++winding;
+    CHECK(ops_first >= 27u + g_path.count - 2u);
+  }
+  CHECK(winding >= 2);
+  // With obstacles (the capsule tests of the shortcuts) and soft capsules; and a straight line.
+  RouteObstacles o;
+  plugged_gap(o);
+  o.crossing_weight = 10.0f;
+  const Vec3f start = cell(30, 30);
+  CHECK(g_route.begin(cell(30, 120), 50.0f, g_map, nullptr) == Status::Ok);
+  CHECK(g_route.avoid(o) == Status::Ok);
+  run_to_end(g_route);
+  CHECK(g_route.trace(start, g_path) == Status::Ok);
+  CHECK(g_path.count > 3);
+  for (std::uint32_t b : budgets) {
+    trace_in_steps(g_route, start, g_path2, b);
+    CHECK_TRUE(same_trace(g_path, g_path2));
+  }
+  CHECK(g_route.begin(cell(30, 60), 50.0f, g_map, nullptr) == Status::Ok);
+  run_to_end(g_route);
+  CHECK(g_route.trace(start, g_path) == Status::Ok);
+  LONGS_EQUAL(2, g_path.count);
+  for (std::uint32_t b : budgets) {
+    LONGS_EQUAL(27, trace_in_steps(g_route, start, g_path2, b));
+    CHECK_TRUE(same_trace(g_path, g_path2));
+  }
+  // Before the search has finished: NotReady at once, as trace().
+  CHECK(g_route.begin(cell(30, 120), 50.0f, g_map, nullptr) == Status::Ok);
+  RouteTracer t;
+  CHECK(t.begin(g_route, start, g_path2) == Status::NotReady);
+  CHECK_TRUE(t.finished());
+  CHECK(t.status() == Status::NotReady);
+  CHECK(g_path2.error == RouteError::NotSearched);
+  LONGS_EQUAL(0, g_path2.count);
+}
+
 TEST(RouteSlicing, ACurrentUpdateRedoesOnlyTheTimes) {
   islands_and_eddies();
   configure(g_route);
@@ -526,7 +620,7 @@ TEST(RouteSlicing, ACurrentUpdateRedoesOnlyTheTimes) {
 // --- obstacles: static discs and swept capsules ---------------------------------------------
 
 namespace {
-world::ObstacleForecast g_obs[3];
+world::ObstacleForecast g_obs[4];
 
 world::ObstacleForecast disc(float n, float e, float radius_m, float vn = 0.0f, float ve = 0.0f) {
   world::ObstacleForecast f;
@@ -724,6 +818,112 @@ TEST(RouteObstacles, AWallOfObstaclesDisconnectsAndTheSlicingDoesNotMatter) {
   LONGS_EQUAL(g_route.blocked_nodes(), g_route2.blocked_nodes());
 }
 
+namespace {
+// The length of the route within `radius_m` of the point c (sampled every 0.5 m).
+float length_inside(const Route& r, const Vec3f& c, float radius_m) {
+  float inside = 0.0f;
+  for (std::uint16_t i = 0; i + 1 < r.count; ++i) {
+    const Vec3f& p = r.vertex_m[i];
+    const Vec3f& q = r.vertex_m[i + 1];
+    const int n = static_cast<int>(dist2d(p, q) / 0.5f) + 1;
+    for (int k = 0; k < n; ++k) {
+      const Vec3f x = p + ((static_cast<float>(k) + 0.5f) / static_cast<float>(n)) * (q - p);
+      if (dist2d(x, c) < radius_m) inside += dist2d(p, q) / static_cast<float>(n);
+    }
+  }
+  return inside;
+}
+// North where the route crosses the meridian east_m (the first time), or NaN.
+float crossing_north(const Route& r, float east_m) {
+  for (std::uint16_t i = 0; i + 1 < r.count; ++i) {
+    const Vec3f& a = r.vertex_m[i];
+    const Vec3f& b = r.vertex_m[i + 1];
+    if (!(a.y() < east_m && b.y() >= east_m)) continue;
+    return a.x() + (east_m - a.y()) / (b.y() - a.y()) * (b.x() - a.x());
+  }
+  return std::numeric_limits<float>::quiet_NaN();
+}
+// A wall (east 740-770) with one gap (north 400-500: nodes 30 m from the coast at 430-470), an
+// obstacle in the gap that closes it (r 40 + 10 m, centre north 470: every node of the gap is
+// within 50 m of it), and one on the way there that can be gone round.
+void plugged_gap(RouteObstacles& o) {
+  water_everywhere(150, 150, 10.0f);
+  land(0, 74, 150, 77);
+  water(100, 74, 110, 77);
+  init_map();
+  g_obs[0] = disc(470.0f, 755.0f, 40.0f);
+  g_obs[1] = disc(822.0f, 522.0f, 40.0f);
+  o = obstacles(2, cell(30, 30));
+}
+}  // namespace
+
+TEST(RouteObstacles, SoftCapsulesConnectCrossingAsLittleAsTheyMustAndKeepTheOthers) {
+  RouteObstacles o;
+  plugged_gap(o);
+  const Vec3f start = cell(30, 30), goal = cell(30, 120);
+  configure(g_route);
+  // Hard: the plug disconnects the start.
+  CHECK(g_route.begin(goal, 50.0f, g_map, nullptr) == Status::Ok);
+  CHECK(g_route.avoid(o) == Status::Ok);
+  run_to_end(g_route);
+  CHECK_FALSE(g_route.soft_obstacles());
+  CHECK(g_route.arrival(start).error == RouteError::NotConnected);
+  // Soft: connected, through the plug where it is thinnest (the gap's southern side: a chord of
+  // 2 sqrt(50^2 - 35^2) = 71 m at the southern nodes, 99 m at the northern ones), and round the
+  // other obstacle, which it did not need to cross.
+  o.crossing_weight = 10.0f;
+  CHECK(g_route.begin(goal, 50.0f, g_map, nullptr) == Status::Ok);
+  CHECK(g_route.avoid(o) == Status::Ok);
+  run_to_end(g_route);
+  CHECK_TRUE(g_route.soft_obstacles());
+  const RouteArrival a = g_route.arrival(start);
+  CHECK(a.error == RouteError::None);
+  CHECK(g_route.trace(start, g_path) == Status::Ok);
+  check_clears_the_coast(g_path, 30.0f, 20.0f);
+  check_clears_capsule(g_path, g_obs[1].position_m, g_obs[1].position_m, 50.0f - 1e-3f);
+  const float inside = length_inside(g_path, g_obs[0].position_m, 50.0f);
+  CHECK(inside > 0.0f);
+  CHECK(inside < 80.0f);
+  CHECK(crossing_north(g_path, 755.0f) < 445.0f);
+  // The traced route's times are the real ones (still water: length / V); the search's times to
+  // go carry the weight of the crossing.
+  DOUBLES_EQUAL(g_path.length_m() / kV, g_path.time_s(), 1e-3 * g_path.time_s());
+  CHECK(a.time_s > g_path.time_s() + 10.0f * inside / kV * 0.5f);
+  // A crossing costs weight x its time: a tiny weight crosses the other obstacle too (straighter).
+  o.crossing_weight = 1e-3f;
+  CHECK(g_route.begin(goal, 50.0f, g_map, nullptr) == Status::Ok);
+  CHECK(g_route.avoid(o) == Status::Ok);
+  run_to_end(g_route);
+  CHECK(g_route.trace(start, g_path2) == Status::Ok);
+  CHECK(length_inside(g_path2, g_obs[1].position_m, 50.0f) > 0.0f);
+  CHECK(g_path2.time_s() < g_path.time_s());
+}
+
+TEST(RouteSlicing, ASoftSearchGivesTheSameBitsInAnySlices) {
+  RouteObstacles o;
+  plugged_gap(o);
+  const Vec3f start = cell(30, 30), goal = cell(30, 120);
+  o.crossing_weight = 10.0f;
+  configure(g_route);
+  g_route.invalidate_grid();
+  CHECK(g_route.begin(goal, 50.0f, g_map, nullptr) == Status::Ok);
+  CHECK(g_route.avoid(o) == Status::Ok);
+  run_to_end(g_route, 0xffffffffu);
+  CHECK(g_route.trace(start, g_path) == Status::Ok);
+  const std::uint32_t fixed[] = {1, 7, 64};
+  for (std::uint32_t s : fixed) {
+    configure(g_route2);
+    g_route2.invalidate_grid();
+    CHECK(g_route2.begin(goal, 50.0f, g_map, nullptr) == Status::Ok);
+    CHECK(g_route2.avoid(o) == Status::Ok);
+    run_to_end(g_route2, s);
+    CHECK_TRUE(same_bits(g_route, g_route2));
+    LONGS_EQUAL(g_route.blocked_nodes(), g_route2.blocked_nodes());
+    CHECK(g_route2.trace(start, g_path2) == Status::Ok);
+    CHECK_TRUE(same_route(g_path, g_path2));
+  }
+}
+
 TEST(RouteObstacles, AvoidIsRefusedOutsideAFreshSearchAndForBadInput) {
   water_everywhere(100, 100, 10.0f);
   init_map();
@@ -737,6 +937,11 @@ TEST(RouteObstacles, AvoidIsRefusedOutsideAFreshSearchAndForBadInput) {
   RouteObstacles nan = obstacles(1, start);
   nan.t1_s = std::numeric_limits<float>::quiet_NaN();
   CHECK(g_route.avoid(nan) == Status::NotFinite);
+  RouteObstacles weight = obstacles(1, start);
+  weight.crossing_weight = std::numeric_limits<float>::quiet_NaN();
+  CHECK(g_route.avoid(weight) == Status::NotFinite);
+  weight.crossing_weight = -1.0f;
+  CHECK(g_route.avoid(weight) == Status::InvalidArgument);
   g_route.step(1);
   CHECK(g_route.avoid(obstacles(1, start)) == Status::NotReady);  // the search has started
   run_to_end(g_route);
