@@ -21,7 +21,13 @@ struct GuidanceConfig {
   float lookahead_m = 60.0f;  // carrot distance along the path
   float speed_mps = 2.5f;     // water speed (paper: constant thrust)
   float loiter_lookahead_rad = 0.5f;
-  float hold_radius_m = 25.0f;  // holding circle at a point
+  // The holding circle at a point. With the navigator's error (the SIL's: 3 m sigma, at most 10 m)
+  // the vehicle must stay inside Mission's 30 m arrive radius in truth: 15 + 10 < 30. At 25 m a
+  // long hold at the point (the receding horizon arrives early and waits) drifted 31-34 m from it
+  // in truth while the firmware, by its own estimate inside 30 m, declared met (3 of 72 runs of
+  // the long-mission set, docs/mission.md "Waiting"). 15 m at 2.5 m/s is a 9.5 deg/s turn, inside
+  // the 15 deg/s yaw-rate limit.
+  float hold_radius_m = 15.0f;
 };
 
 class Guidance {

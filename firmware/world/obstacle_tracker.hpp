@@ -50,8 +50,12 @@ struct ObstacleTrackerConfig {
   float initial_velocity_sigma_mps = 0.3f;
   float radius_smoothing = 0.2f;  // EMA weight of a new radius once the mean has 5 hits
   // Track life. A new track is tentative until confirm_hits contacts (M-of-any within the
-  // tentative window): one false echo never reaches the planner.
-  std::uint8_t confirm_hits = 3;
+  // tentative window): one false echo never reaches the planner. 4, not 3 (issue 15): the
+  // navigator's 3 m in every contact's noise opens the gate to ~17 m, in which three clutter
+  // echoes a few seconds apart confirmed phantom tracks, one of which drifted onto a rendezvous
+  // point (docs/ocean-obstacles.md "Clutter and confirmation"); a body in view at 2 pings a
+  // second is confirmed half a second later.
+  std::uint8_t confirm_hits = 4;
   float tentative_stale_s = 5.0f;  // a tentative track unseen this long is dropped
   float stale_s = 120.0f;          // a confirmed track unseen this long is dropped
   // Forecasts hold their centre and uncertainty beyond this look-ahead (ObstacleForecast::

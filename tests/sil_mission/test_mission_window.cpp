@@ -402,7 +402,7 @@ TEST(MissionRequests, TheLeadersRepeatOfTheRequestBeingServedChangesNothing) {
 namespace {
 
 // The sonar sees a static obstacle of radius `radius_m` at `o` from 100 m south of it, in
-// `scans` pings one second apart ending at `t_end_s`: a confirmed track (confirm_hits = 3).
+// `scans` pings one second apart ending at `t_end_s`: a confirmed track (confirm_hits = 4).
 void track_obstacle(const Vec3f& o, float radius_m, float t_end_s, int scans = 4) {
   world::OperatingVolume v;
   v.north_max_m = v.east_max_m = 1500.0f;

@@ -141,8 +141,9 @@ TEST(ObstacleStatic, EstimateConvergesAndSigmaShrinks) {
     const auto c = contact_for(truth, nav, 12.0, &noise);
     mean_meas += ObstacleTracker::contact_to_ned(c, nav, false).cast<double>() / n;
     update_ok(scan_of({c}, us(k)), nav);
-    LONGS_EQUAL(k < 2 ? 0 : 1, g_tracker.confirmed_count());  // confirmed on the 3rd hit
-    if (k == 2) {                                             // at confirmation
+    const int confirm = g_tracker.config().confirm_hits;
+    LONGS_EQUAL(k + 1 < confirm ? 0 : 1, g_tracker.confirmed_count());  // confirmed on the confirm_hits-th hit
+    if (k + 1 == confirm) {                                             // at confirmation
       const auto f = only_forecast();
       sigma_early = f.sigma0_m;
       err_early = (f.position_m.cast<double>() - truth).norm();
@@ -398,12 +399,14 @@ TEST(ObstacleCapacity, FullTrackerRejectsWithACounter) {
   LONGS_EQUAL(rdv::cap::kMaxTracks, g_tracker.track_count());
   LONGS_EQUAL(1, g_tracker.stats().rejected_full);
   LONGS_EQUAL(32 + 31, g_tracker.stats().contacts_used);
-  // A third ping confirms the 31 objects seen thrice... after one more hit; forecasts fit the array.
-  const auto nav2 = nav_at(1000, 1000, 100, 0.0f, 0.0f, us(2));
-  SonarScan s2;
-  s2.time_us = us(2);
-  for (int i = 0; i < 31; ++i) s2.contacts[s2.count++] = contact_for(target(i), nav2, 2.0);
-  update_ok(s2, nav2);
+  // More pings confirm the 31 objects at confirm_hits hits; forecasts fit the array.
+  for (int p = 2; p < g_tracker.config().confirm_hits; ++p) {
+    const auto nav2 = nav_at(1000, 1000, 100, 0.0f, 0.0f, us(p));
+    SonarScan s2;
+    s2.time_us = us(p);
+    for (int i = 0; i < 31; ++i) s2.contacts[s2.count++] = contact_for(target(i), nav2, 2.0);
+    update_ok(s2, nav2);
+  }
   LONGS_EQUAL(31, g_tracker.confirmed_count());
   ObstacleForecast f[8];
   LONGS_EQUAL(8, g_tracker.forecasts(f, 8));  // capacity of the caller's array is respected
