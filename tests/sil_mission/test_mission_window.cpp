@@ -172,6 +172,14 @@ TEST(MissionWindow, AtThePointByTrPlusEpsMeetsEvenWhenTheNextTickIsPastIt) {
   LONGS_EQUAL(0, w.sent.size());  // no cancel
 }
 
+// The holding circle at the point stays inside the arrive radius in truth with the navigator's
+// error (the SIL's bound, 10 m): at 25 m long holds drifted 31-34 m from the point while the
+// firmware declared met (docs/mission.md "Waiting").
+TEST(MissionWindow, TheHoldingCircleLeavesRoomForTheNavigatorsError) {
+  constexpr float kNavBoundM = 10.0f;  // NavigationParams::position_bound_m
+  CHECK(GuidanceConfig{}.hold_radius_m + kNavBoundM < MissionConfig{}.arrive_radius_m);
+}
+
 TEST(MissionWindow, EarlyArrivalWaitsForTheWindowToOpen) {
   Window w;
   w.start_transit();

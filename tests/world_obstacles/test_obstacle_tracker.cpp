@@ -127,6 +127,17 @@ TEST_GROUP(ObstacleStatic){void setup() override{init_default();
 }
 ;
 
+// Clutter: three echoes of the same place confirmed phantom tracks in the navigator-widened gate
+// (docs/ocean-obstacles.md "Clutter and confirmation"); the default asks for a fourth.
+TEST(ObstacleStatic, AFourthEchoConfirmsATrackNotAThird) {
+  const Vec3d truth(1080.0, 1000.0, 100.0);
+  for (int k = 0; k < 4; ++k) {
+    const auto nav = nav_at(1000.0, 1000.0, 100.0, 0.0f, 0.0f, us(0.5 * k), 3.0f);
+    update_ok(scan_of({contact_for(truth, nav, 2.0)}, us(0.5 * k)), nav);
+    LONGS_EQUAL(k < 3 ? 0 : 1, g_tracker.confirmed_count());
+  }
+}
+
 TEST(ObstacleStatic, EstimateConvergesAndSigmaShrinks) {
   const Vec3d truth(1100.0, 1050.0, 120.0);
   // Stream 9 drew the first two contacts 6.6 m apart in depth (4.2 sigma of their difference):
