@@ -212,6 +212,9 @@ TEST(MissionEvadeHold, RefusedReplansNearAnObstacleHoldClearInsteadOfColliding) 
   s.sonar = rdv::sil::sim::SonarParams::idealised();
   s.hadcp.heading_sigma_deg = 0.0;
   s.firmware.tracker.initial_velocity_sigma_mps = 1.0f;
+  // And confirming at three hits (before issue 15's four, docs/ocean-obstacles.md "Clutter and
+  // confirmation"): with four the obstacle is announced half a second later and the paths differ.
+  s.firmware.tracker.confirm_hits = 3;
   const RunSummary on = run_sil(s, tmp("evade_on"), "fa");
   const std::string events = slurp(tmp("evade_on") + "/events.jsonl");
   CHECK_TEXT(events.find("\"type\":\"evade_hold\"") != std::string::npos,
