@@ -463,7 +463,12 @@ std::uint32_t Planner::route_slice() {
       ob.inflate_nodes = route_obstacle_pass_ < 2;
       ob.crossing_weight = route_obstacle_pass_ == kSoftPass ? config_.route_crossing_weight : 0.0f;
       ob.latest_speed_mps = config_.limits.speed_mps;  // each boundary when the vehicle can last be there
-      (void)route_.avoid(ob);                          // a refusal leaves the search coast-only
+      if (route_obstacle_pass_ == kSoftPass && config_.route_timed_soft) {
+        ob.timed = true;  // each obstacle when the vehicle, filling Tr, passes (give or take eps)
+        ob.pace_s = problem_.time_to_go_s;
+        ob.pace_slack_s = problem_.eps_s;
+      }
+      (void)route_.avoid(ob);  // a refusal leaves the search coast-only
     }
     phase_ = Phase::RouteStep;
     return 1;

@@ -509,7 +509,8 @@ Status RouteSearch::avoid(const RouteObstacles& ob) {
       outcome_ == RouteOutcome::Searching && ((phase_ == Phase::Represent && cursor_ == 0) || phase_ == Phase::Seed);
   if (!fresh || capsules_ != 0) return Status::NotReady;
   if (!finite(ob.t0_s) || !finite(ob.t1_s) || !finite(ob.margin_m) || !finite(ob.start_m.x()) ||
-      !finite(ob.start_m.y()) || !finite(ob.latest_speed_mps) || !finite(ob.crossing_weight))
+      !finite(ob.start_m.y()) || !finite(ob.latest_speed_mps) || !finite(ob.crossing_weight) || !finite(ob.pace_s) ||
+      !finite(ob.pace_slack_s))
     return Status::NotFinite;
   if (ob.crossing_weight < 0.0f) return Status::InvalidArgument;
   const float spacing = static_cast<float>(block_) * map_cell_m_;
@@ -524,16 +525,22 @@ Status RouteSearch::avoid(const RouteObstacles& ob) {
     const float ds = fm::sqrtf(dist2_point_segment(ob.start_m.x(), ob.start_m.y(), a.x(), a.y(), b.x(), b.y()));
     const float dg = fm::sqrtf(dist2_point_segment(goal_.n, goal_.e, a.x(), a.y(), b.x(), b.y()));
     const float room_s = ds - inflate - spacing, room_g = dg - inflate - spacing;
-    if (ob.latest_speed_mps > 0.0f) {  // the boundary at the last time the vehicle can be near it
+    if (ob.latest_speed_mps > 0.0f && !ob.timed) {  // the boundary at the last time the vehicle can be near it
       const float t_late = ob.t1_s - (dg > r ? dg - r : 0.0f) / ob.latest_speed_mps;
       if (t_late < ob.t1_s) r = f.boundary_at(t_late > ob.t0_s ? t_late : ob.t0_s) + ob.margin_m;
     }
-    r = room_s < r ? room_s : r;
-    r = room_g < r ? room_g : r;
+    const float room = room_s < room_g ? room_s : room_g;
+    r = room < r ? room : r;
     if (!(r > 0.0f)) continue;
-    capsule_[capsules_++] = Capsule{a.x(), a.y(), b.x(), b.y(), r};
+    capsule_[capsules_++] = Capsule{a.x(), a.y(), b.x(), b.y(), r, room, f};
   }
   inflate_nodes_ = ob.inflate_nodes;
+  timed_ = ob.timed;
+  timed_t0_s_ = ob.t0_s;
+  timed_slack_s_ = ob.pace_slack_s > 0.0f ? ob.pace_slack_s : 0.0f;
+  timed_pace_s_ = ob.pace_s > 0.0f ? ob.pace_s : ob.t1_s - ob.t0_s;
+  timed_margin_m_ = ob.margin_m;
+  timed_start_ = Point2{ob.start_m.x(), ob.start_m.y()};
   crossing_weight_ = capsules_ > 0 ? ob.crossing_weight : 0.0f;
   if (capsules_ > 0) {
     block_capsule_ = 0;
@@ -572,7 +579,8 @@ void RouteSearch::block_row() {
       const std::uint32_t j = block_row_ * grid_cols_ + static_cast<std::uint32_t>(col);
       if (rep_[j] == kNoRep || (parent_[j] & kBlocked) != 0) continue;
       const Point2 p = rep_point(j);
-      if (dist2_point_segment(p.n, p.e, c.an, c.ae, c.bn, c.be) >= reach2) continue;
+      if (timed_ ? !timed_hit(c, p, p, reach - c.r) : dist2_point_segment(p.n, p.e, c.an, c.ae, c.bn, c.be) >= reach2)
+        continue;
       parent_[j] = static_cast<std::uint8_t>(parent_[j] | kBlocked);
       ++blocked_;
     }
@@ -587,7 +595,54 @@ void RouteSearch::block_row() {
 bool RouteSearch::hits_obstacle(Point2 a, Point2 b) const {
   for (std::uint32_t i = 0; i < capsules_; ++i) {
     const Capsule& c = capsule_[i];
+    if (timed_) {
+      if (timed_hit(c, a, b, 0.0f)) return true;
+      continue;
+    }
     if (dist2_segments(a.n, a.e, b.n, b.e, c.an, c.ae, c.bn, c.be) < c.r * c.r) return true;
+  }
+  return false;
+}
+
+// When the vehicle passes p, the plan filling the window at its speed: the share of the
+// straight-line distances from the start and to the goal (RouteObstacles::timed).
+float RouteSearch::pass_time(Point2 p) const {
+  const float dsn = p.n - timed_start_.n, dse = p.e - timed_start_.e;
+  const float dgn = p.n - goal_.n, dge = p.e - goal_.e;
+  const float ds = fm::sqrtf(dsn * dsn + dse * dse), dg = fm::sqrtf(dgn * dgn + dge * dge);
+  const float share = ds + dg > 0.0f ? ds / (ds + dg) : 0.0f;
+  return timed_t0_s_ + timed_pace_s_ * share;
+}
+
+// The segment a-b (a point when a == b) against the obstacle while the vehicle flies it, from
+// t(a) to t(b) at a constant pace: the closest approach of the vehicle to the forecast's centre
+// (their relative motion is linear, in two pieces where the forecast's horizon holds the centre)
+// within the boundary at the piece's later time (it only grows) plus the margin, at most the
+// capsule's room at the start and the goal; plus `extra` (a node: the inflation of
+// RouteObstacles::inflate_nodes, as in the untimed passes).
+bool RouteSearch::timed_hit(const Capsule& c, Point2 a, Point2 b, float extra) const {
+  const world::ObstacleForecast& f = c.forecast;
+  const bool point = b.n == a.n && b.e == a.e;
+  const float ta = pass_time(a), tb = point ? ta : pass_time(b);
+  const float t_hold = f.t0_s + f.horizon_s;  // the centre is held from here on
+  float cuts[3] = {ta, tb, tb};
+  std::uint32_t pieces = 1;
+  if (!point && ta < t_hold && t_hold < tb) {
+    cuts[1] = t_hold;
+    pieces = 2;
+  }
+  const float span = tb - ta;
+  for (std::uint32_t k = 0; k < pieces; ++k) {
+    const float t_s = cuts[k], t_e = cuts[k + 1];
+    const float u_s = span > 0.0f ? (t_s - ta) / span : 0.0f, u_e = span > 0.0f ? (t_e - ta) / span : 0.0f;
+    const Vec3f cs = f.centre_at(t_s), ce = f.centre_at(t_e);
+    const float sn = a.n + u_s * (b.n - a.n) - cs.x(), se = a.e + u_s * (b.e - a.e) - cs.y();
+    const float en = a.n + u_e * (b.n - a.n) - ce.x(), ee = a.e + u_e * (b.e - a.e) - ce.y();
+    // The vehicle may pass up to slack_s later or earlier: the centre moves |v| slack_s at most.
+    const float speed = fm::sqrtf(f.velocity_mps.x() * f.velocity_mps.x() + f.velocity_mps.y() * f.velocity_mps.y());
+    float r = f.boundary_at(t_e + timed_slack_s_) + speed * timed_slack_s_ + timed_margin_m_;
+    r = (c.room < r ? c.room : r) + extra;
+    if (r > 0.0f && dist2_point_segment(0.0f, 0.0f, sn, se, en, ee) < r * r) return true;
   }
   return false;
 }

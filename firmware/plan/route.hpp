@@ -107,6 +107,22 @@ struct RouteObstacles {
   // detour of crossing_weight times the crossing's own time is preferred to it). The traced route's
   // times are the real ones; the search's times to go (and arrival()'s) include the weight.
   float crossing_weight = 0.0f;
+  // true: each obstacle is taken at the time the vehicle passes (the planner's soft pass), not
+  // over the whole window: the plan fills the window at the vehicle's speed, so a point p is
+  // passed at about t(p) = t0 + (t1 - t0) |p - start| / (|p - start| + |p - goal|) (its share of
+  // the straight-line distances). A node is closed when it lies within the forecast's boundary
+  // at t(p) plus margin_m of its centre at t(p); a connector or shortcut a-b, flown from t(a) to
+  // t(b) at a constant pace, when its closest approach to the moving centre is within the
+  // boundary (at the later time) plus margin_m. The radius is still at most the room the start
+  // and the goal leave (as for a capsule), and the inflation of inflate_nodes applies to nodes.
+  // It only shapes seeds (the cost checks each segment at its own time).
+  bool timed = false;
+  // The timed pass's pace: the plan arrives at t0 + pace_s (the planner: Tr, which the window's
+  // cost aims at). 0 (the default): at t1.
+  float pace_s = 0.0f;
+  // How much earlier or later than t(p) the vehicle may pass (the planner: eps): the obstacle is
+  // taken at its boundary pace_slack_s later, within its speed x pace_slack_s of its centre at t(p).
+  float pace_slack_s = 0.0f;
 };
 
 // The earliest arrival at the rendezvous point from one position.
@@ -296,11 +312,19 @@ class RouteSearch {
 
   // The capsules of avoid() (a -> b, radius r) and the sliced closing of nodes: capsule
   // block_capsule_, grid row block_row_ of its bounding box.
+  // room: the radius allowed by the start and the goal; forecast: the obstacle (timed passes).
   struct Capsule {
-    float an, ae, bn, be, r;
+    float an, ae, bn, be, r, room;
+    world::ObstacleForecast forecast;
   };
+  // The timed pass (RouteObstacles::timed): when the vehicle passes p, and the obstacle there.
+  float pass_time(Point2 p) const;
+  bool timed_hit(const Capsule& c, Point2 a, Point2 b, float extra) const;
   Capsule capsule_[cap::kMaxTracks] = {};
   std::uint32_t capsules_ = 0;
+  bool timed_ = false;  // RouteObstacles::timed of the last avoid()
+  float timed_t0_s_ = 0.0f, timed_pace_s_ = 0.0f, timed_slack_s_ = 0.0f, timed_margin_m_ = 0.0f;
+  Point2 timed_start_{0.0f, 0.0f};
   bool inflate_nodes_ = true;     // RouteObstacles::inflate_nodes of the last avoid()
   float crossing_weight_ = 0.0f;  // RouteObstacles::crossing_weight of the last avoid()
   std::uint32_t blocked_ = 0;

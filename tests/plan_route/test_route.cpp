@@ -899,11 +899,31 @@ TEST(RouteObstacles, SoftCapsulesConnectCrossingAsLittleAsTheyMustAndKeepTheOthe
   CHECK(g_path2.time_s() < g_path.time_s());
 }
 
+namespace {
+void soft_search_in_slices(const RouteObstacles& o, const Vec3f& start, const Vec3f& goal);  // below
+}  // namespace
+
 TEST(RouteSlicing, ASoftSearchGivesTheSameBitsInAnySlices) {
   RouteObstacles o;
   plugged_gap(o);
   const Vec3f start = cell(30, 30), goal = cell(30, 120);
   o.crossing_weight = 10.0f;
+  soft_search_in_slices(o, start, goal);
+}
+
+TEST(RouteSlicing, ATimedSoftSearchGivesTheSameBitsInAnySlices) {
+  RouteObstacles o;
+  plugged_gap(o);
+  const Vec3f start = cell(30, 30), goal = cell(30, 120);
+  g_obs[1].velocity_mps = Vec3f(-0.3f, 0.2f, 0.0f);  // moving, and held after its 120 s horizon
+  g_obs[1].sigma_v_mps = 0.02f;
+  o.crossing_weight = 10.0f;
+  o.timed = true;
+  soft_search_in_slices(o, start, goal);
+}
+
+namespace {
+void soft_search_in_slices(const RouteObstacles& o, const Vec3f& start, const Vec3f& goal) {
   configure(g_route);
   g_route.invalidate_grid();
   CHECK(g_route.begin(goal, 50.0f, g_map, nullptr) == Status::Ok);
@@ -922,6 +942,84 @@ TEST(RouteSlicing, ASoftSearchGivesTheSameBitsInAnySlices) {
     CHECK(g_route2.trace(start, g_path2) == Status::Ok);
     CHECK_TRUE(same_route(g_path, g_path2));
   }
+}
+}  // namespace
+
+namespace {
+// The time the timed search gives the point x (RouteObstacles::timed): its share of the
+// straight-line distances from the start and to the goal, over [t0, t1].
+float share_time(const RouteObstacles& o, const Vec3f& x, const Vec3f& goal) {
+  const float ds = dist2d(x, o.start_m), dg = dist2d(x, goal);
+  return o.t0_s + (o.t1_s - o.t0_s) * ds / (ds + dg);
+}
+// Every point of the route, flown at a constant pace between its vertices' share times, stays at
+// least `clear_m` from the forecast's centre at that time (sampled every 0.5 m).
+void check_clears_when_passing(const Route& r, const RouteObstacles& o, const Vec3f& goal,
+                               const world::ObstacleForecast& f, float clear_m) {
+  for (std::uint16_t i = 0; i + 1 < r.count; ++i) {
+    const Vec3f& p = r.vertex_m[i];
+    const Vec3f& q = r.vertex_m[i + 1];
+    const float tp = share_time(o, p, goal), tq = share_time(o, q, goal);
+    const int n = static_cast<int>(dist2d(p, q) / 0.5f) + 1;
+    for (int k = 0; k <= n; ++k) {
+      const float u = static_cast<float>(k) / static_cast<float>(n);
+      const float d = dist2d(p + u * (q - p), f.centre_at(tp + u * (tq - tp)));
+      if (d < clear_m) {
+        char msg[160];
+        std::snprintf(msg, sizeof msg, "segment %u at %.3f: %.2f m from the obstacle, below %.1f m", i, u, d, clear_m);
+        FAIL(msg);
+      }
+    }
+  }
+}
+}  // namespace
+
+TEST(RouteObstacles, ATimedSearchTakesEachObstacleWhenTheVehiclePasses) {
+  water_everywhere(200, 200, 10.0f);
+  init_map();
+  configure(g_route);
+  const Vec3f goal(1000.0f, 1700.0f, 50.0f), start(1000.0f, 300.0f, 50.0f);
+  // A track moving north at 1.25 m/s along east 1000 (no horizon): over the window [0, 2000 s]
+  // its centre sweeps north -500 -> 2000, a wall across the map. The vehicle, filling the window,
+  // passes east 1000 at about t = 1000 s, when the track is at north 750, 250 m south of the
+  // straight line (closest approach 122 m at t = 1152 s; boundary 40 + margin 10 m).
+  g_obs[0] = disc(-500.0f, 1000.0f, 40.0f, 1.25f, 0.0f);
+  g_obs[0].horizon_s = 1e9f;
+  RouteObstacles o = obstacles(1, start);
+  CHECK(g_route.begin(goal, 50.0f, g_map, nullptr) == Status::Ok);
+  CHECK(g_route.avoid(o) == Status::Ok);
+  run_to_end(g_route);
+  CHECK(g_route.arrival(start).error == RouteError::NotConnected);  // the sweep
+  o.timed = true;
+  CHECK(g_route.begin(goal, 50.0f, g_map, nullptr) == Status::Ok);
+  CHECK(g_route.avoid(o) == Status::Ok);
+  run_to_end(g_route);
+  CHECK(g_route.blocked_nodes() > 0);  // where the track is when the vehicle would be there
+  CHECK(g_route.arrival(start).error == RouteError::None);
+  CHECK(g_route.trace(start, g_path) == Status::Ok);
+  LONGS_EQUAL(2, g_path.count);  // the straight line
+  // Passing up to 1000 s earlier or later, the track may be 1250 m from where it is at t(p): the
+  // straight line is no longer clear.
+  o.pace_slack_s = 1000.0f;
+  CHECK(g_route.begin(goal, 50.0f, g_map, nullptr) == Status::Ok);
+  CHECK(g_route.avoid(o) == Status::Ok);
+  run_to_end(g_route);
+  const bool straight = g_route.arrival(start).error == RouteError::None &&
+                        g_route.trace(start, g_path) == Status::Ok && g_path.count == 2;
+  CHECK_FALSE(straight);
+  o.pace_slack_s = 0.0f;
+  // Starting at north 0 at 1 m/s, the track is on the straight line when the vehicle passes:
+  // the timed route goes round it there (and then), and still connects where the sweep walls off.
+  g_obs[0] = disc(0.0f, 1000.0f, 40.0f, 1.0f, 0.0f);
+  g_obs[0].horizon_s = 1e9f;
+  CHECK(g_route.begin(goal, 50.0f, g_map, nullptr) == Status::Ok);
+  CHECK(g_route.avoid(o) == Status::Ok);
+  run_to_end(g_route);
+  CHECK(g_route.arrival(start).error == RouteError::None);
+  CHECK(g_route.trace(start, g_path) == Status::Ok);
+  CHECK(g_path.count >= 3);
+  check_clears_when_passing(g_path, o, goal, g_obs[0], 40.0f + 10.0f - 0.5f);
+  check_clears_the_coast(g_path, 30.0f, 20.0f);
 }
 
 TEST(RouteObstacles, AvoidIsRefusedOutsideAFreshSearchAndForBadInput) {
@@ -942,6 +1040,12 @@ TEST(RouteObstacles, AvoidIsRefusedOutsideAFreshSearchAndForBadInput) {
   CHECK(g_route.avoid(weight) == Status::NotFinite);
   weight.crossing_weight = -1.0f;
   CHECK(g_route.avoid(weight) == Status::InvalidArgument);
+  RouteObstacles pace = obstacles(1, start);
+  pace.pace_s = std::numeric_limits<float>::quiet_NaN();
+  CHECK(g_route.avoid(pace) == Status::NotFinite);
+  pace = obstacles(1, start);
+  pace.pace_slack_s = std::numeric_limits<float>::infinity();
+  CHECK(g_route.avoid(pace) == Status::NotFinite);
   g_route.step(1);
   CHECK(g_route.avoid(obstacles(1, start)) == Status::NotReady);  // the search has started
   run_to_end(g_route);
