@@ -571,7 +571,8 @@ void Planner::route_decide(bool traced) {
 // The obstacle passes (issue 15; docs/planner.md "Obstacles in the route"): the cost's obstacle
 // margin alone (the extra margin closes passages the cost leaves open: in bench_plan --no-witness
 // 12 of 30 first plans were "not connected" with it), then the nodes closed within the capsules
-// only (RouteObstacles::inflate_nodes), then those capsules soft (RouteObstacles::crossing_weight:
+// only (RouteObstacles::inflate_nodes), then those capsules soft (RouteObstacles::crossing_weight;
+// with route_timed_soft each obstacle when the vehicle passes, RouteObstacles::timed:
 // the route keeps the obstacles it can), then none (the grid is kept: a re-search is the times
 // only).
 void Planner::next_obstacle_pass() {
