@@ -508,7 +508,7 @@ TEST(RouteSlicing, AnySequenceOfSliceSizesGivesTheSameBits) {
 }
 
 namespace {
-void plugged_gap(RouteObstacles& o);  // below, with the obstacle tests
+void plugged_gap(RouteObstacles& o, bool moving = false);  // below, with the obstacle tests
 // Traces from `from` with a RouteTracer in steps of at most `budget` operations, each step within
 // it; returns the operations.
 std::uint32_t trace_in_steps(const RouteSearch& rs, const Vec3f& from, Route& out, std::uint32_t budget) {
@@ -578,6 +578,20 @@ TEST(RouteSlicing, TheTraceInAnySlicesGivesTheBitsOfOneCallAndNoStepExceedsItsBu
   run_to_end(g_route);
   CHECK(g_route.trace(start, g_path) == Status::Ok);
   CHECK(g_path.count > 3);
+  for (std::uint32_t b : budgets) {
+    trace_in_steps(g_route, start, g_path2, b);
+    CHECK_TRUE(same_trace(g_path, g_path2));
+  }
+  // Timed (the closest-approach tests of the shortcuts), one obstacle moving.
+  plugged_gap(o, true);
+  o.crossing_weight = 10.0f;
+  o.timed = true;
+  o.pace_slack_s = 60.0f;
+  CHECK(g_route.begin(cell(30, 120), 50.0f, g_map, nullptr) == Status::Ok);
+  CHECK(g_route.avoid(o) == Status::Ok);
+  run_to_end(g_route);
+  CHECK(g_route.trace(start, g_path) == Status::Ok);
+  CHECK(g_path.count > 2);
   for (std::uint32_t b : budgets) {
     trace_in_steps(g_route, start, g_path2, b);
     CHECK_TRUE(same_trace(g_path, g_path2));
@@ -846,13 +860,14 @@ float crossing_north(const Route& r, float east_m) {
 // A wall (east 740-770) with one gap (north 400-500: nodes 30 m from the coast at 430-470), an
 // obstacle in the gap that closes it (r 40 + 10 m, centre north 470: every node of the gap is
 // within 50 m of it), and one on the way there that can be gone round.
-void plugged_gap(RouteObstacles& o) {
+void plugged_gap(RouteObstacles& o, bool moving) {
   water_everywhere(150, 150, 10.0f);
   land(0, 74, 150, 77);
   water(100, 74, 110, 77);
   init_map();
   g_obs[0] = disc(470.0f, 755.0f, 40.0f);
   g_obs[1] = disc(822.0f, 522.0f, 40.0f);
+  if (moving) g_obs[1].velocity_mps = Vec3f(-0.3f, 0.2f, 0.0f);  // and held after its 120 s horizon
   o = obstacles(2, cell(30, 30));
 }
 }  // namespace
