@@ -56,9 +56,10 @@ struct PlannerConfig {
   float route_obstacle_extra_m = 30.0f;
   float route_crossing_weight = 10.0f;  // RouteObstacles::crossing_weight of the soft pass; 0: no soft pass
   // true: the soft pass takes each obstacle when the vehicle passes (RouteObstacles::timed, pace
-  // Tr, slack eps) instead of over the whole window (docs/planner.md "Obstacles in the route":
-  // in bench_plan the same feasibility without the witness filter, FA one instance more with it).
-  bool route_timed_soft = true;
+  // Tr, slack eps) instead of over the whole window. Off: in bench_plan the same feasibility
+  // without the witness filter and FA one plan more with it, but the paper campaign lost a
+  // mission (docs/planner.md "Obstacles in the route").
+  bool route_timed_soft = false;
   // Control points from the route: control_points plus one per turn of the traced route, at most
   // this (<= cap::kMaxControlPoints). At or below control_points (the default, 7: measured, more
   // points help DE and BBO and hurt FA; docs/planner.md "Using the route") the number stays fixed.

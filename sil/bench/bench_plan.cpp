@@ -6,12 +6,12 @@
 //   bench_plan [--instances 30] [--repeats 3] [--flight-s 200] [--current-dt-s 200] [--algo de]
 //              [--max-points 9] [--route-fraction 0.5] [--route-sigma 0.02] [--route-margin 30]
 //              [--crossing-weight 10]
-//              [--verbose] [--no-witness] [--no-fit] [--untimed-soft] [--no-route | --ablation]   (options with a value first)
+//              [--verbose] [--no-witness] [--no-fit] [--timed-soft] [--no-route | --ablation]   (options with a value first)
 //   --no-witness: keep every connected start/goal pair; --no-route: the paper's planner alone
 //   (PlannerConfig::route = false); --no-fit: the route's seed without the fit (route_fit = false);
 //   --crossing-weight: PlannerConfig::route_crossing_weight (0: no soft obstacle pass);
-//   --untimed-soft: PlannerConfig::route_timed_soft = false (the soft pass takes each obstacle over
-//   the whole window, as before);
+//   --timed-soft: PlannerConfig::route_timed_soft (the soft pass takes each obstacle when the
+//   vehicle passes);
 //   --ablation: each algorithm without, then with, the route
 //   front-end in the same run, and a table of both (docs/planner.md "Using the route").
 #include <cmath>
@@ -64,8 +64,8 @@ struct Options {
   double flight_s = 200.0, current_dt_s = 200.0;
   std::string only;
   bool verbose = false;
-  bool fit = true;            // PlannerConfig::route_fit
-  bool untimed_soft = false;  // PlannerConfig::route_timed_soft = false
+  bool fit = true;          // PlannerConfig::route_fit
+  bool timed_soft = false;  // PlannerConfig::route_timed_soft
   // The route front-end's settings (PlannerConfig; negative / 0: the firmware default).
   int max_points = 0;
   double route_fraction = -1.0, route_sigma = -1.0, route_margin_m = -1.0, crossing_weight = -1.0;
@@ -91,7 +91,7 @@ Stats run_algorithm(const bench::InstanceSet& set, const Options& o, plan::Algor
     if (o.route_margin_m >= 0.0) cfg.route_extra_margin_m = static_cast<float>(o.route_margin_m);
     if (o.route_fraction >= 0.0) cfg.route_fraction = static_cast<float>(o.route_fraction);
     if (o.crossing_weight >= 0.0) cfg.route_crossing_weight = static_cast<float>(o.crossing_weight);
-    if (o.untimed_soft) cfg.route_timed_soft = false;
+    if (o.timed_soft) cfg.route_timed_soft = true;
     std::vector<double> ms, cpu;
     for (int r = 0; r < o.repeats; ++r) {
       bench::require_ok(g_planner.configure(cfg), "Planner::configure");
@@ -193,7 +193,7 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--verbose")) o.verbose = true;
     if (!std::strcmp(argv[i], "--no-fit")) o.fit = false;
-    if (!std::strcmp(argv[i], "--untimed-soft")) o.untimed_soft = true;
+    if (!std::strcmp(argv[i], "--timed-soft")) o.timed_soft = true;
     if (!std::strcmp(argv[i], "--no-route")) with_route = false, without_route = true;
     if (!std::strcmp(argv[i], "--ablation")) with_route = without_route = true;
   }
