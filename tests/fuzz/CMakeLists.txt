@@ -69,7 +69,9 @@ if(RDV_BUILD_SIL)
   add_executable(fuzz_make_seeds make_seeds.cpp)
   target_link_libraries(fuzz_make_seeds PRIVATE rdv_fw_comms rdv_fw_wire rdv_sil_maps)
   target_include_directories(fuzz_make_seeds PRIVATE ${PROJECT_SOURCE_DIR})
-  # The committed seeds are what the writer makes today (check_seeds.cmake).
+  # The committed seeds are what the writer makes today (check_seeds.cmake); the fuzz build
+  # preset builds rdv_fuzz_all, so the writer is part of it.
+  add_dependencies(rdv_fuzz_all fuzz_make_seeds)
   add_test(NAME fuzz_seeds.up_to_date
     COMMAND ${CMAKE_COMMAND} -DMAKER=$<TARGET_FILE:fuzz_make_seeds> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/seeds_check
             -DCORPUS=${CMAKE_CURRENT_SOURCE_DIR}/corpus -DSRC=${PROJECT_SOURCE_DIR}
